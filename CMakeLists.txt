@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(mocaptopo VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(MOCAPTOPO_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MOCAPTOPO_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(MOCAPTOPO_WERROR "Treat warnings in our own code as errors" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+# Warnings for our own targets only.
+add_library(mocaptopo_warnings INTERFACE)
+target_compile_options(mocaptopo_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${MOCAPTOPO_WERROR}>:-Werror>)
+
+add_subdirectory(libtopo)
+add_subdirectory(mocap_io)
+add_subdirectory(app)
+
+if(MOCAPTOPO_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(MOCAPTOPO_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,18 @@
+// The subcommands: each registers its options on the CLI and runs with them.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace app {
+
+// Exit codes shared by the subcommands.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 1;    // unreadable or malformed input, unwritable output
+inline constexpr int kExitTooLittle = 3;   // too little data to tell a topology
+
+// Each Add*Command registers a subcommand whose callback stores its exit code in *exit_code.
+void AddSynthCommand(CLI::App& cli, int* exit_code);
+void AddTopologyCommand(CLI::App& cli, int* exit_code);
+void AddEvalCommand(CLI::App& cli, int* exit_code);
+
+}  // namespace app

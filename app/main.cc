@@ -1,0 +1,42 @@
+// mocaptopo: recovers the articulated topology of a moving body from its rigid segments' motion.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App cli{
+      "mocaptopo: which rigid segments of a moving body are jointed to which.\n"
+      "Taycher, Fisher & Darrell, \"Recovering Articulated Model Topology from Observed Rigid "
+      "Motion\", NIPS 2002."};
+  cli.require_subcommand(1);
+  cli.fallthrough();  // -v and -q work after the subcommand too
+  int verbosity = 0;
+  bool quiet = false;
+  cli.add_flag("-v,--verbose", verbosity, "More log output (repeat for debug detail)");
+  cli.add_flag("-q,--quiet", quiet, "Only errors");
+
+  // Logging goes to stderr so that standard output stays the command's own.
+  auto logger = spdlog::stderr_color_mt("mocaptopo");
+  logger->set_pattern("%^[%l]%$ %v");
+  spdlog::set_default_logger(logger);
+  cli.parse_complete_callback([&] {
+    spdlog::set_level(quiet            ? spdlog::level::err
+                      : verbosity >= 2 ? spdlog::level::trace
+                      : verbosity == 1 ? spdlog::level::debug
+                                       : spdlog::level::info);
+  });
+
+  int exit_code = app::kExitOk;
+  app::AddSynthCommand(cli, &exit_code);
+  app::AddTopologyCommand(cli, &exit_code);
+  app::AddEvalCommand(cli, &exit_code);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e);
+  }
+  return exit_code;
+}

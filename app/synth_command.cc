@@ -1,0 +1,107 @@
+#include <stdexcept>
+
+#include <spdlog/spdlog.h>
+
+#include "commands.h"
+#include "libtopo/synthetic_body.h"
+#include "mocap_io/atomic_file.h"
+#include "mocap_io/io_error.h"
+#include "mocap_io/points2d.h"
+#include "topology_json.h"
+
+namespace app {
+namespace {
+
+struct SynthArgs {
+  topo::SyntheticPreset preset;
+  std::uint64_t seed = 1;
+  std::string output, truth;
+};
+
+mocap::Points2d ToPoints2d(const topo::SyntheticRecording& rec) {
+  mocap::Points2d points;
+  points.recording.dims = 2;
+  points.recording.units = "px";
+  points.recording.rate = 30.0;
+  for (const topo::SegmentPoints2d& segment : rec.points) {
+    mocap::SegmentMap::Segment entry{segment.name, {}};
+    for (size_t k = 0; k < segment.frames.front().size(); ++k) {
+      entry.labels.push_back(segment.name + "/p" + std::to_string(k + 1));
+      points.recording.labels.push_back(entry.labels.back());
+    }
+    points.segments.segments.push_back(std::move(entry));
+  }
+  const size_t frames = rec.points.front().frames.size();
+  points.recording.ResizeMissing(frames);
+  for (size_t t = 0; t < frames; ++t) {
+    size_t column = 0;
+    for (const topo::SegmentPoints2d& segment : rec.points) {
+      for (const auto& p : segment.frames[t]) {
+        points.recording.At(t, column, 0) = p->x();
+        points.recording.At(t, column, 1) = p->y();
+        ++column;
+      }
+    }
+  }
+  return points;
+}
+
+int RunSynth(const SynthArgs& args) {
+  topo::SyntheticRecording rec;
+  try {
+    rec = topo::SimulatePreset(args.preset, args.seed);
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("synth: {}", e.what());
+    return kExitBadInput;
+  }
+  std::vector<NamedEdge> truth;
+  for (const topo::BodySegment& s : rec.body.segments) {
+    if (s.parent >= 0) truth.emplace_back(rec.body.segments[s.parent].name, s.name);
+  }
+  try {
+    const mocap::Points2d points = ToPoints2d(rec);
+    mocap::WriteFileAtomically(args.output,
+                               [&](std::ostream& out) { mocap::WritePoints2d(out, points); });
+    if (!args.truth.empty()) WriteJson(args.truth, EdgesToJson(truth));
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  spdlog::info("synth {}: {} segments, {} frames, noise {} px -> {}", args.preset.name,
+               rec.body.segments.size(), rec.points.front().frames.size(),
+               args.preset.noise_sigma, args.output);
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddSynthCommand(CLI::App& cli, int* exit_code) {
+  auto args = std::make_shared<SynthArgs>();
+  CLI::App* cmd = cli.add_subcommand(
+      "synth",
+      "Generate a synthetic articulated 2-D body like the paper's Section 6: rigid segments "
+      "40-120 px long in a 640x480 image, joined by rotational and prismatic joints, moving along "
+      "random smooth trajectories; 3-6 feature points a segment with Gaussian noise. Writes the "
+      "points in the points2d CSV format (frame,segment,point,x,y), which 'topology' reads.");
+  cmd->add_option("PRESET", args->preset.name,
+                  "chain3 (S1-S2 rotational, S2-S3 prismatic, 100 frames), torso5 (humanoid "
+                  "torso, 5 segments, 150 frames) or random (--segments N, 300 frames)")
+      ->required()
+      ->check(CLI::IsMember({"chain3", "torso5", "random"}));
+  cmd->add_option("--seed", args->seed, "Random seed: the same seed gives the same file")
+      ->capture_default_str();
+  cmd->add_option("-o,--output", args->output, "Points file to write (points2d CSV)")->required();
+  cmd->add_option("--truth", args->truth,
+                  R"(Also write the true tree as {"edges": [{"parent": a, "child": b}, ...]})");
+  cmd->add_option("--segments", args->preset.num_segments, "Segments of a random body")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 200));
+  cmd->add_option("--frames", args->preset.frames, "Frames (default: the preset's)")
+      ->check(CLI::Range(3, 1000000));
+  cmd->add_option("--noise", args->preset.noise_sigma, "Point noise standard deviation, pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  cmd->callback([args, exit_code] { *exit_code = RunSynth(*args); });
+}
+
+}  // namespace app

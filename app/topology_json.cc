@@ -1,0 +1,68 @@
+#include "topology_json.h"
+
+#include <fstream>
+
+#include "mocap_io/atomic_file.h"
+#include "mocap_io/io_error.h"
+
+namespace app {
+
+nlohmann::json TopologyToJson(const topo::Topology& topology) {
+  nlohmann::json mi = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < topology.mi.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < topology.mi.cols(); ++j) row.push_back(topology.mi(i, j));
+    mi.push_back(std::move(row));
+  }
+  nlohmann::json edges = nlohmann::json::array();
+  for (const topo::TopologyEdge& e : topology.edges) {
+    edges.push_back({{"parent", topology.segments[e.parent]},
+                     {"child", topology.segments[e.child]},
+                     {"weight", e.weight}});
+  }
+  return {{"segments", topology.segments},
+          {"mi", std::move(mi)},
+          {"root", topology.segments[topology.root]},
+          {"edges", std::move(edges)}};
+}
+
+nlohmann::json EdgesToJson(const std::vector<NamedEdge>& edges) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& [parent, child] : edges) list.push_back({{"parent", parent}, {"child", child}});
+  return {{"edges", std::move(list)}};
+}
+
+std::vector<NamedEdge> ReadEdges(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw mocap::IoError(path, "", "cannot open the file");
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw mocap::IoError(path, "byte " + std::to_string(e.byte), "not valid JSON");
+  }
+  const nlohmann::json& list = json.is_object() && json.contains("edges") ? json["edges"] : json;
+  if (!list.is_array()) {
+    throw mocap::IoError(path, "", R"(expected {"edges": [...]} or [[parent, child], ...])");
+  }
+  std::vector<NamedEdge> edges;
+  for (size_t k = 0; k < list.size(); ++k) {
+    const nlohmann::json& e = list[k];
+    if (e.is_object() && e.contains("parent") && e.contains("child") && e["parent"].is_string() &&
+        e["child"].is_string()) {
+      edges.emplace_back(e["parent"], e["child"]);
+    } else if (e.is_array() && e.size() == 2 && e[0].is_string() && e[1].is_string()) {
+      edges.emplace_back(e[0], e[1]);
+    } else {
+      throw mocap::IoError(path, "edge " + std::to_string(k),
+                           R"(an edge is {"parent": name, "child": name} or [parent, child])");
+    }
+  }
+  return edges;
+}
+
+void WriteJson(const std::string& path, const nlohmann::json& json) {
+  mocap::WriteFileAtomically(path, [&](std::ostream& out) { out << json.dump(2) << '\n'; });
+}
+
+}  // namespace app

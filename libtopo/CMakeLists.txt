@@ -1,0 +1,17 @@
+# libtopo: poses, twists, mutual information, spanning trees. Knows nothing of files.
+add_library(libtopo
+  src/motion_entropy.cc
+  src/mutual_information.cc
+  src/relative_motion.cc
+  src/scaled_twist.cc
+  src/spanning_tree.cc
+  src/spm.cc
+  src/spm_fit.cc
+  src/synthetic_body.cc
+  src/topology.cc
+)
+set_target_properties(libtopo PROPERTIES OUTPUT_NAME topo)
+target_include_directories(libtopo PUBLIC include)
+target_link_libraries(libtopo
+  PUBLIC Eigen3::Eigen
+  PRIVATE Ceres::ceres Boost::headers OpenMP::OpenMP_CXX mocaptopo_warnings)

@@ -1,0 +1,37 @@
+// Articulated topology from segment poses: the MI graph, its maximum spanning tree and a root.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "libtopo/mutual_information.h"
+#include "libtopo/pose_track.h"
+
+namespace topo {
+
+struct TopologyOptions {
+  MutualInformationOptions mutual_information;
+  // Index of the root segment; the tree's centre when unset.
+  std::optional<int> root;
+};
+
+struct TopologyEdge {
+  int parent = 0;
+  int child = 0;
+  double weight = 0.0;
+};
+
+struct Topology {
+  std::vector<std::string> segments;
+  Eigen::MatrixXd mi;              // rows and columns in the order of `segments`
+  int root = 0;
+  std::vector<TopologyEdge> edges;  // parent before child, breadth first from the root
+};
+
+// Requires at least 2 tracks, all with one pose slot per frame.
+Topology RecoverTopology(const std::vector<PoseTrack>& tracks, const TopologyOptions& options = {});
+
+}  // namespace topo

@@ -1,0 +1,96 @@
+#include "libtopo/mutual_information.h"
+
+#include <cmath>
+
+#include "libtopo/relative_motion.h"
+
+namespace topo {
+namespace {
+
+std::vector<size_t> CommonFrames(const PoseTrack& a, const PoseTrack& b) {
+  std::vector<size_t> frames;
+  const size_t n = std::min(a.poses.size(), b.poses.size());
+  for (size_t t = 0; t < n; ++t) {
+    if (a.poses[t] && b.poses[t]) frames.push_back(t);
+  }
+  return frames;
+}
+
+// What noise alone does to a motion, as the thresholds of its scaled twist.
+TwistTolerance ToleranceFor(const MutualInformationOptions& options, double angle_sigma,
+                            double shift_sigma, const Eigen::Vector2d& reference) {
+  return {options.rotation_sigmas * angle_sigma, options.shift_sigmas * shift_sigma, reference};
+}
+
+// H(xi_j) over `frames`: the entropy of segment j's own motions M_j^{t1 t} (Eq. 15).
+double MarginalEntropy(const PoseTrack& j, const std::vector<size_t>& frames,
+                       const MutualInformationOptions& options) {
+  const Spm& p_t1 = *j.poses[frames.front()];
+  // Two poses enter each motion, so its noise is sqrt(2) times a pose's.
+  const double angle_sigma = std::sqrt(2.0) * j.angle_sigma;
+  const double shift_sigma = std::sqrt(2.0) * j.shift_sigma;
+  const TwistTolerance tolerance =
+      ToleranceFor(options, angle_sigma, shift_sigma, p_t1.Translation());
+  std::vector<ScaledTwist> taus;
+  taus.reserve(frames.size() - 1);
+  for (size_t k = 1; k < frames.size(); ++k) {
+    taus.push_back(ToScaledTwist(Log(MotionSinceFrame(*j.poses[frames[k]], p_t1)), tolerance));
+  }
+  return TwistEntropy(taus, options.entropy);
+}
+
+// H(xi_j|i) = H(xi_{j|i}) over `frames` (Eq. 11): the entropy of j's motions against i (Eq. 16).
+double ConditionalEntropy(const PoseTrack& i, const PoseTrack& j,
+                          const std::vector<size_t>& frames,
+                          const MutualInformationOptions& options) {
+  const Spm& pi_t1 = *i.poses[frames.front()];
+  const Spm& pj_t1 = *j.poses[frames.front()];
+  // j's origin in i's frame at t1: i's rotation noise moves it by its distance from i's origin.
+  const Eigen::Vector2d reference = RelativePose(pi_t1, pj_t1).Translation();
+  const double lever = reference.norm();
+  const double angle_sigma =
+      std::sqrt(2.0 * (i.angle_sigma * i.angle_sigma + j.angle_sigma * j.angle_sigma));
+  const double shift_sigma =
+      std::sqrt(2.0 * (i.shift_sigma * i.shift_sigma + j.shift_sigma * j.shift_sigma +
+                       lever * lever * i.angle_sigma * i.angle_sigma));
+  const TwistTolerance tolerance = ToleranceFor(options, angle_sigma, shift_sigma, reference);
+  std::vector<ScaledTwist> taus;
+  taus.reserve(frames.size() - 1);
+  for (size_t k = 1; k < frames.size(); ++k) {
+    const size_t t = frames[k];
+    taus.push_back(ToScaledTwist(
+        Log(RelativeMotionSinceFrame(*i.poses[t], *j.poses[t], pi_t1, pj_t1)), tolerance));
+  }
+  return TwistEntropy(taus, options.entropy);
+}
+
+}  // namespace
+
+double MutualInformation(const PoseTrack& track_i, const PoseTrack& track_j,
+                         const MutualInformationOptions& options) {
+  const std::vector<size_t> frames = CommonFrames(track_i, track_j);
+  if (static_cast<int>(frames.size()) < std::max(options.min_common_frames, 3)) return 0.0;
+  const double i_to_j = MarginalEntropy(track_j, frames, options) -
+                        ConditionalEntropy(track_i, track_j, frames, options);
+  const double j_to_i = MarginalEntropy(track_i, frames, options) -
+                        ConditionalEntropy(track_j, track_i, frames, options);
+  return 0.5 * (i_to_j + j_to_i);
+}
+
+Eigen::MatrixXd MutualInformationMatrix(const std::vector<PoseTrack>& tracks,
+                                        const MutualInformationOptions& options) {
+  const auto n = static_cast<int>(tracks.size());
+  Eigen::MatrixXd mi = Eigen::MatrixXd::Zero(n, n);
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
+  }
+#pragma omp parallel for schedule(dynamic)
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const auto [i, j] = pairs[p];
+    mi(i, j) = mi(j, i) = MutualInformation(tracks[i], tracks[j], options);
+  }
+  return mi;
+}
+
+}  // namespace topo

@@ -1,0 +1,35 @@
+// A recording of labelled points: what every reader yields.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace mocap {
+
+struct MarkerRecording {
+  std::vector<std::string> labels;
+  int dims = 3;             // 3 for motion capture, 2 for image-plane tracks
+  double rate = 0.0;        // frames a second; 0 where the file does not say
+  std::string units = "mm";
+  // frames x labels x dims, row-major; NaN marks a missing sample.
+  std::vector<double> samples;
+
+  size_t NumFrames() const { return labels.empty() ? 0 : samples.size() / (labels.size() * dims); }
+  size_t NumPoints() const { return labels.size(); }
+  // Coordinate `axis` of point `point` in frame `frame`.
+  double& At(size_t frame, size_t point, int axis) {
+    return samples[(frame * labels.size() + point) * dims + axis];
+  }
+  double At(size_t frame, size_t point, int axis) const {
+    return samples[(frame * labels.size() + point) * dims + axis];
+  }
+  bool Present(size_t frame, size_t point) const { return !std::isnan(At(frame, point, 0)); }
+  // Resizes to `frames` frames with every sample missing.
+  void ResizeMissing(size_t frames) {
+    samples.assign(frames * labels.size() * dims, std::numeric_limits<double>::quiet_NaN());
+  }
+};
+
+}  // namespace mocap

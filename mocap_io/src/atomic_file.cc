@@ -1,0 +1,36 @@
+#include "mocap_io/atomic_file.h"
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "mocap_io/io_error.h"
+
+namespace mocap {
+
+void WriteFileAtomically(const std::string& path,
+                         const std::function<void(std::ostream&)>& write) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path temporary =
+      target.parent_path() /
+      ("." + target.filename().string() + ".tmp" + std::to_string(std::random_device{}()));
+  try {
+    {
+      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+      if (!out) throw IoError(path, "", "cannot create a file in that directory");
+      write(out);
+      out.flush();
+      if (!out) throw IoError(path, "", "writing failed (disk full?)");
+    }
+    std::error_code ec;
+    fs::rename(temporary, target, ec);
+    if (ec) throw IoError(path, "", "cannot replace the file: " + ec.message());
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw;
+  }
+}
+
+}  // namespace mocap
