@@ -1,1 +1,36 @@
+include(GoogleTest)
 
+# Tests that read ../shared find it through MOCAP_SHARED (default: ../shared beside the project)
+# and skip with a message where it is absent.
+get_filename_component(MOCAPTOPO_DEFAULT_SHARED "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+function(mocaptopo_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock mocaptopo_warnings)
+  target_compile_definitions(${name} PRIVATE
+    MOCAPTOPO_DEFAULT_SHARED="${MOCAPTOPO_DEFAULT_SHARED}"
+    MOCAPTOPO_CLI="$<TARGET_FILE:mocaptopo>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+mocaptopo_test(libtopo_tests
+  libtopo/spm_test.cc
+  libtopo/scaled_twist_test.cc
+  libtopo/relative_motion_test.cc
+  libtopo/motion_entropy_test.cc
+  libtopo/mutual_information_test.cc
+  libtopo/spanning_tree_test.cc
+  libtopo/spm_fit_test.cc
+  libtopo/synthetic_topology_test.cc
+)
+target_link_libraries(libtopo_tests PRIVATE libtopo)
+
+mocaptopo_test(mocap_io_tests
+  mocap_io/atomic_file_test.cc
+  mocap_io/points2d_test.cc
+)
+target_link_libraries(mocap_io_tests PRIVATE mocap_io)
+
+mocaptopo_test(cli_tests app/cli_test.cc)
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(cli_tests mocaptopo)

@@ -64,22 +64,47 @@ double ConditionalEntropy(const PoseTrack& i, const PoseTrack& j,
   return TwistEntropy(taus, options.entropy);
 }
 
+// Eqs. 10-11 in both directions over `frames`, given the marginal entropies H(xi_i), H(xi_j).
+double SymmetricMutualInformation(const PoseTrack& i, const PoseTrack& j,
+                                  const std::vector<size_t>& frames, double marginal_i,
+                                  double marginal_j, const MutualInformationOptions& options) {
+  return 0.5 * ((marginal_j - ConditionalEntropy(i, j, frames, options)) +
+                (marginal_i - ConditionalEntropy(j, i, frames, options)));
+}
+
+bool EnoughFrames(const std::vector<size_t>& frames, const MutualInformationOptions& options) {
+  return static_cast<int>(frames.size()) >= std::max(options.min_common_frames, 3);
+}
+
 }  // namespace
 
 double MutualInformation(const PoseTrack& track_i, const PoseTrack& track_j,
                          const MutualInformationOptions& options) {
   const std::vector<size_t> frames = CommonFrames(track_i, track_j);
-  if (static_cast<int>(frames.size()) < std::max(options.min_common_frames, 3)) return 0.0;
-  const double i_to_j = MarginalEntropy(track_j, frames, options) -
-                        ConditionalEntropy(track_i, track_j, frames, options);
-  const double j_to_i = MarginalEntropy(track_i, frames, options) -
-                        ConditionalEntropy(track_j, track_i, frames, options);
-  return 0.5 * (i_to_j + j_to_i);
+  if (!EnoughFrames(frames, options)) return 0.0;
+  return SymmetricMutualInformation(track_i, track_j, frames,
+                                    MarginalEntropy(track_i, frames, options),
+                                    MarginalEntropy(track_j, frames, options), options);
 }
 
 Eigen::MatrixXd MutualInformationMatrix(const std::vector<PoseTrack>& tracks,
                                         const MutualInformationOptions& options) {
   const auto n = static_cast<int>(tracks.size());
+  // A segment's marginal entropy over all its frames serves every pair that shares them all,
+  // which in a complete recording is every pair.
+  std::vector<std::vector<size_t>> own_frames(n);
+  std::vector<double> own_marginal(n, 0.0);
+#pragma omp parallel for schedule(dynamic)
+  for (int i = 0; i < n; ++i) {
+    own_frames[i] = CommonFrames(tracks[i], tracks[i]);
+    if (EnoughFrames(own_frames[i], options)) {
+      own_marginal[i] = MarginalEntropy(tracks[i], own_frames[i], options);
+    }
+  }
+  const auto marginal = [&](int s, const std::vector<size_t>& frames) {
+    return frames == own_frames[s] ? own_marginal[s] : MarginalEntropy(tracks[s], frames, options);
+  };
+
   Eigen::MatrixXd mi = Eigen::MatrixXd::Zero(n, n);
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i) {
@@ -88,7 +113,11 @@ Eigen::MatrixXd MutualInformationMatrix(const std::vector<PoseTrack>& tracks,
 #pragma omp parallel for schedule(dynamic)
   for (size_t p = 0; p < pairs.size(); ++p) {
     const auto [i, j] = pairs[p];
-    mi(i, j) = mi(j, i) = MutualInformation(tracks[i], tracks[j], options);
+    const std::vector<size_t> frames = CommonFrames(tracks[i], tracks[j]);
+    if (!EnoughFrames(frames, options)) continue;
+    mi(i, j) = mi(j, i) = SymmetricMutualInformation(tracks[i], tracks[j], frames,
+                                                     marginal(i, frames), marginal(j, frames),
+                                                     options);
   }
   return mi;
 }

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Generates the project's synthetic data sets with the mocaptopo CLI (no downloads):
+# the paper's Section 6 bodies as points2d CSV files with their true trees.
+#   datasets/generate.sh [path/to/mocaptopo]   -> datasets/synthetic/
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+cli=${1:-$here/../build/bin/mocaptopo}
+out=$here/synthetic
+mkdir -p "$out"
+for preset in chain3 torso5; do
+  "$cli" -q synth "$preset" --seed 1 -o "$out/$preset-seed1.csv" --truth "$out/$preset-seed1.truth.json"
+done
+"$cli" -q synth random --segments 10 --frames 300 --seed 1 \
+  -o "$out/random10-seed1.csv" --truth "$out/random10-seed1.truth.json"
+echo "datasets/generate.sh: wrote $(ls "$out" | wc -l) files to $out"
