@@ -23,7 +23,9 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # Warnings for our own targets only.
 add_library(mocaptopo_warnings INTERFACE)
+# -Wno-restrict: GCC 12 reports a false overlap inside std::string's operator+ (GCC bug 105651).
 target_compile_options(mocaptopo_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
                        $<$<BOOL:${MOCAPTOPO_WERROR}>:-Werror>)
 
 add_subdirectory(libtopo)
