@@ -12,7 +12,13 @@ struct MarkerRecording {
   std::vector<std::string> labels;
   int dims = 3;             // 3 for motion capture, 2 for image-plane tracks
   double rate = 0.0;        // frames a second; 0 where the file does not say
+  int first_frame = 1;      // the file's number for its first frame
+  // Units of `samples`: readers of 3-D files normalise to millimetres.
   std::string units = "mm";
+  // The units as the file states them, and how many of `units` make one of them
+  // (file value = sample / file_unit_scale).
+  std::string file_units = "mm";
+  double file_unit_scale = 1.0;
   // frames x labels x dims, row-major; NaN marks a missing sample.
   std::vector<double> samples;
 

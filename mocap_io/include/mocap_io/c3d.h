@@ -1,0 +1,55 @@
+// C3D files (c3d.org): header, parameter section and 3-D point data, from Intel, DEC and MIPS
+// processors, integer or floating point.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mocap_io/marker_recording.h"
+
+namespace mocap {
+
+enum class C3dProcessor { kIntel, kDec, kMips };
+const char* ToString(C3dProcessor processor);
+
+// One parameter of the parameter section, its values decoded.
+struct C3dParameter {
+  std::string group;  // the group's name
+  std::string name;
+  std::string description;
+  bool locked = false;
+  int type = 0;                // -1 char, 1 byte, 2 int16, 4 float (as stored)
+  std::vector<int> dimensions;  // empty for a scalar
+  std::vector<double> numbers;  // for byte, int16 and float parameters, in storage order
+  // For char parameters: the strings along the first dimension, trailing blanks trimmed.
+  std::vector<std::string> strings;
+};
+
+struct C3dFile {
+  // Points in millimetres, missing where the residual is negative. Its labels are unique: a
+  // repeated label gets "_2", "_3"... and a blank one "POINT<n>".
+  MarkerRecording recording;
+  std::vector<std::string> stated_labels;  // the labels as the file states them, blanks trimmed
+  C3dProcessor processor = C3dProcessor::kIntel;
+  bool float_data = false;
+  double point_scale = 1.0;   // POINT:SCALE (or the header's), as stored
+  std::vector<C3dParameter> parameters;
+  // Faults the reader worked round (vendor quirks, a damaged parameter record, duplicate
+  // labels): each names what it did.
+  std::vector<std::string> warnings;
+
+  // The parameter GROUP:NAME (case-insensitive), or nullptr.
+  const C3dParameter* Find(const std::string& group, const std::string& name) const;
+};
+
+// Reads a whole C3D file. Throws IoError naming the file, the byte offset and the reason for a
+// file that is not C3D, truncated, or whose pointers or counts cannot be right.
+C3dFile ReadC3d(const std::string& path);
+
+// The same from bytes in memory; `name` stands for the file in messages.
+C3dFile ParseC3d(std::span<const std::uint8_t> bytes, const std::string& name);
+
+}  // namespace mocap
