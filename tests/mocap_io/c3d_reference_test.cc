@@ -22,6 +22,13 @@ std::vector<nlohmann::json> Reference(const std::filesystem::path& shared) {
   return lines;
 }
 
+// Where the reference library is measurably wrong: it read c3d.org/sample28/type1.C3D without
+// its analog samples, so its frames after the first are misaligned (see c3d_test.cc,
+// Type1AnalogLayoutGivesSmoothTrajectories). Only frame 0 is compared there.
+bool OnlyFirstFrameComparable(const std::string& file) {
+  return file == "c3d.org/sample28/type1.C3D";
+}
+
 void ExpectMatchesReference(const C3dFile& c3d, const nlohmann::json& ref) {
   const MarkerRecording& rec = c3d.recording;
   EXPECT_EQ(rec.NumFrames(), ref["frames"].get<size_t>());
@@ -35,6 +42,7 @@ void ExpectMatchesReference(const C3dFile& c3d, const nlohmann::json& ref) {
   int compared = 0;
   for (const auto& sample : ref["samples"]) {
     const size_t frame = sample["frame"], point = sample["point"];
+    if (frame > 0 && OnlyFirstFrameComparable(ref["file"])) continue;
     if (sample["xyz"].is_null()) {
       EXPECT_FALSE(rec.Present(frame, point)) << "frame " << frame << " point " << point;
       continue;
