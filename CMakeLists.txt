@@ -20,6 +20,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(assimp 5 REQUIRED)
 
 # Warnings for our own targets only.
 add_library(mocaptopo_warnings INTERFACE)

@@ -1,10 +1,14 @@
 # mocap_io: motion-capture files in and out. Knows nothing of topology.
 add_library(mocap_io
+  src/assimp_bridge.cc
   src/atomic_file.cc
+  src/bvh.cc
   src/c3d.cc
   src/io_error.cc
   src/points2d.cc
+  src/skeleton.cc
+  src/trc.cc
   src/units.cc
 )
 target_include_directories(mocap_io PUBLIC include)
-target_link_libraries(mocap_io PRIVATE mocaptopo_warnings)
+target_link_libraries(mocap_io PUBLIC Eigen3::Eigen PRIVATE assimp::assimp mocaptopo_warnings)

@@ -1,0 +1,21 @@
+// BVH (Biovision Hierarchy) files: a joint hierarchy and its motion.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "mocap_io/skeleton.h"
+
+namespace mocap {
+
+// Any channel order, 3 or 6 channels (or any other count) on any joint, End Sites, several
+// roots, CRLF, tabs. Throws IoError naming the file, the line and the fault.
+Skeleton ReadBvh(const std::string& path);
+Skeleton ParseBvh(const std::string& text, const std::string& name);
+
+// Writes a BVH that Blender, MotionBuilder and assimp read: tab-indented hierarchy, an End
+// Site on every leaf (a zero one where the skeleton has none), and every value in its shortest
+// exact decimal form so that ParseBvh gives back the same doubles.
+void WriteBvh(std::ostream& out, const Skeleton& skeleton);
+
+}  // namespace mocap

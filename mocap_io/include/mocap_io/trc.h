@@ -1,0 +1,28 @@
+// TRC marker files (Motion Analysis; also written by OpenSim, Vicon and MotionBuilder).
+//
+//   PathFileType  4  (X/Y/Z)  name.trc
+//   DataRate  CameraRate  NumFrames  NumMarkers  Units  OrigDataRate ...
+//   30.00     30.00       100        41          mm     30.00 ...
+//   Frame#  Time  RFHD        LBHD ...
+//                 X1  Y1  Z1  X2  Y2  Z2 ...
+//   1       0.000 93.08 1542.35 -121.98 ...
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mocap_io/marker_recording.h"
+
+namespace mocap {
+
+struct TrcFile {
+  MarkerRecording recording;  // millimetres; blank, non-numeric or NaN cells are missing
+  std::vector<std::string> warnings;
+};
+
+// Tab- or space-separated cells, CRLF or LF. Throws IoError naming the file, the line and the
+// fault for an empty or truncated header, unknown units, or a malformed number.
+TrcFile ReadTrc(const std::string& path);
+TrcFile ParseTrc(const std::string& text, const std::string& name);
+
+}  // namespace mocap

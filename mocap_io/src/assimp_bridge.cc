@@ -1,0 +1,261 @@
+#include "mocap_io/assimp_bridge.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <random>
+#include <set>
+
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+
+#include "mocap_io/io_error.h"
+
+namespace mocap {
+namespace {
+
+Eigen::Isometry3d ToIsometry(const aiMatrix4x4& m) {
+  Eigen::Matrix4d e;
+  e << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3, m.d4;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  // Drop any scale: a skeleton's joints are rigid.
+  Eigen::Matrix3d linear = e.topLeftCorner<3, 3>();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(linear, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  pose.linear() = svd.matrixU() * svd.matrixV().transpose();
+  pose.translation() = e.topRightCorner<3, 1>();
+  return pose;
+}
+
+// A node's local transform at `time`: its animation channel where it has one, linear in
+// position and spherical in rotation between keys; its rest transform otherwise.
+Eigen::Isometry3d Sample(const aiNode* node, const aiNodeAnim* channel, double time) {
+  Eigen::Isometry3d pose = ToIsometry(node->mTransformation);
+  if (!channel) return pose;
+  if (channel->mNumPositionKeys > 0) {
+    const aiVectorKey* keys = channel->mPositionKeys;
+    const unsigned n = channel->mNumPositionKeys;
+    unsigned k = 0;
+    while (k + 1 < n && keys[k + 1].mTime <= time) ++k;
+    aiVector3D v = keys[k].mValue;
+    if (k + 1 < n && keys[k + 1].mTime > keys[k].mTime) {
+      const auto a = static_cast<float>((time - keys[k].mTime) / (keys[k + 1].mTime - keys[k].mTime));
+      v = keys[k].mValue + (keys[k + 1].mValue - keys[k].mValue) * std::clamp(a, 0.0f, 1.0f);
+    }
+    pose.translation() = Eigen::Vector3d(v.x, v.y, v.z);
+  }
+  if (channel->mNumRotationKeys > 0) {
+    const aiQuatKey* keys = channel->mRotationKeys;
+    const unsigned n = channel->mNumRotationKeys;
+    unsigned k = 0;
+    while (k + 1 < n && keys[k + 1].mTime <= time) ++k;
+    aiQuaternion q = keys[k].mValue;
+    if (k + 1 < n && keys[k + 1].mTime > keys[k].mTime) {
+      const auto a = static_cast<float>((time - keys[k].mTime) / (keys[k + 1].mTime - keys[k].mTime));
+      aiQuaternion::Interpolate(q, keys[k].mValue, keys[k + 1].mValue, std::clamp(a, 0.0f, 1.0f));
+    }
+    pose.linear() = Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized().toRotationMatrix();
+  }
+  return pose;
+}
+
+// Six channel values for a local pose: position, then Z, Y, X rotations in degrees, so that
+// R = Rz Ry Rx as the channel order says.
+void AppendChannels(const Eigen::Isometry3d& pose, std::vector<double>& motion) {
+  const Eigen::Vector3d t = pose.translation();
+  const Eigen::Vector3d zyx = pose.linear().eulerAngles(2, 1, 0) * (180.0 / M_PI);
+  motion.insert(motion.end(), {t.x(), t.y(), t.z(), zyx[0], zyx[1], zyx[2]});
+}
+
+const std::vector<Channel> kSixChannels{Channel::kXposition, Channel::kYposition,
+                                        Channel::kZposition, Channel::kZrotation,
+                                        Channel::kYrotation, Channel::kXrotation};
+
+}  // namespace
+
+Skeleton ImportSkeleton(const std::string& path) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, 0);
+  if (!scene || !scene->mRootNode) {
+    throw IoError(path, "", std::string("assimp cannot read it: ") + importer.GetErrorString());
+  }
+  const aiAnimation* animation = scene->mNumAnimations > 0 ? scene->mAnimations[0] : nullptr;
+  std::map<std::string, const aiNodeAnim*> channels;
+  if (animation) {
+    for (unsigned c = 0; c < animation->mNumChannels; ++c) {
+      channels[animation->mChannels[c]->mNodeName.C_Str()] = animation->mChannels[c];
+    }
+  }
+  // Which nodes are joints: animated ones, and those between an animated ancestor and an
+  // animated descendant. Without animation, every node below the scene root.
+  std::map<const aiNode*, bool> has_animated_below;
+  const std::function<bool(const aiNode*)> mark = [&](const aiNode* node) {
+    bool below = false;
+    for (unsigned c = 0; c < node->mNumChildren; ++c) below |= mark(node->mChildren[c]);
+    has_animated_below[node] = below;
+    return below || channels.count(node->mName.C_Str()) > 0;
+  };
+  mark(scene->mRootNode);
+
+  Skeleton skeleton;
+  std::vector<const aiNode*> nodes;           // per joint
+  std::vector<Eigen::Isometry3d> above_root;  // per joint: what its excluded ancestors add
+  const std::function<void(const aiNode*, int, bool, const Eigen::Isometry3d&)> visit =
+      [&](const aiNode* node, int parent, bool animated_above, const Eigen::Isometry3d& global) {
+        const bool animated = channels.count(node->mName.C_Str()) > 0;
+        const bool joint = animation ? animated || (animated_above && has_animated_below[node])
+                                     : node != scene->mRootNode;
+        int index = parent;
+        if (joint) {
+          index = static_cast<int>(skeleton.joints.size());
+          SkeletonJoint j;
+          j.name = node->mName.C_Str();
+          j.parent = parent;
+          j.offset = (parent < 0 ? global * ToIsometry(node->mTransformation)
+                                 : ToIsometry(node->mTransformation)).translation();
+          j.channels = kSixChannels;
+          skeleton.joints.push_back(j);
+          nodes.push_back(node);
+          above_root.push_back(parent < 0 ? global : Eigen::Isometry3d::Identity());
+        } else if (parent >= 0 && node->mNumChildren == 0 && !skeleton.joints[parent].end_site) {
+          // A bare leaf under a joint is its tip (a BVH End Site).
+          skeleton.joints[parent].end_site = ToIsometry(node->mTransformation).translation();
+        }
+        const Eigen::Isometry3d below = joint ? Eigen::Isometry3d::Identity()
+                                              : global * ToIsometry(node->mTransformation);
+        for (unsigned c = 0; c < node->mNumChildren; ++c) {
+          visit(node->mChildren[c], index, animated_above || animated, parent < 0 && !joint ? below : Eigen::Isometry3d::Identity());
+        }
+      };
+  visit(scene->mRootNode, -1, false, Eigen::Isometry3d::Identity());
+  if (skeleton.joints.empty()) throw IoError(path, "", "the scene has no joints to animate");
+
+  // Sample at the keys of the channel with the most of them.
+  std::vector<double> times{0.0};
+  for (const auto& [name, channel] : channels) {
+    std::vector<double> keys;
+    for (unsigned k = 0; k < channel->mNumRotationKeys; ++k) keys.push_back(channel->mRotationKeys[k].mTime);
+    if (channel->mNumPositionKeys > keys.size()) {
+      keys.clear();
+      for (unsigned k = 0; k < channel->mNumPositionKeys; ++k) keys.push_back(channel->mPositionKeys[k].mTime);
+    }
+    if (keys.size() > times.size()) times = keys;
+  }
+  const double ticks = animation && animation->mTicksPerSecond > 0 ? animation->mTicksPerSecond : 25.0;
+  skeleton.num_frames = times.size();
+  skeleton.frame_time = times.size() > 1 ? (times.back() - times.front()) / (times.size() - 1) / ticks : 0.0;
+  skeleton.motion.reserve(times.size() * skeleton.joints.size() * 6);
+  for (const double time : times) {
+    for (size_t j = 0; j < skeleton.joints.size(); ++j) {
+      const auto it = channels.find(skeleton.joints[j].name);
+      const Eigen::Isometry3d local = Sample(nodes[j], it == channels.end() ? nullptr : it->second, time);
+      AppendChannels(above_root[j] * local, skeleton.motion);
+    }
+  }
+  return skeleton;
+}
+
+void ExportSkeleton(const Skeleton& skeleton, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const std::string extension = target.extension().string();
+  const std::string format = extension == ".gltf" ? "gltf2"
+                             : extension == ".glb" ? "glb2"
+                             : extension == ".dae" ? "collada"
+                                                   : "";
+  if (format.empty()) {
+    throw IoError(path, "", "unknown export format '" + extension + "' (use .gltf, .glb or .dae)");
+  }
+  if (skeleton.joints.empty()) throw IoError(path, "", "the skeleton has no joints");
+
+  auto scene = std::make_unique<aiScene>();
+  scene->mRootNode = new aiNode("Scene");
+  std::vector<aiNode*> nodes(skeleton.joints.size());
+  std::vector<std::vector<aiNode*>> children(skeleton.joints.size() + 1);  // last: the scene's
+  for (size_t j = 0; j < skeleton.joints.size(); ++j) {
+    nodes[j] = new aiNode(skeleton.joints[j].name);
+    const Eigen::Vector3d& o = skeleton.joints[j].offset;
+    nodes[j]->mTransformation = aiMatrix4x4();
+    nodes[j]->mTransformation.a4 = static_cast<ai_real>(o.x());
+    nodes[j]->mTransformation.b4 = static_cast<ai_real>(o.y());
+    nodes[j]->mTransformation.c4 = static_cast<ai_real>(o.z());
+    const int parent = skeleton.joints[j].parent;
+    children[parent < 0 ? skeleton.joints.size() : static_cast<size_t>(parent)].push_back(nodes[j]);
+  }
+  const auto attach = [](aiNode* parent, const std::vector<aiNode*>& kids) {
+    if (kids.empty()) return;
+    parent->mNumChildren = static_cast<unsigned>(kids.size());
+    parent->mChildren = new aiNode*[kids.size()];
+    for (size_t k = 0; k < kids.size(); ++k) {
+      parent->mChildren[k] = kids[k];
+      kids[k]->mParent = parent;
+    }
+  };
+  attach(scene->mRootNode, children.back());
+  for (size_t j = 0; j < skeleton.joints.size(); ++j) attach(nodes[j], children[j]);
+
+  // One animation, a key a frame for every joint; time in seconds (one tick a second), which
+  // the Collada exporter writes as it is and the glTF one divides by the tick rate.
+  const double frame_time = skeleton.frame_time > 0 ? skeleton.frame_time : 1.0 / 30.0;
+  auto* animation = new aiAnimation();
+  animation->mName = "motion";
+  animation->mTicksPerSecond = 1.0;
+  animation->mDuration = skeleton.num_frames > 0 ? (skeleton.num_frames - 1) * frame_time : 0.0;
+  animation->mNumChannels = static_cast<unsigned>(skeleton.joints.size());
+  animation->mChannels = new aiNodeAnim*[skeleton.joints.size()];
+  const std::vector<size_t> starts = skeleton.ChannelStarts();
+  const size_t frames = std::max<size_t>(skeleton.num_frames, 1);
+  for (size_t j = 0; j < skeleton.joints.size(); ++j) {
+    auto* channel = new aiNodeAnim();
+    channel->mNodeName = skeleton.joints[j].name;
+    // As many scaling keys as the others: assimp's Collada exporter writes a channel's key
+    // sources only when the three counts agree.
+    channel->mNumPositionKeys = channel->mNumRotationKeys = channel->mNumScalingKeys =
+        static_cast<unsigned>(frames);
+    channel->mPositionKeys = new aiVectorKey[frames];
+    channel->mRotationKeys = new aiQuatKey[frames];
+    channel->mScalingKeys = new aiVectorKey[frames];
+    for (size_t t = 0; t < frames; ++t) {
+      const Eigen::Isometry3d local =
+          skeleton.num_frames > 0 ? LocalPose(skeleton, j, t, starts)
+                                  : Eigen::Isometry3d(Eigen::Translation3d(skeleton.joints[j].offset));
+      const Eigen::Vector3f p = local.translation().cast<float>();
+      const Eigen::Quaternionf q(local.linear().cast<float>());
+      const double time = static_cast<double>(t) * frame_time;
+      channel->mPositionKeys[t] = aiVectorKey(time, aiVector3D(p.x(), p.y(), p.z()));
+      channel->mRotationKeys[t] = aiQuatKey(time, aiQuaternion(q.w(), q.x(), q.y(), q.z()));
+      channel->mScalingKeys[t] = aiVectorKey(time, aiVector3D(1, 1, 1));
+    }
+    animation->mChannels[j] = channel;
+  }
+  scene->mNumAnimations = 1;
+  scene->mAnimations = new aiAnimation*[1]{animation};
+
+  // Export into a fresh directory beside the target (a .gltf brings its .bin), then move the
+  // files into place.
+  const fs::path directory = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const fs::path staging = directory / (".mocaptopo-export-" + std::to_string(std::random_device{}()));
+  std::error_code ec;
+  if (!fs::create_directory(staging, ec)) {
+    throw IoError(path, "", "cannot create a temporary directory beside it: " + ec.message());
+  }
+  const auto cleanup = [&] { fs::remove_all(staging, ec); };
+  Assimp::Exporter exporter;
+  if (exporter.Export(scene.get(), format, (staging / target.filename()).string()) != AI_SUCCESS) {
+    const std::string reason = exporter.GetErrorString();
+    cleanup();
+    throw IoError(path, "", "assimp could not export it: " + reason);
+  }
+  for (const auto& entry : fs::directory_iterator(staging)) {
+    fs::rename(entry.path(), directory / entry.path().filename(), ec);
+    if (ec) {
+      cleanup();
+      throw IoError(path, "", "cannot move the exported file into place: " + ec.message());
+    }
+  }
+  cleanup();
+}
+
+}  // namespace mocap

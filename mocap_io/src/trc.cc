@@ -1,0 +1,170 @@
+#include "mocap_io/trc.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "mocap_io/io_error.h"
+#include "mocap_io/units.h"
+
+namespace mocap {
+namespace {
+
+// A line's cells: split on tabs, keeping empty cells, where it has tabs; on runs of blanks
+// otherwise.
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> cells;
+  if (line.find('\t') != std::string::npos) {
+    size_t start = 0;
+    while (true) {
+      const size_t tab = line.find('\t', start);
+      std::string cell = line.substr(start, tab - start);
+      while (!cell.empty() && cell.back() == ' ') cell.pop_back();
+      while (!cell.empty() && cell.front() == ' ') cell.erase(0, 1);
+      cells.push_back(std::move(cell));
+      if (tab == std::string::npos) break;
+      start = tab + 1;
+    }
+  } else {
+    std::istringstream in(line);
+    std::string cell;
+    while (in >> cell) cells.push_back(cell);
+  }
+  return cells;
+}
+
+bool Blank(const std::vector<std::string>& cells) {
+  for (const auto& c : cells) {
+    if (!c.empty()) return false;
+  }
+  return true;
+}
+
+std::optional<double> Number(const std::string& cell) {
+  double v = 0.0;
+  const char* begin = cell.data();
+  const char* end = begin + cell.size();
+  if (begin != end && *begin == '+') ++begin;
+  const auto [ptr, ec] = std::from_chars(begin, end, v);
+  if (ec != std::errc() || ptr != end) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+TrcFile ParseTrc(const std::string& text, const std::string& name) {
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      lines.push_back(std::move(line));
+    }
+  }
+  const auto fail = [&](size_t line, const std::string& reason) -> IoError {
+    return IoError(name, "line " + std::to_string(line), reason);
+  };
+  if (lines.empty() || (lines.size() == 1 && lines[0].empty())) {
+    throw IoError(name, "", "the file is empty");
+  }
+  if (lines[0].rfind("PathFileType", 0) != 0) {
+    throw fail(1, "not a TRC file: the first line must start with 'PathFileType'");
+  }
+  if (lines.size() < 5) {
+    throw fail(lines.size(), "truncated: a TRC header has 5 lines (path, keys, values, labels, "
+                             "coordinates), found " + std::to_string(lines.size()));
+  }
+  TrcFile file;
+  // Lines 2 and 3: header keys and their values.
+  const std::vector<std::string> keys = Cells(lines[1]), values = Cells(lines[2]);
+  std::map<std::string, std::string> header;
+  for (size_t k = 0; k < keys.size() && k < values.size(); ++k) {
+    if (!keys[k].empty()) header[keys[k]] = values[k];
+  }
+  MarkerRecording& rec = file.recording;
+  const auto header_number = [&](const char* key) -> std::optional<double> {
+    const auto it = header.find(key);
+    return it == header.end() ? std::nullopt : Number(it->second);
+  };
+  rec.rate = header_number("DataRate").value_or(0.0);
+  if (!(rec.rate > 0)) {
+    file.warnings.push_back("no DataRate in the header");
+    rec.rate = 0.0;
+  }
+  rec.file_units = header.count("Units") ? header["Units"] : "mm";
+  if (!MillimetresPerUnit(rec.file_units)) throw fail(3, "unknown units '" + rec.file_units + "'");
+
+  // Line 4: Frame#, Time, then a label every three columns.
+  const std::vector<std::string> label_cells = Cells(lines[3]);
+  if (label_cells.size() < 2 || label_cells[0].rfind("Frame", 0) != 0) {
+    throw fail(4, "expected the label line 'Frame#  Time  LABEL ...'");
+  }
+  std::vector<std::string> labels;
+  const bool tabbed = lines[3].find('\t') != std::string::npos;
+  for (size_t c = 2; c < label_cells.size(); c += tabbed ? 3 : 1) {
+    if (!label_cells[c].empty()) labels.push_back(label_cells[c]);
+  }
+  const auto declared = header_number("NumMarkers");
+  if (declared && *declared >= 0 && static_cast<size_t>(*declared) != labels.size()) {
+    file.warnings.push_back("NumMarkers says " + std::to_string(static_cast<size_t>(*declared)) +
+                            ", the label line names " + std::to_string(labels.size()));
+  }
+  rec.labels = labels;
+  rec.dims = 3;
+
+  // Data rows after the coordinate line (line 5) and any blank lines.
+  std::vector<double> samples;
+  size_t frames = 0;
+  const size_t num_points = labels.size();
+  for (size_t l = 5; l < lines.size(); ++l) {
+    const std::vector<std::string> cells = Cells(lines[l]);
+    if (Blank(cells)) continue;
+    const auto frame_number = Number(cells[0]);
+    if (!frame_number) throw fail(l + 1, "the frame number '" + cells[0] + "' is not a number");
+    if (frames == 0) rec.first_frame = static_cast<int>(*frame_number);
+    if (cells.size() > 2 + 3 * num_points && !Blank({cells.begin() + 2 + 3 * num_points, cells.end()})) {
+      throw fail(l + 1, "the row has " + std::to_string(cells.size()) + " cells, more than the " +
+                            std::to_string(2 + 3 * num_points) + " of " +
+                            std::to_string(num_points) + " markers");
+    }
+    for (size_t k = 0; k < num_points; ++k) {
+      double xyz[3];
+      bool present = true;
+      for (int axis = 0; axis < 3; ++axis) {
+        const size_t c = 2 + 3 * k + axis;
+        const std::optional<double> v = c < cells.size() ? Number(cells[c]) : std::nullopt;
+        if (c < cells.size() && !cells[c].empty() && !v) {
+          throw fail(l + 1, "cell " + std::to_string(c + 1) + " ('" + cells[c] + "') is not a number");
+        }
+        present &= v.has_value() && std::isfinite(*v);
+        xyz[axis] = v.value_or(0.0);
+      }
+      for (int axis = 0; axis < 3; ++axis) {
+        samples.push_back(present ? xyz[axis] : std::numeric_limits<double>::quiet_NaN());
+      }
+    }
+    ++frames;
+  }
+  const auto declared_frames = header_number("NumFrames");
+  if (declared_frames && static_cast<size_t>(*declared_frames) != frames) {
+    file.warnings.push_back("NumFrames says " + std::to_string(static_cast<size_t>(*declared_frames)) +
+                            ", the file holds " + std::to_string(frames) + " rows");
+  }
+  rec.samples = std::move(samples);
+  NormaliseToMillimetres(rec);
+  return file;
+}
+
+TrcFile ReadTrc(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "", "cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseTrc(text.str(), path);
+}
+
+}  // namespace mocap
