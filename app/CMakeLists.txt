@@ -2,6 +2,7 @@
 add_executable(mocaptopo
   main.cc
   eval_command.cc
+  info_command.cc
   segment_points.cc
   synth_command.cc
   topology_command.cc

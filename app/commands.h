@@ -14,5 +14,6 @@ inline constexpr int kExitTooLittle = 3;   // too little data to tell a topology
 void AddSynthCommand(CLI::App& cli, int* exit_code);
 void AddTopologyCommand(CLI::App& cli, int* exit_code);
 void AddEvalCommand(CLI::App& cli, int* exit_code);
+void AddInfoCommand(CLI::App& cli, int* exit_code);
 
 }  // namespace app

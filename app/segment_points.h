@@ -9,8 +9,9 @@
 
 namespace app {
 
-// Requires a 2-D recording. Labels of the map that the recording lacks are skipped with a
-// warning; a segment left with fewer than 2 labels is dropped with a warning.
+// Requires a 2-D recording (the first two coordinates are used). A segment with fewer than 2
+// of its markers in the recording is dropped with a warning; labels in no segment are counted
+// in the log.
 std::vector<topo::SegmentPoints2d> SegmentPoints(const mocap::MarkerRecording& recording,
                                                  const mocap::SegmentMap& map);
 

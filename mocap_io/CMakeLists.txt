@@ -6,9 +6,11 @@ add_library(mocap_io
   src/c3d.cc
   src/io_error.cc
   src/points2d.cc
+  src/segment_map.cc
+  src/recording_file.cc
   src/skeleton.cc
   src/trc.cc
   src/units.cc
 )
 target_include_directories(mocap_io PUBLIC include)
-target_link_libraries(mocap_io PUBLIC Eigen3::Eigen PRIVATE assimp::assimp mocaptopo_warnings)
+target_link_libraries(mocap_io PUBLIC Eigen3::Eigen PRIVATE assimp::assimp nlohmann_json::nlohmann_json mocaptopo_warnings)

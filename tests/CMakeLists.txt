@@ -26,10 +26,14 @@ mocaptopo_test(libtopo_tests
 target_link_libraries(libtopo_tests PRIVATE libtopo)
 
 mocaptopo_test(mocap_io_tests
+  mocap_io/assimp_bridge_test.cc
   mocap_io/atomic_file_test.cc
+  mocap_io/bvh_test.cc
   mocap_io/c3d_reference_test.cc
   mocap_io/c3d_test.cc
   mocap_io/points2d_test.cc
+  mocap_io/segment_map_test.cc
+  mocap_io/trc_test.cc
 )
 target_link_libraries(mocap_io_tests PRIVATE mocap_io nlohmann_json::nlohmann_json)
 

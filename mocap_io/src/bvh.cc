@@ -24,7 +24,11 @@ class Tokens {
 
   std::string_view Next(const char* expected) {
     Skip();
-    if (pos_ >= text_.size()) Fail(std::string("the file ends where ") + expected + " was expected");
+    if (pos_ >= text_.size()) {
+      line_ = last_token_line_;  // name the last line that held anything
+      Fail(std::string("the file ends where ") + expected + " was expected");
+    }
+    last_token_line_ = line_;
     const size_t start = pos_;
     while (pos_ < text_.size() && !IsSpace(text_[pos_])) ++pos_;
     return std::string_view(text_).substr(start, pos_ - start);
@@ -54,6 +58,9 @@ class Tokens {
     while (!s.empty() && IsSpace(s.back())) s.pop_back();
     return s;
   }
+  [[noreturn]] void FailAtLastToken(const std::string& reason) const {
+    throw IoError(name_, "line " + std::to_string(last_token_line_), reason);
+  }
   [[noreturn]] void Fail(const std::string& reason) const {
     throw IoError(name_, "line " + std::to_string(line_), reason);
   }
@@ -71,6 +78,7 @@ class Tokens {
   const std::string& name_;
   size_t pos_ = 0;
   size_t line_ = 1;
+  size_t last_token_line_ = 1;
 };
 
 Channel ParseChannel(Tokens& tokens) {
@@ -194,7 +202,7 @@ Skeleton ParseBvh(const std::string& text, const std::string& name) {
   skeleton.motion.reserve(std::min(values, text.size() / 2));
   for (size_t k = 0; k < values; ++k) {
     if (tokens.Done()) {
-      tokens.Fail("truncated: the motion ends after " + std::to_string(k / std::max<size_t>(channels, 1)) +
+      tokens.FailAtLastToken("truncated: the motion ends after " + std::to_string(k / std::max<size_t>(channels, 1)) +
                   " whole frames of the " + std::to_string(skeleton.num_frames) + " declared");
     }
     skeleton.motion.push_back(tokens.Number("a motion value"));

@@ -105,32 +105,48 @@ TrcFile ParseTrc(const std::string& text, const std::string& name) {
   }
   std::vector<std::string> labels;
   const bool tabbed = lines[3].find('\t') != std::string::npos;
-  for (size_t c = 2; c < label_cells.size(); c += tabbed ? 3 : 1) {
-    if (!label_cells[c].empty()) labels.push_back(label_cells[c]);
-  }
+  for (size_t c = 2; c < label_cells.size(); c += tabbed ? 3 : 1) labels.push_back(label_cells[c]);
+  while (!labels.empty() && labels.back().empty()) labels.pop_back();
+  // Some writers name fewer markers than they store: NumMarkers counts the columns.
   const auto declared = header_number("NumMarkers");
-  if (declared && *declared >= 0 && static_cast<size_t>(*declared) != labels.size()) {
+  if (declared && *declared >= 0 && *declared < 100000 && static_cast<size_t>(*declared) != labels.size()) {
     file.warnings.push_back("NumMarkers says " + std::to_string(static_cast<size_t>(*declared)) +
                             ", the label line names " + std::to_string(labels.size()));
+    labels.resize(std::max(labels.size(), static_cast<size_t>(*declared)));
+  }
+  // ...and some rows hold more trajectories than either: keep them all, under made-up names.
+  std::vector<std::vector<std::string>> rows;
+  std::vector<size_t> row_lines;
+  size_t widest = 0;
+  for (size_t l = 5; l < lines.size(); ++l) {
+    std::vector<std::string> cells = Cells(lines[l]);
+    while (!cells.empty() && cells.back().empty()) cells.pop_back();
+    if (cells.empty()) continue;
+    widest = std::max(widest, cells.size());
+    rows.push_back(std::move(cells));
+    row_lines.push_back(l + 1);
+  }
+  const size_t data_markers = widest > 2 ? (widest - 2 + 2) / 3 : 0;
+  if (data_markers > labels.size()) {
+    file.warnings.push_back("rows hold " + std::to_string(data_markers) + " markers, the header " +
+                            std::to_string(labels.size()) + ": the rest are named POINT<n>");
+    labels.resize(data_markers);
+  }
+  for (size_t k = 0; k < labels.size(); ++k) {
+    if (labels[k].empty()) labels[k] = "POINT" + std::to_string(k + 1);
   }
   rec.labels = labels;
   rec.dims = 3;
 
-  // Data rows after the coordinate line (line 5) and any blank lines.
+  // Data rows: after the coordinate line (line 5) and any blank lines.
   std::vector<double> samples;
-  size_t frames = 0;
   const size_t num_points = labels.size();
-  for (size_t l = 5; l < lines.size(); ++l) {
-    const std::vector<std::string> cells = Cells(lines[l]);
-    if (Blank(cells)) continue;
+  samples.reserve(rows.size() * num_points * 3);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const std::vector<std::string>& cells = rows[r];
     const auto frame_number = Number(cells[0]);
-    if (!frame_number) throw fail(l + 1, "the frame number '" + cells[0] + "' is not a number");
-    if (frames == 0) rec.first_frame = static_cast<int>(*frame_number);
-    if (cells.size() > 2 + 3 * num_points && !Blank({cells.begin() + 2 + 3 * num_points, cells.end()})) {
-      throw fail(l + 1, "the row has " + std::to_string(cells.size()) + " cells, more than the " +
-                            std::to_string(2 + 3 * num_points) + " of " +
-                            std::to_string(num_points) + " markers");
-    }
+    if (!frame_number) throw fail(row_lines[r], "the frame number '" + cells[0] + "' is not a number");
+    if (r == 0) rec.first_frame = static_cast<int>(*frame_number);
     for (size_t k = 0; k < num_points; ++k) {
       double xyz[3];
       bool present = true;
@@ -138,7 +154,7 @@ TrcFile ParseTrc(const std::string& text, const std::string& name) {
         const size_t c = 2 + 3 * k + axis;
         const std::optional<double> v = c < cells.size() ? Number(cells[c]) : std::nullopt;
         if (c < cells.size() && !cells[c].empty() && !v) {
-          throw fail(l + 1, "cell " + std::to_string(c + 1) + " ('" + cells[c] + "') is not a number");
+          throw fail(row_lines[r], "cell " + std::to_string(c + 1) + " ('" + cells[c] + "') is not a number");
         }
         present &= v.has_value() && std::isfinite(*v);
         xyz[axis] = v.value_or(0.0);
@@ -147,8 +163,8 @@ TrcFile ParseTrc(const std::string& text, const std::string& name) {
         samples.push_back(present ? xyz[axis] : std::numeric_limits<double>::quiet_NaN());
       }
     }
-    ++frames;
   }
+  const size_t frames = rows.size();
   const auto declared_frames = header_number("NumFrames");
   if (declared_frames && static_cast<size_t>(*declared_frames) != frames) {
     file.warnings.push_back("NumFrames says " + std::to_string(static_cast<size_t>(*declared_frames)) +

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 
@@ -131,6 +132,82 @@ TEST(Cli, UnwritableOutputFailsCleanly) {
   const CliRun run = Cli("synth chain3 -o /nonexistent-dir/x.csv");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.out.find("/nonexistent-dir/x.csv"), std::string::npos) << run.out;
+}
+
+}  // namespace
+
+// info, on the shared samples.
+#include "../shared_data.h"
+
+namespace {
+
+TEST(CliInfo, JsonMatchesTheC3dReferenceForEveryReadableFile) {
+  REQUIRE_SHARED_DATA(shared);
+  std::ifstream in(shared / "reference" / "c3d_reference.jsonl");
+  std::string line;
+  int checked = 0;
+  while (std::getline(in, line)) {
+    const nlohmann::json ref = nlohmann::json::parse(line);
+    if (!ref["ok"].get<bool>()) continue;
+    const std::string path = (shared / "samples/c3d" / ref["file"].get<std::string>()).string();
+    const CliRun run = Cli("-q info --json --frame 0 '" + path + "'");
+    ASSERT_EQ(run.exit_code, 0) << run.out;
+    const nlohmann::json info = nlohmann::json::parse(run.out);
+    EXPECT_EQ(info["frames"], ref["frames"]) << path;
+    EXPECT_EQ(info["points"], ref["points"]) << path;
+    EXPECT_EQ(info["rate"].get<double>(), ref["rate"].get<double>()) << path;
+    EXPECT_EQ(info["first_frame"], ref["first_frame"]) << path;
+    EXPECT_EQ(info["labels"], ref["labels"]) << path;
+    EXPECT_EQ(info["units"], ref["units"]) << path;
+    for (const auto& sample : ref["samples"]) {
+      if (sample["frame"] != 0) continue;
+      const auto& ours = info["xyz"][sample["point"].get<size_t>()];
+      if (sample["xyz"].is_null()) {
+        EXPECT_TRUE(ours.is_null()) << path;
+      } else {
+        ASSERT_FALSE(ours.is_null()) << path;
+        for (int axis = 0; axis < 3; ++axis) {
+          EXPECT_NEAR(ours[axis].get<double>(), sample["xyz"][axis].get<double>(), 0.06) << path;
+        }
+      }
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 34);
+}
+
+TEST(CliInfo, TrcAndBvhGiveTheSameFields) {
+  REQUIRE_SHARED_DATA(shared);
+  const CliRun trc = Cli("-q info --json --frame 2 " + (shared / "samples/trc/MOTEK/ballet_reduced.trc").string());
+  ASSERT_EQ(trc.exit_code, 0) << trc.out;
+  const nlohmann::json t = nlohmann::json::parse(trc.out);
+  EXPECT_EQ(t["format"], "TRC");
+  EXPECT_EQ(t["points"], 41);
+  EXPECT_EQ(t["frames"], 100);
+  EXPECT_EQ(t["units"], "mm");
+  EXPECT_EQ(t["xyz"].size(), 41u);
+  const CliRun bvh = Cli("-q info --json --frame 0 " + (shared / "samples/cmu/01_01.bvh").string());
+  ASSERT_EQ(bvh.exit_code, 0) << bvh.out;
+  const nlohmann::json b = nlohmann::json::parse(bvh.out);
+  EXPECT_EQ(b["format"], "BVH");
+  EXPECT_EQ(b["points"], 31);  // joints
+  EXPECT_EQ(b["labels"][0], "Hips");
+  EXPECT_TRUE(b["units"].is_null());
+  EXPECT_NEAR(b["rate"].get<double>(), 120.0, 0.01);
+}
+
+TEST(CliInfo, BrokenFilesFailWithTheFileInTheMessage) {
+  REQUIRE_SHARED_DATA(shared);
+  for (const auto* file : {"c3d/others/Empty.c3d", "c3d/others/badParameterOffset.c3d",
+                           "trc/Empty.trc", "trc/Truncated.trc"}) {
+    const std::string path = (shared / "samples" / file).string();
+    const CliRun run = Cli("info " + path);
+    EXPECT_EQ(run.exit_code, 1) << file;
+    EXPECT_NE(run.out.find(path), std::string::npos) << run.out;
+  }
+  const CliRun out_of_range = Cli("info --frame 5000 " + (shared / "samples/trc/MOTEK/T.trc").string());
+  EXPECT_EQ(out_of_range.exit_code, 1);
+  EXPECT_NE(out_of_range.out.find("out of range"), std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,105 @@
+#include <iostream>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "commands.h"
+#include "mocap_io/io_error.h"
+#include "mocap_io/recording_file.h"
+
+namespace app {
+namespace {
+
+struct InfoArgs {
+  std::string input;
+  bool json = false;
+  std::optional<long> frame;
+};
+
+double MissingFraction(const mocap::MarkerRecording& rec) {
+  const size_t total = rec.NumFrames() * rec.NumPoints();
+  if (total == 0) return 0.0;
+  size_t missing = 0;
+  for (size_t t = 0; t < rec.NumFrames(); ++t) {
+    for (size_t p = 0; p < rec.NumPoints(); ++p) missing += !rec.Present(t, p);
+  }
+  return static_cast<double>(missing) / static_cast<double>(total);
+}
+
+int RunInfo(const InfoArgs& args) {
+  mocap::LoadedRecording loaded;
+  try {
+    loaded = mocap::LoadRecording(args.input);
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  for (const std::string& w : loaded.warnings) spdlog::warn("{}: {}", args.input, w);
+  const mocap::MarkerRecording& rec = loaded.recording;
+  if (args.frame && (*args.frame < 0 || static_cast<size_t>(*args.frame) >= rec.NumFrames())) {
+    spdlog::error("{}: --frame {} is out of range: the file has frames 0 to {}", args.input,
+                  *args.frame, static_cast<long>(rec.NumFrames()) - 1);
+    return kExitBadInput;
+  }
+  const bool bvh = loaded.format == mocap::FileFormat::kBvh;
+  nlohmann::json info{{"file", args.input},
+                      {"format", mocap::ToString(loaded.format)},
+                      {"frames", rec.NumFrames()},
+                      {"points", rec.NumPoints()},
+                      {"rate", rec.rate},
+                      {"first_frame", rec.first_frame},
+                      {"labels", loaded.stated_labels},
+                      {"units", bvh ? nlohmann::json(nullptr) : nlohmann::json(rec.file_units)},
+                      {"missing_fraction", MissingFraction(rec)}};
+  if (loaded.processor) info["processor"] = mocap::ToString(*loaded.processor);
+  if (args.frame) {
+    const auto t = static_cast<size_t>(*args.frame);
+    nlohmann::json xyz = nlohmann::json::array();
+    for (size_t p = 0; p < rec.NumPoints(); ++p) {
+      if (!rec.Present(t, p)) {
+        xyz.push_back(nullptr);
+        continue;
+      }
+      // In the file's own units.
+      xyz.push_back({rec.At(t, p, 0) / rec.file_unit_scale, rec.At(t, p, 1) / rec.file_unit_scale,
+                     rec.dims > 2 ? rec.At(t, p, 2) / rec.file_unit_scale : 0.0});
+    }
+    info["frame"] = t;
+    info["xyz"] = std::move(xyz);
+  }
+  if (args.json) {
+    std::cout << info.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << args.input << "\n  format      " << info["format"].get<std::string>();
+  if (loaded.processor) std::cout << " (" << mocap::ToString(*loaded.processor) << " processor)";
+  std::cout << "\n  frames      " << rec.NumFrames() << " from frame " << rec.first_frame
+            << "\n  " << (bvh ? "joints      " : "points      ") << rec.NumPoints()
+            << "\n  rate        " << rec.rate << " Hz"
+            << "\n  units       " << (bvh ? "(not stated)" : rec.file_units)
+            << "\n  missing     " << 100.0 * MissingFraction(rec) << " % of samples\n  labels     ";
+  for (const std::string& label : loaded.stated_labels) std::cout << ' ' << label;
+  std::cout << "\n";
+  if (args.frame) std::cout << "  frame " << *args.frame << ": " << info["xyz"].dump() << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddInfoCommand(CLI::App& cli, int* exit_code) {
+  auto args = std::make_shared<InfoArgs>();
+  CLI::App* cmd = cli.add_subcommand(
+      "info", "Describe a C3D, TRC, BVH or points2d file: format, processor, frames, points (a "
+              "BVH's are its joints), rate, units, labels and the fraction of missing samples.");
+  cmd->add_option("FILE", args->input, "The file to describe")->required();
+  cmd->add_flag("--json", args->json,
+                "Print JSON: frames, points, rate, first_frame (the file's 1-based number of its "
+                "first frame), labels, units (as the file states them; null for BVH)");
+  cmd->add_option("--frame", args->frame,
+                  "Also give \"xyz\": one [x, y, z] or null (missing) a point in this 0-based "
+                  "frame, in the file's own units (a BVH's joint positions by forward kinematics)");
+  cmd->callback([args, exit_code] { *exit_code = RunInfo(*args); });
+}
+
+}  // namespace app

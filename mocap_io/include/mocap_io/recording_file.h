@@ -1,0 +1,34 @@
+// Any supported file as a marker recording: the one entry point for "read this file".
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mocap_io/c3d.h"
+#include "mocap_io/marker_recording.h"
+#include "mocap_io/skeleton.h"
+
+namespace mocap {
+
+enum class FileFormat { kC3d, kTrc, kBvh, kPoints2d };
+const char* ToString(FileFormat format);  // "C3D", "TRC", "BVH", "points2d"
+
+// By extension (.c3d, .trc, .bvh, .csv, any case), else by the first bytes. Throws IoError
+// for a file that is none of them.
+FileFormat DetectFormat(const std::string& path);
+
+struct LoadedRecording {
+  FileFormat format = FileFormat::kC3d;
+  // Markers in millimetres; for BVH, the joints' global positions in the file's units.
+  MarkerRecording recording;
+  std::vector<std::string> stated_labels;   // as the file names its points
+  std::optional<C3dProcessor> processor;    // C3D only
+  std::optional<Skeleton> skeleton;         // BVH only
+  std::vector<std::string> warnings;
+};
+
+// Throws IoError naming the file, the place and the reason.
+LoadedRecording LoadRecording(const std::string& path);
+
+}  // namespace mocap

@@ -1,0 +1,84 @@
+#include "mocap_io/recording_file.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+
+#include "mocap_io/bvh.h"
+#include "mocap_io/io_error.h"
+#include "mocap_io/points2d.h"
+#include "mocap_io/trc.h"
+
+namespace mocap {
+
+const char* ToString(FileFormat format) {
+  switch (format) {
+    case FileFormat::kC3d:
+      return "C3D";
+    case FileFormat::kTrc:
+      return "TRC";
+    case FileFormat::kBvh:
+      return "BVH";
+    case FileFormat::kPoints2d:
+      return "points2d";
+  }
+  return "?";
+}
+
+FileFormat DetectFormat(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".c3d") return FileFormat::kC3d;
+  if (extension == ".trc") return FileFormat::kTrc;
+  if (extension == ".bvh") return FileFormat::kBvh;
+  if (extension == ".csv") return FileFormat::kPoints2d;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "", "cannot open the file");
+  char head[32] = {};
+  in.read(head, sizeof head);
+  const std::string start(head, static_cast<size_t>(in.gcount()));
+  if (start.size() >= 2 && static_cast<unsigned char>(start[1]) == 0x50) return FileFormat::kC3d;
+  if (start.rfind("PathFileType", 0) == 0) return FileFormat::kTrc;
+  if (start.rfind("HIERARCHY", 0) == 0) return FileFormat::kBvh;
+  if (start.rfind("# mocaptopo points2d", 0) == 0) return FileFormat::kPoints2d;
+  throw IoError(path, "", "not a C3D, TRC, BVH or points2d file");
+}
+
+LoadedRecording LoadRecording(const std::string& path) {
+  LoadedRecording loaded;
+  loaded.format = DetectFormat(path);
+  switch (loaded.format) {
+    case FileFormat::kC3d: {
+      C3dFile c3d = ReadC3d(path);
+      loaded.recording = std::move(c3d.recording);
+      loaded.stated_labels = std::move(c3d.stated_labels);
+      loaded.processor = c3d.processor;
+      loaded.warnings = std::move(c3d.warnings);
+      break;
+    }
+    case FileFormat::kTrc: {
+      TrcFile trc = ReadTrc(path);
+      loaded.recording = std::move(trc.recording);
+      loaded.stated_labels = loaded.recording.labels;
+      loaded.warnings = std::move(trc.warnings);
+      break;
+    }
+    case FileFormat::kBvh: {
+      loaded.skeleton = ReadBvh(path);
+      loaded.recording = JointPositions(*loaded.skeleton);
+      loaded.stated_labels = loaded.recording.labels;
+      break;
+    }
+    case FileFormat::kPoints2d: {
+      Points2d points = ReadPoints2d(path);
+      loaded.recording = std::move(points.recording);
+      loaded.stated_labels = loaded.recording.labels;
+      break;
+    }
+  }
+  return loaded;
+}
+
+}  // namespace mocap

@@ -1,0 +1,101 @@
+#include "mocap_io/assimp_bridge.h"
+
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "../shared_data.h"
+#include "mocap_io/atomic_file.h"
+#include "mocap_io/bvh.h"
+#include "mocap_io/io_error.h"
+#include "test_files.h"
+
+namespace mocap {
+namespace {
+
+// Largest distance between the same joints' global positions in two skeletons, over frames.
+double WorstJointDistance(const Skeleton& a, const Skeleton& b) {
+  double worst = 0.0;
+  const size_t step = std::max<size_t>(1, a.num_frames / 25);
+  for (size_t t = 0; t < a.num_frames; t += step) {
+    const auto ga = GlobalPoses(a, t), gb = GlobalPoses(b, t);
+    for (size_t j = 0; j < a.joints.size(); ++j) {
+      const int k = b.Find(a.joints[j].name);
+      if (k < 0) return 1e9;
+      worst = std::max(worst, (ga[j].translation() - gb[k].translation()).norm());
+    }
+  }
+  return worst;
+}
+
+void ExpectSameHierarchy(const Skeleton& a, const Skeleton& b) {
+  ASSERT_EQ(a.joints.size(), b.joints.size());
+  for (size_t j = 0; j < a.joints.size(); ++j) {
+    const int k = b.Find(a.joints[j].name);
+    ASSERT_GE(k, 0) << a.joints[j].name;
+    const int pa = a.joints[j].parent, pb = b.joints[k].parent;
+    EXPECT_EQ(pa < 0 ? "" : a.joints[pa].name, pb < 0 ? "" : b.joints[pb].name) << a.joints[j].name;
+  }
+}
+
+class AssimpSamples : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(AssimpSamples, AssimpReadsTheSameSkeletonAsOurReader) {
+  REQUIRE_SHARED_DATA(shared);
+  const std::string path = (shared / "samples" / GetParam()).string();
+  const Skeleton ours = ReadBvh(path);
+  const Skeleton theirs = ImportSkeleton(path);
+  ExpectSameHierarchy(ours, theirs);
+  EXPECT_EQ(theirs.num_frames, ours.num_frames);
+  EXPECT_NEAR(theirs.frame_time, ours.frame_time, 1e-6);
+  EXPECT_LT(WorstJointDistance(ours, theirs), 1e-3);  // assimp works in single precision
+}
+
+TEST_P(AssimpSamples, OurBvhFilesReadBackInAssimp) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const Skeleton ours = ReadBvh((shared / "samples" / GetParam()).string());
+  const std::string written = dir.File("written.bvh");
+  WriteFileAtomically(written, [&](std::ostream& out) { WriteBvh(out, ours); });
+  const Skeleton theirs = ImportSkeleton(written);
+  ExpectSameHierarchy(ours, theirs);
+  EXPECT_EQ(theirs.num_frames, ours.num_frames);
+  EXPECT_LT(WorstJointDistance(ours, theirs), 1e-3);
+}
+
+TEST_P(AssimpSamples, GltfAndColladaExportsKeepHierarchyAndMotion) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const Skeleton ours = ReadBvh((shared / "samples" / GetParam()).string());
+  for (const char* name : {"out.gltf", "out.glb", "out.dae"}) {
+    SCOPED_TRACE(name);
+    ExportSkeleton(ours, dir.File(name));
+    const Skeleton back = ImportSkeleton(dir.File(name));
+    ExpectSameHierarchy(ours, back);
+    EXPECT_EQ(back.num_frames, ours.num_frames);
+    EXPECT_NEAR(back.frame_time, ours.frame_time, 1e-4);
+    EXPECT_LT(WorstJointDistance(ours, back), 1e-2);
+  }
+  // Only the files asked for (and the .gltf's buffer) are left: no staging directory.
+  std::set<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"out.gltf", "out.bin", "out.glb", "out.dae"}));
+}
+
+INSTANTIATE_TEST_SUITE_P(Clips, AssimpSamples,
+                         ::testing::Values("bvh/bandai/dataset-1_run_normal_001.bvh",
+                                           "cmu/01_01.bvh"));
+
+TEST(Assimp, UnreadableFileIsAnIoError) {
+  testing_files::ScratchDir dir;
+  EXPECT_THROW(ImportSkeleton(dir.Write("junk.bvh", "not a bvh")), IoError);
+}
+
+TEST(Assimp, UnknownExportExtensionIsAnIoError) {
+  Skeleton s;
+  s.joints.push_back({"A", -1, Eigen::Vector3d::Zero(), {}, std::nullopt});
+  EXPECT_THROW(ExportSkeleton(s, "/tmp/x.obj"), IoError);
+}
+
+}  // namespace
+}  // namespace mocap
