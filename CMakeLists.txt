@@ -41,5 +41,11 @@ endif()
 
 if(MOCAPTOPO_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
+  add_subdirectory(tests/bench)
+endif()
+
+# libFuzzer targets for the readers (clang only): see scripts/fuzz.sh.
+option(MOCAPTOPO_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+if(MOCAPTOPO_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,9 +1,20 @@
 #!/usr/bin/env bash
-# Installs what is needed, builds, and runs the whole test suite (what .ci/run calls).
+# Installs what is needed, builds, and runs the whole test suite twice: the Release build, then
+# a second build under AddressSanitizer and UndefinedBehaviorSanitizer (any report fails it).
+# This is what .ci/run calls.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
+jobs=$(nproc)
 bash scripts/install-deps.sh
+
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMOCAPTOPO_WERROR=ON
-cmake --build build -j"$(nproc)"
-ctest --test-dir build -j"$(nproc)" --output-on-failure
+cmake --build build -j"$jobs"
+ctest --test-dir build -j"$jobs" --output-on-failure
+
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOCAPTOPO_WERROR=ON \
+  -DMOCAPTOPO_BUILD_BENCHMARKS=OFF \
+  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+cmake --build build-sanitize -j"$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-sanitize -j"$jobs" --output-on-failure

@@ -205,6 +205,12 @@ std::vector<C3dParameter> ReadParameters(const Bytes& bytes, size_t start, size_
           const size_t length = num_dims == 0 ? 1 : static_cast<size_t>(p.dimensions[0]);
           size_t num_strings = 1;
           for (size_t d = 1; d < num_dims; ++d) num_strings *= static_cast<size_t>(p.dimensions[d]);
+          // Empty strings take no bytes, so their count is bounded by nothing in the file.
+          if (length == 0 && num_strings > 65535) {
+            warnings.push_back("parameter " + name + " claims " + std::to_string(num_strings) +
+                               " empty strings: read as none");
+            num_strings = 0;
+          }
           for (size_t k = 0; k < num_strings; ++k) {
             p.strings.push_back(TrimTrailing(bytes.String(data_at + k * length, length)));
           }

@@ -36,13 +36,6 @@ std::vector<std::string> Cells(const std::string& line) {
   return cells;
 }
 
-bool Blank(const std::vector<std::string>& cells) {
-  for (const auto& c : cells) {
-    if (!c.empty()) return false;
-  }
-  return true;
-}
-
 std::optional<double> Number(const std::string& cell) {
   double v = 0.0;
   const char* begin = cell.data();
@@ -127,6 +120,12 @@ TrcFile ParseTrc(const std::string& text, const std::string& name) {
     row_lines.push_back(l + 1);
   }
   const size_t data_markers = widest > 2 ? (widest - 2 + 2) / 3 : 0;
+  // One very wide row among narrow ones would make every row that wide: bound the samples by
+  // the text that could hold them.
+  if (rows.size() * std::max(labels.size(), data_markers) * 3 > 16 * text.size() + 4096) {
+    throw fail(6, "rows of wildly unequal width: " + std::to_string(rows.size()) + " rows, the widest " +
+                      std::to_string(widest) + " cells");
+  }
   if (data_markers > labels.size()) {
     file.warnings.push_back("rows hold " + std::to_string(data_markers) + " markers, the header " +
                             std::to_string(labels.size()) + ": the rest are named POINT<n>");

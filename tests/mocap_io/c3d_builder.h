@@ -29,6 +29,9 @@ struct C3dSpec {
   std::vector<std::string> labels;  // defaults to M1, M2...
   bool frames_in_trial_fields = false;  // header last frame left at 0xFFFF
   bool point_frames_as_float = false;
+  // POINT:DESCRIPTIONS as zero-length strings with dimensions [0, 255, 255, 255, 255]: no
+  // bytes, an absurd count (a fuzzer's find).
+  bool huge_empty_strings = false;
   // Sample position; nullopt for a missing sample (negative residual).
   std::function<std::optional<std::array<double, 3>>(int frame, int point)> position =
       [](int t, int k) { return std::array<double, 3>{10.0 * k + t, -5.0 * k, 0.5 * t}; };
@@ -179,6 +182,9 @@ class C3dBuilder {
       const std::vector<std::string> part(labels.begin() + first,
                                           labels.begin() + std::min(labels.size(), first + 255));
       Strings(out, 1, n == 1 ? "LABELS" : "LABELS" + std::to_string(n), part, 8);
+    }
+    if (spec_.huge_empty_strings) {
+      Record(out, "DESCRIPTIONS", 1, false, {0xFF, 5, 0, 255, 255, 255, 255, 0});
     }
     Group(out, "ANALOG", 2);
     Int16(out, 2, "USED", {spec_.analog_channels});

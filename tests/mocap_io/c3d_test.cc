@@ -136,6 +136,16 @@ TEST(C3d, DuplicateAndBlankLabelsAreMadeUniqueDeterministically) {
   EXPECT_FALSE(c3d.warnings.empty());
 }
 
+TEST(C3d, ZeroLengthStringsWithAnAbsurdCountAreReadAsNone) {
+  C3dSpec spec;
+  spec.huge_empty_strings = true;
+  const C3dFile c3d = Parse(spec);
+  const C3dParameter* descriptions = c3d.Find("POINT", "DESCRIPTIONS");
+  ASSERT_NE(descriptions, nullptr);
+  EXPECT_TRUE(descriptions->strings.empty());
+  EXPECT_EQ(c3d.recording.NumPoints(), 3u);  // the rest of the file reads as usual
+}
+
 // Malformed files: each ends in an IoError naming the byte and the reason, never a crash.
 struct Damage {
   const char* what;
@@ -161,11 +171,11 @@ INSTANTIATE_TEST_SUITE_P(
     All, C3dMalformed,
     ::testing::Values(
         Damage{"empty", [](auto& b) { b.clear(); }, "empty"},
-        Damage{"header only", [](auto& b) { b.resize(300); }, "shorter than"},
+        Damage{"header only", [](auto& b) { b.erase(b.begin() + 300, b.end()); }, "shorter than"},
         Damage{"no magic", [](auto& b) { b[1] = 0; }, "not a C3D file"},
         Damage{"parameters past the end", [](auto& b) { b[0] = 200; }, "outside the file"},
         Damage{"unknown processor", [](auto& b) { b[512 + 3] = 99; }, "processor"},
-        Damage{"truncated data", [](auto& b) { b.resize(b.size() - 512 + 100); }, "truncated"},
+        Damage{"truncated data", [](auto& b) { b.erase(b.end() - 412, b.end()); }, "truncated"},
         Damage{"absurd frame count", [](auto& b) { b[8] = b[9] = 0x7F; }, "truncated"},
         Damage{"data past the end", [](auto& b) { b[16] = 0xFF; b[17] = 0x7F; }, "outside the file"},
         Damage{"record overruns", [](auto& b) { b[512 + 4 + 2 + 5 + 2 + 1] = 200; }, "past the record"}),
@@ -264,7 +274,9 @@ TEST(C3dSamples, MacSampleIsReadAsMips) {
   EXPECT_GT(mac.recording.NumPoints(), 0u);
   // Physical coordinates: a few metres at most.
   for (size_t k = 0; k < mac.recording.NumPoints(); ++k) {
-    if (mac.recording.Present(0, k)) EXPECT_LT(std::abs(mac.recording.At(0, k, 0)), 10000.0);
+    if (mac.recording.Present(0, k)) {
+      EXPECT_LT(std::abs(mac.recording.At(0, k, 0)), 10000.0);
+    }
   }
 }
 

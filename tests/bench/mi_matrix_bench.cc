@@ -36,4 +36,4 @@ BENCHMARK(BM_FitPoseTracks)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+
