@@ -1,12 +1,19 @@
 # The mocaptopo command line: parses options, wires mocap_io to libtopo, owns logging.
-add_executable(mocaptopo
-  main.cc
+# The subcommands are a library of their own so that tests can call the conversions they use.
+add_library(mocaptopo_app STATIC
   eval_command.cc
   info_command.cc
+  rigid_bodies.cc
   segment_points.cc
+  skeleton_command.cc
   synth_command.cc
   topology_command.cc
   topology_json.cc
 )
-target_link_libraries(mocaptopo PRIVATE libtopo mocap_io CLI11::CLI11 nlohmann_json::nlohmann_json
-                      spdlog::spdlog mocaptopo_warnings)
+target_include_directories(mocaptopo_app PUBLIC .)
+target_link_libraries(mocaptopo_app
+  PUBLIC libtopo mocap_io CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog
+  PRIVATE OpenMP::OpenMP_CXX mocaptopo_warnings)
+
+add_executable(mocaptopo main.cc)
+target_link_libraries(mocaptopo PRIVATE mocaptopo_app mocaptopo_warnings)

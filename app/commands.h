@@ -15,5 +15,6 @@ void AddSynthCommand(CLI::App& cli, int* exit_code);
 void AddTopologyCommand(CLI::App& cli, int* exit_code);
 void AddEvalCommand(CLI::App& cli, int* exit_code);
 void AddInfoCommand(CLI::App& cli, int* exit_code);
+void AddSkeletonCommand(CLI::App& cli, int* exit_code);
 
 }  // namespace app

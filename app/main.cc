@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
 
   int exit_code = app::kExitOk;
   app::AddInfoCommand(cli, &exit_code);
+  app::AddSkeletonCommand(cli, &exit_code);
   app::AddSynthCommand(cli, &exit_code);
   app::AddTopologyCommand(cli, &exit_code);
   app::AddEvalCommand(cli, &exit_code);

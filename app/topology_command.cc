@@ -1,12 +1,20 @@
 #include <iostream>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include <spdlog/spdlog.h>
 
 #include "commands.h"
+#include "libtopo/joint_centre.h"
+#include "libtopo/known_motion.h"
 #include "libtopo/spm_fit.h"
 #include "libtopo/topology.h"
 #include "mocap_io/io_error.h"
+#include "mocap_io/bvh.h"
 #include "mocap_io/points2d.h"
+#include "mocap_io/recording_file.h"
+#include "rigid_bodies.h"
 #include "segment_points.h"
 #include "topology_json.h"
 
@@ -19,7 +27,69 @@ struct TopologyArgs {
   topo::SpmFitOptions fit;
 };
 
+std::optional<int> FindRoot(const std::vector<std::string>& names, const std::string& root) {
+  for (size_t s = 0; s < names.size(); ++s) {
+    if (names[s] == root) return static_cast<int>(s);
+  }
+  return std::nullopt;
+}
+
+int Report(const TopologyArgs& args, const topo::Topology& topology, nlohmann::json json) {
+  for (const topo::TopologyEdge& e : topology.edges) {
+    std::cout << topology.segments[e.parent] << " -> " << topology.segments[e.child]
+              << "  (weight " << e.weight << ")\n";
+  }
+  if (!args.json.empty()) {
+    try {
+      WriteJson(args.json, json);
+    } catch (const mocap::IoError& e) {
+      spdlog::error("{}", e.what());
+      return kExitBadInput;
+    }
+  }
+  return kExitOk;
+}
+
+// A BVH: every joint a rigid segment with its known global motion (the paper's setting); the
+// file's hierarchy is ignored and recovered with the joint-centre weights.
+int RunBvhTopology(const TopologyArgs& args) {
+  mocap::Skeleton skeleton;
+  try {
+    skeleton = mocap::ReadBvh(args.input);
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  const topo::PreparedBodies bodies = topo::PrepareKnownMotion(KnownBodies(skeleton));
+  for (const std::string& note : bodies.notes) spdlog::info("{}", note);
+  std::vector<std::string> names;
+  for (const auto& t : bodies.tracks) names.push_back(t.name);
+  if (names.size() < 2 || skeleton.num_frames < topo::JointFitOptions{}.min_frames) {
+    spdlog::error("{}: too little motion to tell the topology ({} segments, {} frames)", args.input,
+                  names.size(), skeleton.num_frames);
+    return kExitTooLittle;
+  }
+  std::optional<int> root;
+  if (!args.root.empty() && !(root = FindRoot(names, args.root))) {
+    spdlog::error("--root {}: no such segment", args.root);
+    return kExitBadInput;
+  }
+  spdlog::info("joint fits over {} segment pairs", names.size() * (names.size() - 1) / 2);
+  const topo::Topology topology =
+      topo::TreeFromWeights(names, topo::JointWeights(bodies.tracks).weight, root);
+  nlohmann::json json = TopologyToJson(topology);
+  json["weights"] = "joint";
+  json["notes"] = bodies.notes;
+  return Report(args, topology, std::move(json));
+}
+
 int RunTopology(const TopologyArgs& args) {
+  try {
+    if (mocap::DetectFormat(args.input) == mocap::FileFormat::kBvh) return RunBvhTopology(args);
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
   mocap::Points2d points;
   try {
     points = mocap::ReadPoints2d(args.input);
@@ -54,30 +124,18 @@ int RunTopology(const TopologyArgs& args) {
   topo::TopologyOptions options;
   options.mutual_information = args.mi;
   if (!args.root.empty()) {
-    for (size_t s = 0; s < tracks.size(); ++s) {
-      if (tracks[s].name == args.root) options.root = static_cast<int>(s);
-    }
-    if (!options.root) {
+    std::vector<std::string> names;
+    for (const auto& t : tracks) names.push_back(t.name);
+    if (!(options.root = FindRoot(names, args.root))) {
       spdlog::error("--root {}: no such segment", args.root);
       return kExitBadInput;
     }
   }
   spdlog::info("mutual information over {} segment pairs", tracks.size() * (tracks.size() - 1) / 2);
   const topo::Topology topology = topo::RecoverTopology(tracks, options);
-
-  for (const topo::TopologyEdge& e : topology.edges) {
-    std::cout << topology.segments[e.parent] << " -> " << topology.segments[e.child]
-              << "  (MI " << e.weight << ")\n";
-  }
-  if (!args.json.empty()) {
-    try {
-      WriteJson(args.json, TopologyToJson(topology));
-    } catch (const mocap::IoError& e) {
-      spdlog::error("{}", e.what());
-      return kExitBadInput;
-    }
-  }
-  return kExitOk;
+  nlohmann::json json = TopologyToJson(topology);
+  json["weights"] = "mi";
+  return Report(args, topology, std::move(json));
 }
 
 }  // namespace
@@ -90,7 +148,11 @@ void AddTopologyCommand(CLI::App& cli, int* exit_code) {
       "segment's points in each frame (Ceres, Cauchy loss), estimates the mutual information of "
       "every pair of segment motions (kernel density estimate of scaled twists, Eqs. 10-14), "
       "and prints the maximum spanning tree hung from its root.");
-  cmd->add_option("FILE", args->input, "Points file (points2d CSV, as 'synth' writes)")
+  cmd->add_option("FILE", args->input,
+                  "Points file (points2d CSV, as 'synth' writes), or a BVH: its joints become rigid "
+                  "segments with their known motion, a ground-projection root is left out, joints "
+                  "that never move against their parent are merged, and the hierarchy is recovered "
+                  "from joint-centre weights (the file's own is ignored)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--json", args->json,

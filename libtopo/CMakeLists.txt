@@ -1,8 +1,12 @@
 # libtopo: poses, twists, mutual information, spanning trees. Knows nothing of files.
 add_library(libtopo
   src/motion_entropy.cc
+  src/joint_centre.cc
+  src/known_motion.cc
   src/mutual_information.cc
+  src/recovered_skeleton.cc
   src/relative_motion.cc
+  src/rigid_fit.cc
   src/scaled_twist.cc
   src/spanning_tree.cc
   src/spm.cc

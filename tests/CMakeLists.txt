@@ -37,6 +37,9 @@ mocaptopo_test(mocap_io_tests
 )
 target_link_libraries(mocap_io_tests PRIVATE mocap_io nlohmann_json::nlohmann_json)
 
+mocaptopo_test(app_tests app/skeleton_recovery_test.cc)
+target_link_libraries(app_tests PRIVATE mocaptopo_app)
+
 mocaptopo_test(cli_tests app/cli_test.cc)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests mocaptopo)

@@ -5,12 +5,20 @@
 namespace topo {
 
 Topology RecoverTopology(const std::vector<PoseTrack>& tracks, const TopologyOptions& options) {
+  std::vector<std::string> names;
+  for (const PoseTrack& track : tracks) names.push_back(track.name);
+  return TreeFromWeights(std::move(names), MutualInformationMatrix(tracks, options.mutual_information),
+                         options.root);
+}
+
+Topology TreeFromWeights(std::vector<std::string> segments, Eigen::MatrixXd weights,
+                         std::optional<int> root) {
   Topology topology;
-  for (const PoseTrack& track : tracks) topology.segments.push_back(track.name);
-  topology.mi = MutualInformationMatrix(tracks, options.mutual_information);
-  const auto n = static_cast<int>(tracks.size());
+  topology.segments = std::move(segments);
+  topology.mi = std::move(weights);
+  const auto n = static_cast<int>(topology.segments.size());
   const std::vector<UndirectedEdge> tree = MaximumSpanningTree(topology.mi);
-  topology.root = options.root.value_or(TreeCentre(n, tree));
+  topology.root = root.value_or(TreeCentre(n, tree));
   for (const DirectedEdge& e : RootTree(n, tree, topology.root)) {
     topology.edges.push_back({e.parent, e.child, topology.mi(e.parent, e.child)});
   }

@@ -143,7 +143,9 @@ void WriteNumber(std::ostream& out, double v) {
 }
 
 void WriteJoint(std::ostream& out, const Skeleton& skeleton,
-                const std::vector<std::vector<int>>& children, int j, int depth) {
+                const std::vector<std::vector<int>>& children, int j, int depth,
+                std::vector<int>& written) {
+  written.push_back(j);
   const std::string indent(static_cast<size_t>(depth), '\t');
   const SkeletonJoint& joint = skeleton.joints[j];
   out << indent << (joint.parent < 0 ? "ROOT " : "JOINT ") << joint.name << "\n" << indent << "{\n";
@@ -155,7 +157,7 @@ void WriteJoint(std::ostream& out, const Skeleton& skeleton,
   out << "\n" << indent << "\tCHANNELS " << joint.channels.size();
   for (const Channel c : joint.channels) out << ' ' << ToString(c);
   out << "\n";
-  for (const int child : children[j]) WriteJoint(out, skeleton, children, child, depth + 1);
+  for (const int child : children[j]) WriteJoint(out, skeleton, children, child, depth + 1, written);
   if (children[j].empty() || joint.end_site) {
     const Eigen::Vector3d tip = joint.end_site.value_or(Eigen::Vector3d::Zero());
     out << indent << "\tEnd Site\n" << indent << "\t{\n" << indent << "\t\tOFFSET";
@@ -225,17 +227,25 @@ void WriteBvh(std::ostream& out, const Skeleton& skeleton) {
     if (skeleton.joints[j].parent >= 0) children[skeleton.joints[j].parent].push_back(static_cast<int>(j));
   }
   out << "HIERARCHY\n";
+  // The file lists joints depth first, and its motion rows follow that order, whatever order
+  // the skeleton keeps them in.
+  std::vector<int> written;
   for (size_t j = 0; j < skeleton.joints.size(); ++j) {
-    if (skeleton.joints[j].parent < 0) WriteJoint(out, skeleton, children, static_cast<int>(j), 0);
+    if (skeleton.joints[j].parent < 0) WriteJoint(out, skeleton, children, static_cast<int>(j), 0, written);
   }
   out << "MOTION\nFrames: " << skeleton.num_frames << "\nFrame Time: ";
   WriteNumber(out, skeleton.frame_time);
   out << "\n";
   const size_t channels = skeleton.NumChannels();
+  const std::vector<size_t> starts = skeleton.ChannelStarts();
   for (size_t t = 0; t < skeleton.num_frames; ++t) {
-    for (size_t c = 0; c < channels; ++c) {
-      if (c > 0) out << ' ';
-      WriteNumber(out, skeleton.motion[t * channels + c]);
+    bool first = true;
+    for (const int j : written) {
+      for (size_t c = 0; c < skeleton.joints[j].channels.size(); ++c) {
+        if (!first) out << ' ';
+        first = false;
+        WriteNumber(out, skeleton.motion[t * channels + starts[j] + c]);
+      }
     }
     out << "\n";
   }

@@ -69,6 +69,26 @@ TEST(Bvh, WriteThenReadRoundTripsExactly) {
   EXPECT_EQ(back.frame_time, s.frame_time);
 }
 
+TEST(Bvh, SkeletonsNotInDepthFirstOrderWriteTheirMotionInFileOrder) {
+  // Breadth-first joints: A, then its children B and C, then B's child D.
+  Skeleton s;
+  const std::vector<Channel> rz{Channel::kZrotation};
+  s.joints = {{"A", -1, {0, 0, 0}, rz, std::nullopt}, {"B", 0, {1, 0, 0}, rz, std::nullopt},
+              {"C", 0, {0, 1, 0}, rz, std::nullopt}, {"D", 1, {1, 0, 0}, rz, std::nullopt}};
+  s.num_frames = 1;
+  s.frame_time = 0.1;
+  s.motion = {10, 20, 30, 40};
+  std::ostringstream out;
+  WriteBvh(out, s);
+  const Skeleton back = ParseBvh(out.str(), "order.bvh");
+  const auto ours = GlobalPoses(s, 0), theirs = GlobalPoses(back, 0);
+  for (size_t j = 0; j < s.joints.size(); ++j) {
+    const int k = back.Find(s.joints[j].name);
+    ASSERT_GE(k, 0);
+    EXPECT_TRUE(theirs[k].isApprox(ours[j], 1e-12)) << s.joints[j].name;
+  }
+}
+
 struct BadBvh {
   const char* text;
   const char* where;

@@ -18,6 +18,10 @@ std::vector<UndirectedEdge> MaximumSpanningTree(const Eigen::MatrixXd& weights);
 // The tree's centre: the node whose height, as root, is least (the lowest index among ties).
 int TreeCentre(int num_nodes, const std::vector<UndirectedEdge>& edges);
 
+// For each tree edge, its weight's margin over the best edge that could replace it (the
+// heaviest non-tree edge across the cut the edge's removal makes); +infinity where none can.
+std::vector<double> EdgeMargins(const Eigen::MatrixXd& weights, const std::vector<UndirectedEdge>& tree);
+
 struct DirectedEdge {
   int parent = 0;
   int child = 0;

@@ -34,4 +34,9 @@ struct Topology {
 // Requires at least 2 tracks, all with one pose slot per frame.
 Topology RecoverTopology(const std::vector<PoseTrack>& tracks, const TopologyOptions& options = {});
 
+// The maximum spanning tree of any symmetric weight matrix (stored in `mi`), hung from `root`
+// (the tree's centre when unset).
+Topology TreeFromWeights(std::vector<std::string> segments, Eigen::MatrixXd weights,
+                         std::optional<int> root = std::nullopt);
+
 }  // namespace topo

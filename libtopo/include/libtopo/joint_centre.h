@@ -1,0 +1,56 @@
+// Joint centres from 3-D rigid motion, and the edge weight they give (the joint-centre
+// residual of O'Brien et al. 2000, "Automatic joint parameter estimation from magnetic motion
+// capture data"; Kirk, O'Brien & Forsyth 2005).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "libtopo/rigid_fit.h"
+
+namespace topo {
+
+struct JointCentre {
+  Eigen::Vector3d in_a = Eigen::Vector3d::Zero();  // the centre in segment a's frame
+  Eigen::Vector3d in_b = Eigen::Vector3d::Zero();  // ... and in b's
+  double rms = 0.0;     // rms distance between the two over the frames: 0 for a perfect joint
+  double spread = 0.0;  // how far the segments move against each other (rms, length units)
+  // How far they turn against each other: the rms angle of the relative rotation away from the
+  // first common frame's (radians).
+  double rotation_rms = 0.0;
+  size_t frames = 0;
+};
+
+struct JointFitOptions {
+  int robust_iterations = 5;  // reweighting rounds of the Huber loss
+  size_t min_frames = 10;
+  // The joint weight credits relative rotation up to this rms angle (radians): beyond it more
+  // turning shows the joint no better, and without the cap far-apart segments that turn a lot
+  // against each other outbid jointed ones. 0.2 gave the anatomical tree on every shared
+  // recording (0.1 failed one, 0.3 and 0.5 misplaced an arm or a thigh); see the tests.
+  double rotation_cap = 0.2;
+  // The residual is compared with the displacement the capped rotation makes this far from the
+  // joint (length units): a common factor, it changes no tree, only makes the weight read as
+  // log(displacement / residual).
+  double lever = 100.0;
+};
+
+// The point fixed in both segments' frames: c_a, c_b minimising sum_t rho(|A_t c_a - B_t c_b|)
+// over the frames both have, by iteratively reweighted least squares under a Huber loss whose
+// scale follows the residuals' median. nullopt with fewer than min_frames common frames.
+std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack& b,
+                                          const JointFitOptions& options = {});
+
+// The "joint" edge weight of every pair: log(min(rotation_rms, rotation_cap) * lever / rms),
+// large when a pair turns against each other about a point that stays fixed in both. Pairs that
+// hardly turn against each other get little credit however small their residual; pairs without
+// enough common frames get the matrix's lowest weight minus 1.
+struct PairwiseJoints {
+  Eigen::MatrixXd weight;
+  Eigen::MatrixXd rotation_rms;  // radians, 0 where unknown
+};
+PairwiseJoints JointWeights(const std::vector<RigidTrack>& tracks, const JointFitOptions& options = {});
+
+}  // namespace topo

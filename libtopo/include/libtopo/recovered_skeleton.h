@@ -1,0 +1,46 @@
+// A skeleton from recovered topology and joint centres: bone offsets that are constant by
+// construction, and per-segment orientations over the recording.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "libtopo/joint_centre.h"
+#include "libtopo/rigid_fit.h"
+#include "libtopo/spanning_tree.h"
+
+namespace topo {
+
+struct RecoveredSkeleton {
+  // Per segment, parents before children.
+  std::vector<std::string> names;
+  std::vector<int> parent;                  // -1 for the root
+  std::vector<int> track;                   // index into the tracks given
+  std::vector<Eigen::Vector3d> origin;      // the joint with its parent, in its own frame
+  std::vector<Eigen::Vector3d> offset;      // that joint in the parent's frame, from its origin
+  std::vector<JointCentre> joint;           // the fit behind it (unset for the root)
+  // poses[s][t]: the segment's frame in the world; frames where it had none hold the nearest
+  // fitted one.
+  std::vector<std::vector<Eigen::Isometry3d>> poses;
+  std::vector<size_t> filled_frames;        // per segment, how many were held
+};
+
+// Requires edges that form a tree over the tracks, directed from `root`, and a joint fit for
+// each (nullopt fits get the child's origin as joint).
+RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
+                                const std::vector<DirectedEdge>& edges, int root,
+                                const JointFitOptions& options = {});
+
+// Where every segment's joint is in the world in frame t, down the chain from the root: the
+// root's at its pose's origin, each other one its parent's plus the parent's rotation of the
+// constant offset. Rigid bones cannot follow noisy centres exactly; JointDeviation says how far
+// this chain sits from the centre each segment's own markers put it at.
+std::vector<Eigen::Vector3d> JointPositions(const RecoveredSkeleton& skeleton, size_t t);
+
+// The rms over frames of the distance between segment s's chained joint position and the
+// centre as its parent's pose carries it (0 for the root).
+double JointDeviation(const RecoveredSkeleton& skeleton, size_t s);
+
+}  // namespace topo

@@ -1,0 +1,50 @@
+// 3-D rigid poses of segments from their labelled markers: the step beyond the paper's 2-D SPM
+// for motion capture, where markers are measured in 3-D.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace topo {
+
+// One segment's markers over a recording: frames[t][k] is marker k in frame t.
+struct SegmentPoints3d {
+  std::string name;
+  std::vector<std::vector<std::optional<Eigen::Vector3d>>> frames;
+};
+
+enum class RigidModel {
+  kRigid,  // 3 or more markers: a full rotation and translation
+  kAxis,   // 2 markers: the rotation that swings the marker axis, no spin about it
+};
+const char* ToString(RigidModel model);
+
+struct RigidTrack {
+  std::string name;
+  RigidModel model = RigidModel::kRigid;
+  // Segment frame -> world, one a frame; nullopt where too few markers were present. The
+  // segment's frame has its origin at its markers' centroid in the reference frame.
+  std::vector<std::optional<Eigen::Isometry3d>> poses;
+  std::vector<Eigen::Vector3d> model_points;  // the markers in the segment's frame
+  double rms = 0.0;  // root mean square marker residual over all fitted frames
+};
+
+struct RigidFitOptions {
+  // Cauchy loss scale (length units) of the robust refinement: a swapped marker loses its pull.
+  double loss_scale = 10.0;
+};
+
+// The pose from a model and the markers present: closed-form least squares (Kabsch), then a
+// Ceres refinement under the Cauchy loss. Needs 3 markers not on one line; nullopt otherwise.
+std::optional<Eigen::Isometry3d> FitRigidPose(const std::vector<Eigen::Vector3d>& model,
+                                              const std::vector<std::optional<Eigen::Vector3d>>& observed,
+                                              const RigidFitOptions& options = {});
+
+// Fits every frame of a segment. The model is the frame with the most markers present, centred
+// on them. Segments with 2 markers get the kAxis model; with fewer, no poses.
+RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& options = {});
+
+}  // namespace topo

@@ -1,0 +1,85 @@
+#include "libtopo/recovered_skeleton.h"
+
+namespace topo {
+namespace {
+
+// Poses for every frame: gaps take the nearest fitted pose before them, leading ones the first.
+std::vector<Eigen::Isometry3d> FilledPoses(const RigidTrack& track, size_t& filled) {
+  std::vector<Eigen::Isometry3d> poses(track.poses.size(), Eigen::Isometry3d::Identity());
+  std::optional<Eigen::Isometry3d> last;
+  for (const auto& p : track.poses) {
+    if (p) {
+      last = p;
+      break;
+    }
+  }
+  filled = 0;
+  for (size_t t = 0; t < track.poses.size(); ++t) {
+    if (track.poses[t]) {
+      last = track.poses[t];
+    } else {
+      ++filled;
+    }
+    if (last) poses[t] = *last;
+  }
+  return poses;
+}
+
+}  // namespace
+
+RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
+                                const std::vector<DirectedEdge>& edges, int root,
+                                const JointFitOptions& options) {
+  RecoveredSkeleton s;
+  std::vector<int> index_of(tracks.size(), -1);
+  const auto add = [&](int track, int parent) {
+    index_of[track] = static_cast<int>(s.names.size());
+    s.names.push_back(tracks[track].name);
+    s.parent.push_back(parent);
+    s.track.push_back(track);
+    s.origin.push_back(Eigen::Vector3d::Zero());
+    s.offset.push_back(Eigen::Vector3d::Zero());
+    s.joint.emplace_back();
+    size_t filled = 0;
+    s.poses.push_back(FilledPoses(tracks[track], filled));
+    s.filled_frames.push_back(filled);
+  };
+  add(root, -1);
+  for (const DirectedEdge& e : edges) {  // breadth first: the parent is already in
+    const int parent = index_of[e.parent];
+    add(e.child, parent);
+    const size_t c = s.names.size() - 1;
+    if (const auto joint = FitJointCentre(tracks[e.parent], tracks[e.child], options)) {
+      s.joint[c] = *joint;
+      s.origin[c] = joint->in_b;
+      s.offset[c] = joint->in_a - s.origin[parent];
+    } else {
+      // No common frames to fit: the child's own origin, where the parent last saw it.
+      s.offset[c] = (s.poses[parent][0].inverse() * s.poses[c][0]).translation() - s.origin[parent];
+    }
+  }
+  return s;
+}
+
+std::vector<Eigen::Vector3d> JointPositions(const RecoveredSkeleton& skeleton, size_t t) {
+  std::vector<Eigen::Vector3d> positions(skeleton.names.size());
+  for (size_t s = 0; s < skeleton.names.size(); ++s) {
+    const int parent = skeleton.parent[s];
+    positions[s] = parent < 0 ? skeleton.poses[s][t] * skeleton.origin[s]
+                              : positions[parent] + skeleton.poses[parent][t].linear() * skeleton.offset[s];
+  }
+  return positions;
+}
+
+double JointDeviation(const RecoveredSkeleton& skeleton, size_t s) {
+  const int parent = skeleton.parent[s];
+  if (parent < 0 || skeleton.poses[s].empty()) return 0.0;
+  double sum_sq = 0.0;
+  for (size_t t = 0; t < skeleton.poses[s].size(); ++t) {
+    const Eigen::Vector3d carried = skeleton.poses[parent][t] * (skeleton.origin[parent] + skeleton.offset[s]);
+    sum_sq += (JointPositions(skeleton, t)[s] - carried).squaredNorm();
+  }
+  return std::sqrt(sum_sq / static_cast<double>(skeleton.poses[s].size()));
+}
+
+}  // namespace topo

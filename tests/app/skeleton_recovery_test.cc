@@ -1,0 +1,196 @@
+// The main job on the shared recordings: labelled markers -> the anatomical tree -> a BVH whose
+// forward kinematics follows the recovered joints; BVH clips -> their own hierarchy.
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "../shared_data.h"
+#include "libtopo/joint_centre.h"
+#include "libtopo/known_motion.h"
+#include "libtopo/recovered_skeleton.h"
+#include "libtopo/topology.h"
+#include "mocap_io/bvh.h"
+#include "mocap_io/recording_file.h"
+#include "mocap_io/segment_map.h"
+#include "rigid_bodies.h"
+
+namespace {
+
+using Edge = std::set<std::string>;
+
+// The anatomical tree over the 15 segments of the marker sets.
+std::set<Edge> AnatomicalTree() {
+  std::set<Edge> tree{{"Pelvis", "Thorax"}, {"Thorax", "Head"}};
+  for (const std::string side : {"_L", "_R"}) {
+    tree.insert({"Thorax", "UpperArm" + side});
+    tree.insert({"UpperArm" + side, "Forearm" + side});
+    tree.insert({"Forearm" + side, "Hand" + side});
+    tree.insert({"Pelvis", "Thigh" + side});
+    tree.insert({"Thigh" + side, "Shank" + side});
+    tree.insert({"Shank" + side, "Foot" + side});
+  }
+  return tree;
+}
+
+struct Recovered {
+  std::vector<topo::RigidTrack> tracks;
+  topo::Topology topology;
+};
+
+Recovered RecoverFromMarkers(const std::string& path, const std::string& markerset) {
+  const mocap::LoadedRecording loaded = mocap::LoadRecording(path);
+  const auto resolved = mocap::ResolveSegments(mocap::SegmentMapPreset(markerset), loaded.recording);
+  Recovered r;
+  for (const auto& segment : app::SegmentMarkers(loaded.recording, resolved)) {
+    r.tracks.push_back(topo::FitRigidTrack(segment));
+  }
+  std::vector<std::string> names;
+  std::optional<int> root;
+  for (const auto& t : r.tracks) {
+    if (t.name == "Pelvis") root = static_cast<int>(names.size());
+    names.push_back(t.name);
+  }
+  r.topology = topo::TreeFromWeights(names, topo::JointWeights(r.tracks).weight, root);
+  return r;
+}
+
+std::set<Edge> Edges(const topo::Topology& t) {
+  std::set<Edge> edges;
+  for (const auto& e : t.edges) edges.insert({t.segments[e.parent], t.segments[e.child]});
+  return edges;
+}
+
+// The anatomical edges between the segments a recording has.
+std::set<Edge> ExpectedOver(const std::vector<std::string>& segments) {
+  const std::set<std::string> present(segments.begin(), segments.end());
+  std::set<Edge> expected;
+  for (const Edge& e : AnatomicalTree()) {
+    if (std::all_of(e.begin(), e.end(), [&](const std::string& s) { return present.count(s); })) {
+      expected.insert(e);
+    }
+  }
+  return expected;
+}
+
+struct MarkerCase {
+  const char* file;
+  const char* markerset;
+};
+class AnatomicalTopology : public ::testing::TestWithParam<MarkerCase> {};
+
+TEST_P(AnatomicalTopology, RecoversTheAnatomicalTree) {
+  REQUIRE_SHARED_DATA(shared);
+  const Recovered r = RecoverFromMarkers((shared / "samples" / GetParam().file).string(), GetParam().markerset);
+  const std::set<Edge> expected = ExpectedOver(r.topology.segments);
+  ASSERT_EQ(expected.size() + 1, r.topology.segments.size()) << "the segments present form the tree";
+  EXPECT_EQ(Edges(r.topology), expected);
+  EXPECT_EQ(r.topology.segments[r.topology.root], "Pelvis");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shared, AnatomicalTopology,
+    ::testing::Values(MarkerCase{"trc/MOTEK/ballet_reduced.trc", "cmu41"},
+                      MarkerCase{"cmu/01_01.c3d", "cmu41"},
+                      MarkerCase{"c3d/PiG/PiG_Motion-FlatFoot-Full.c3d", "plugin-gait"},
+                      MarkerCase{"c3d/PiG/PiG_Motion-FlatFoot-Hole.c3d", "plugin-gait"},
+                      MarkerCase{"c3d/PiG/PiG_Motion3_FF.c3d", "plugin-gait"}));
+
+TEST(SkeletonExport, BvhFollowsTheJointChainWithConstantBones) {
+  REQUIRE_SHARED_DATA(shared);
+  const Recovered r = RecoverFromMarkers((shared / "samples/trc/MOTEK/ballet_reduced.trc").string(), "cmu41");
+  std::vector<topo::DirectedEdge> edges;
+  for (const auto& e : r.topology.edges) edges.push_back({e.parent, e.child});
+  const topo::RecoveredSkeleton skeleton = topo::BuildSkeleton(r.tracks, edges, r.topology.root);
+  const mocap::Skeleton bvh = app::ToBvhSkeleton(skeleton, 1.0 / 30.0);
+  // Read back through our own writer and reader: the same hierarchy.
+  std::ostringstream out;
+  mocap::WriteBvh(out, bvh);
+  const mocap::Skeleton back = mocap::ParseBvh(out.str(), "skeleton.bvh");
+  ASSERT_EQ(back.joints.size(), skeleton.names.size());
+  std::vector<int> in_back(skeleton.names.size());
+  for (size_t s = 0; s < skeleton.names.size(); ++s) {
+    in_back[s] = back.Find(skeleton.names[s]);
+    ASSERT_GE(in_back[s], 0) << skeleton.names[s];
+    const int parent = back.joints[in_back[s]].parent;
+    EXPECT_EQ(parent < 0 ? "" : back.joints[parent].name,
+              skeleton.parent[s] < 0 ? "" : skeleton.names[skeleton.parent[s]]);
+  }
+  EXPECT_EQ(back.num_frames, 100u);
+  // Forward kinematics puts every joint on the recovered chain, in every frame, within 1 mm.
+  double worst = 0.0;
+  for (size_t t = 0; t < back.num_frames; ++t) {
+    const auto global = mocap::GlobalPoses(back, t);
+    const auto chain = topo::JointPositions(skeleton, t);
+    for (size_t s = 0; s < chain.size(); ++s) {
+      worst = std::max(worst, (global[in_back[s]].translation() - chain[s]).norm());
+    }
+  }
+  EXPECT_LT(worst, 1.0);
+  // And the chain stays near what each joint's own segments say: a few marker-noise widths.
+  for (size_t s = 1; s < skeleton.names.size(); ++s) {
+    EXPECT_LT(topo::JointDeviation(skeleton, s), 60.0) << skeleton.names[s];
+  }
+}
+
+// BVH clips: the joints' known rigid motion gives back the file's own hierarchy.
+class BvhTopology : public ::testing::TestWithParam<const char*> {};
+
+// The recovered tree's edges and the file's own (after the ground root and merges).
+std::pair<std::set<Edge>, std::set<Edge>> RecoveredAndTrue(const std::filesystem::path& file) {
+  const mocap::Skeleton skeleton = mocap::ReadBvh(file.string());
+  const topo::PreparedBodies bodies = topo::PrepareKnownMotion(app::KnownBodies(skeleton));
+  std::vector<std::string> names;
+  for (const auto& t : bodies.tracks) names.push_back(t.name);
+  const topo::Topology topology = topo::TreeFromWeights(names, topo::JointWeights(bodies.tracks).weight);
+  std::set<Edge> truth;
+  for (size_t s = 0; s < names.size(); ++s) {
+    if (bodies.file_parent[s] >= 0) truth.insert({names[bodies.file_parent[s]], names[s]});
+  }
+  return {Edges(topology), truth};
+}
+
+TEST_P(BvhTopology, RecoversTheFilesOwnHierarchy) {
+  REQUIRE_SHARED_DATA(shared);
+  const auto [recovered, truth] = RecoveredAndTrue(shared / "samples" / GetParam());
+  EXPECT_EQ(recovered, truth);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shared, BvhTopology,
+    ::testing::Values("bvh/bandai/dataset-1_dance-short_normal_001.bvh",
+                      "bvh/bandai/dataset-1_kick_normal_001.bvh",
+                      "bvh/bandai/dataset-1_punch_normal_001.bvh",
+                      "bvh/bandai/dataset-1_run_normal_001.bvh",
+                      "bvh/bandai/dataset-1_walk_normal_001.bvh",
+                      "bvh/bandai/dataset-1_walk_normal_002.bvh"));
+
+// Not yet the whole tree: in this walk the elbows barely bend, so upper arm and hand look
+// jointed about as well as upper arm and forearm, and the chest's two spine joints swap. A
+// floor on what is recovered now (23 of 26 edges), to be raised when the weight improves.
+TEST(BvhTopology, Cmu0101RecoversMostOfItsHierarchy) {
+  REQUIRE_SHARED_DATA(shared);
+  const auto [recovered, truth] = RecoveredAndTrue(shared / "samples/cmu/01_01.bvh");
+  size_t correct = 0;
+  for (const Edge& e : truth) correct += recovered.count(e);
+  EXPECT_EQ(truth.size(), 26u);
+  EXPECT_GE(correct, 23u);
+}
+
+TEST(BvhTopology, GroundRootAndLockedJointsAreSetAside) {
+  REQUIRE_SHARED_DATA(shared);
+  const topo::PreparedBodies bandai = topo::PrepareKnownMotion(
+      app::KnownBodies(mocap::ReadBvh((shared / "samples/bvh/bandai/dataset-1_walk_normal_001.bvh").string())));
+  ASSERT_EQ(bandai.tracks.size(), 21u);  // 22 joints less the ground root
+  EXPECT_EQ(bandai.tracks[0].name, "Hips");
+  const topo::PreparedBodies cmu =
+      topo::PrepareKnownMotion(app::KnownBodies(mocap::ReadBvh((shared / "samples/cmu/01_01.bvh").string())));
+  std::set<std::string> names;
+  for (const auto& t : cmu.tracks) names.insert(t.name);
+  EXPECT_EQ(names.count("LHipJoint"), 0u);  // never moves against Hips: merged into it
+  EXPECT_EQ(names.count("Hips"), 1u);
+  EXPECT_EQ(names.count("LeftUpLeg"), 1u);
+  EXPECT_FALSE(cmu.notes.empty());
+}
+
+}  // namespace
