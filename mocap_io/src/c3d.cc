@@ -186,10 +186,12 @@ std::vector<C3dParameter> ReadParameters(const Bytes& bytes, size_t start, size_
       p.type = bytes.I8(body);
       const size_t num_dims = bytes.U8(body + 1);
       overrun("dimensions", body + 2 + num_dims);
+      // The dimensions' product, stopped before it can overflow: past the file's size it is
+      // a damaged record anyway.
       size_t count = 1;
       for (size_t d = 0; d < num_dims; ++d) {
         p.dimensions.push_back(bytes.U8(body + 2 + d));
-        count *= static_cast<size_t>(p.dimensions.back());
+        count = std::min(count * static_cast<size_t>(p.dimensions.back()), bytes.size() + 1);
       }
       if (p.type != -1 && p.type != 1 && p.type != 2 && p.type != 4) {
         warnings.push_back("parameter " + name + " at byte " + std::to_string(pos) +
@@ -204,7 +206,9 @@ std::vector<C3dParameter> ReadParameters(const Bytes& bytes, size_t start, size_
           // still holds the other dimensions' count of empty strings.
           const size_t length = num_dims == 0 ? 1 : static_cast<size_t>(p.dimensions[0]);
           size_t num_strings = 1;
-          for (size_t d = 1; d < num_dims; ++d) num_strings *= static_cast<size_t>(p.dimensions[d]);
+          for (size_t d = 1; d < num_dims; ++d) {
+            num_strings = std::min(num_strings * static_cast<size_t>(p.dimensions[d]), size_t{1} << 32);
+          }
           // Empty strings take no bytes, so their count is bounded by nothing in the file.
           if (length == 0 && num_strings > 65535) {
             warnings.push_back("parameter " + name + " claims " + std::to_string(num_strings) +

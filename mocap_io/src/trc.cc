@@ -144,7 +144,9 @@ TrcFile ParseTrc(const std::string& text, const std::string& name) {
   for (size_t r = 0; r < rows.size(); ++r) {
     const std::vector<std::string>& cells = rows[r];
     const auto frame_number = Number(cells[0]);
-    if (!frame_number) throw fail(row_lines[r], "the frame number '" + cells[0] + "' is not a number");
+    if (!frame_number || std::abs(*frame_number) > 1e9) {
+      throw fail(row_lines[r], "the frame number '" + cells[0] + "' is not a number of a frame");
+    }
     if (r == 0) rec.first_frame = static_cast<int>(*frame_number);
     for (size_t k = 0; k < num_points; ++k) {
       double xyz[3];
@@ -165,8 +167,8 @@ TrcFile ParseTrc(const std::string& text, const std::string& name) {
   }
   const size_t frames = rows.size();
   const auto declared_frames = header_number("NumFrames");
-  if (declared_frames && static_cast<size_t>(*declared_frames) != frames) {
-    file.warnings.push_back("NumFrames says " + std::to_string(static_cast<size_t>(*declared_frames)) +
+  if (declared_frames && *declared_frames != static_cast<double>(frames)) {
+    file.warnings.push_back("NumFrames says " + std::to_string(*declared_frames) +
                             ", the file holds " + std::to_string(frames) + " rows");
   }
   rec.samples = std::move(samples);

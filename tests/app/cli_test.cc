@@ -211,3 +211,78 @@ TEST(CliInfo, BrokenFilesFailWithTheFileInTheMessage) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliSkeleton, BalletGivesABvhAReportAndAGltf) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::string bvh = dir.File("ballet.bvh"), report = dir.File("report.json"), gltf = dir.File("ballet.gltf");
+  const CliRun run = Cli("-q skeleton " + (shared / "samples/trc/MOTEK/ballet_reduced.trc").string() +
+                         " --markerset cmu41 -o " + bvh + " --json " + report + " --gltf " + gltf);
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const nlohmann::json json = ReadJson(report);
+  EXPECT_EQ(json["segments"].size(), 15u);
+  EXPECT_EQ(json["root"], "Pelvis");
+  EXPECT_EQ(json["weights"], "joint");
+  ASSERT_EQ(json["edges"].size(), 14u);
+  for (const auto& e : json["edges"]) {
+    EXPECT_EQ(e["joint_centre_mean_mm"].size(), 3u);
+    EXPECT_TRUE(e["weight"].is_number());
+    EXPECT_GT(e["confidence"].get<double>(), 0.0);  // every tree edge beats its replacement
+  }
+  EXPECT_EQ(json["segment_fits"]["Thigh_L"]["model"], "axis");
+  EXPECT_EQ(json["segment_fits"]["Shank_L"]["model"], "rigid");
+  EXPECT_LT(json["segment_fits"]["Head"]["fit_rms_mm"].get<double>(), 10.0);
+  // Both files read back: ours as BVH, the glTF through info-less import in mocap_io tests.
+  const CliRun info = Cli("-q info --json " + bvh);
+  ASSERT_EQ(info.exit_code, 0) << info.out;
+  EXPECT_EQ(nlohmann::json::parse(info.out)["points"], 15);
+  EXPECT_EQ(nlohmann::json::parse(info.out)["frames"], 100);
+  EXPECT_TRUE(std::filesystem::exists(gltf));
+}
+
+TEST(CliSkeleton, AStaticTPoseIsTooLittleMotion) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const CliRun run = Cli("skeleton " + (shared / "samples/trc/MOTEK/T.trc").string() +
+                         " --markerset cmu41 -o " + dir.File("t.bvh"));
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.out.find("too little motion"), std::string::npos) << run.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("t.bvh")));
+}
+
+TEST(CliSkeleton, NeedsAMapAndReadsOne) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::string trc = (shared / "samples/trc/MOTEK/ballet_reduced.trc").string();
+  EXPECT_NE(Cli("skeleton " + trc + " -o " + dir.File("a.bvh")).exit_code, 0);
+  const std::string map = dir.Write("map.json", R"({"segments": {"Arm": ["LSHO", "LUPA", "LELB"],
+      "Forearm": ["LELB", "LFRM", "LWRA", "LWRB"], "Hand": ["LWRA", "LWRB", "LFIN"]}})");
+  const std::string report = dir.File("r.json");
+  const CliRun run = Cli("-q skeleton " + trc + " --segments " + map + " -o " + dir.File("b.bvh") + " --json " + report);
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  std::set<std::set<std::string>> edges;
+  const nlohmann::json report_json = ReadJson(report);
+  for (const auto& e : report_json["edges"]) {
+    edges.insert({e["parent"].get<std::string>(), e["child"].get<std::string>()});
+  }
+  EXPECT_EQ(edges, (std::set<std::set<std::string>>{{"Arm", "Forearm"}, {"Forearm", "Hand"}}));
+  EXPECT_EQ(Cli("-q skeleton " + trc + " --segments " + dir.Write("bad.json", "{") + " -o " + dir.File("c.bvh")).exit_code, 1);
+}
+
+TEST(CliTopology, BvhClipGivesItsHierarchyWithoutTheGroundRoot) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::string json = dir.File("t.json");
+  const CliRun run = Cli("-q topology " + (shared / "samples/bvh/bandai/dataset-1_run_normal_001.bvh").string() +
+                         " --json " + json + " --root Hips");
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const nlohmann::json t = ReadJson(json);
+  EXPECT_EQ(t["segments"].size(), 21u);
+  EXPECT_EQ(t["root"], "Hips");
+  EXPECT_EQ(t["edges"].size(), 20u);
+  EXPECT_FALSE(t["notes"].empty());
+}
+
+}  // namespace

@@ -32,6 +32,8 @@ struct C3dSpec {
   // POINT:DESCRIPTIONS as zero-length strings with dimensions [0, 255, 255, 255, 255]: no
   // bytes, an absurd count (a fuzzer's find).
   bool huge_empty_strings = false;
+  // An int16 parameter of dimensions [255] x 8, whose element count overflows 64 bits.
+  bool overflowing_dimensions = false;
   // Sample position; nullopt for a missing sample (negative residual).
   std::function<std::optional<std::array<double, 3>>(int frame, int point)> position =
       [](int t, int k) { return std::array<double, 3>{10.0 * k + t, -5.0 * k, 0.5 * t}; };
@@ -185,6 +187,9 @@ class C3dBuilder {
     }
     if (spec_.huge_empty_strings) {
       Record(out, "DESCRIPTIONS", 1, false, {0xFF, 5, 0, 255, 255, 255, 255, 0});
+    }
+    if (spec_.overflowing_dimensions) {
+      Record(out, "HUGE", 1, false, {2, 8, 255, 255, 255, 255, 255, 255, 255, 255, 0});
     }
     Group(out, "ANALOG", 2);
     Int16(out, 2, "USED", {spec_.analog_channels});

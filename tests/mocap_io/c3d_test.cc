@@ -146,6 +146,18 @@ TEST(C3d, ZeroLengthStringsWithAnAbsurdCountAreReadAsNone) {
   EXPECT_EQ(c3d.recording.NumPoints(), 3u);  // the rest of the file reads as usual
 }
 
+TEST(C3d, DimensionsWhoseProductOverflowsAreADamagedRecord) {
+  C3dSpec spec;
+  spec.overflowing_dimensions = true;
+  const std::vector<std::uint8_t> bytes = C3dBuilder(spec).Build();
+  try {
+    ParseC3d(bytes, "overflow.c3d");
+    FAIL() << "expected IoError";
+  } catch (const IoError& e) {
+    EXPECT_NE(e.reason().find("HUGE"), std::string::npos) << e.what();
+  }
+}
+
 // Malformed files: each ends in an IoError naming the byte and the reason, never a crash.
 struct Damage {
   const char* what;

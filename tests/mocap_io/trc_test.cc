@@ -79,6 +79,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadTrc{"PathFileType\t4\nUnits\nmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\nx\t0\t1\t2\t3\n",
                "line 6", "frame number"}));
 
+TEST(Trc, AbsurdHeaderCountsOnlyWarn) {
+  const TrcFile trc = ParseTrc(
+      "PathFileType\t4\nNumFrames\tNumMarkers\tUnits\n1e300\t-7\tmm\nFrame#\tTime\tA\t\t\n"
+      "\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n",
+      "absurd.trc");
+  EXPECT_EQ(trc.recording.NumFrames(), 1u);
+  EXPECT_EQ(trc.recording.labels, std::vector<std::string>{"A"});
+  EXPECT_FALSE(trc.warnings.empty());
+}
+
 TEST(Trc, RowsWiderThanTheHeaderKeepEveryTrajectory) {
   const TrcFile trc = ParseTrc(
       "PathFileType\t4\nNumMarkers\tUnits\n1\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n"
