@@ -3,12 +3,15 @@
 add_library(mocaptopo_app STATIC
   eval_command.cc
   info_command.cc
+  marker_topology.cc
   rigid_bodies.cc
   segment_points.cc
   skeleton_command.cc
   synth_command.cc
   topology_command.cc
   topology_json.cc
+  virtual_markers.cc
+  virtual_markers_command.cc
 )
 target_include_directories(mocaptopo_app PUBLIC .)
 target_link_libraries(mocaptopo_app

@@ -16,5 +16,6 @@ void AddTopologyCommand(CLI::App& cli, int* exit_code);
 void AddEvalCommand(CLI::App& cli, int* exit_code);
 void AddInfoCommand(CLI::App& cli, int* exit_code);
 void AddSkeletonCommand(CLI::App& cli, int* exit_code);
+void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code);
 
 }  // namespace app

@@ -20,6 +20,7 @@
 #include "mocap_io/io_error.h"
 #include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
+#include "marker_topology.h"
 #include "rigid_bodies.h"
 #include "topology_json.h"
 
@@ -105,24 +106,28 @@ int RunSkeleton(const SkeletonArgs& args) {
                   resolved.segments.size());
     return kExitTooLittle;
   }
-  const std::vector<topo::SegmentPoints3d> markers = SegmentMarkers(rec, resolved);
-  std::vector<topo::RigidTrack> tracks(markers.size());
-#pragma omp parallel for schedule(dynamic)
-  for (size_t s = 0; s < markers.size(); ++s) tracks[s] = topo::FitRigidTrack(markers[s]);
-  for (const auto& t : tracks) {
-    const size_t posed = static_cast<size_t>(std::count_if(t.poses.begin(), t.poses.end(), [](const auto& p) { return p.has_value(); }));
-    spdlog::info("segment {:<11} model {:<5} fit rms {:.2f} mm, {} of {} frames posed", t.name,
-                 topo::ToString(t.model), t.rms, posed, t.poses.size());
-  }
   const topo::JointFitOptions fit_options;
   if (rec.NumFrames() < fit_options.min_frames) {
     spdlog::error("{}: {} frames is too little motion to tell the topology", args.input, rec.NumFrames());
     return kExitTooLittle;
   }
-  spdlog::info("joint fits over {} segment pairs", tracks.size() * (tracks.size() - 1) / 2);
-  const topo::PairwiseJoints joints = topo::JointWeights(tracks, fit_options);
+  std::vector<std::string> names;
+  for (const auto& s : resolved.segments) names.push_back(s.name);
+  if (!args.root.empty() && std::find(names.begin(), names.end(), args.root) == names.end()) {
+    spdlog::error("--root {}: no such segment", args.root);
+    return kExitBadInput;
+  }
+  spdlog::info("pose fits and joint fits over {} segment pairs", names.size() * (names.size() - 1) / 2);
+  MarkerTopology recovered =
+      RecoverMarkerTopology(rec, resolved, args.root.empty() ? "Pelvis" : args.root, fit_options);
+  const std::vector<topo::RigidTrack>& tracks = recovered.tracks;
+  for (const auto& t : tracks) {
+    const size_t posed = static_cast<size_t>(std::count_if(t.poses.begin(), t.poses.end(), [](const auto& p) { return p.has_value(); }));
+    spdlog::info("segment {:<11} model {:<5} fit rms {:.2f} mm, {} of {} frames posed", t.name,
+                 topo::ToString(t.model), t.rms, posed, t.poses.size());
+  }
   // A static pose: no pair turns against another enough to locate a joint.
-  const double most_turning = joints.rotation_rms.maxCoeff();
+  const double most_turning = recovered.joints.rotation_rms.maxCoeff();
   if (most_turning < args.min_rotation) {
     spdlog::error("{}: too little motion to tell the topology: no two segments turn against each "
                   "other by more than {:.1f} degrees rms (a static or too short recording; at "
@@ -130,24 +135,16 @@ int RunSkeleton(const SkeletonArgs& args) {
                   args.input, most_turning * 180.0 / M_PI, args.min_rotation * 180.0 / M_PI);
     return kExitTooLittle;
   }
-  Eigen::MatrixXd weights = joints.weight;
+  Eigen::MatrixXd weights = recovered.joints.weight;
+  topo::Topology topology = std::move(recovered.topology);
   if (args.weights == "mi") {
     const auto axes = ViewAxes(rec, args.view);
     spdlog::info("MI of SPM poses in the plane of axes {} and {}", "xyz"[axes.first], "xyz"[axes.second]);
-    weights = SpmMutualInformation(markers, axes);
+    weights = SpmMutualInformation(SegmentMarkers(rec, resolved), axes);
+    std::optional<int> root;
+    if (topology.segments[topology.root] == (args.root.empty() ? "Pelvis" : args.root)) root = topology.root;
+    topology = topo::TreeFromWeights(names, weights, root);
   }
-  std::vector<std::string> names;
-  for (const auto& t : tracks) names.push_back(t.name);
-  std::optional<int> root;
-  const std::string wanted_root = args.root.empty() ? "Pelvis" : args.root;
-  for (size_t s = 0; s < names.size(); ++s) {
-    if (names[s] == wanted_root) root = static_cast<int>(s);
-  }
-  if (!args.root.empty() && !root) {
-    spdlog::error("--root {}: no such segment", args.root);
-    return kExitBadInput;
-  }
-  const topo::Topology topology = topo::TreeFromWeights(names, weights, root);
   std::vector<topo::UndirectedEdge> tree;
   std::vector<topo::DirectedEdge> directed;
   for (const auto& e : topology.edges) {

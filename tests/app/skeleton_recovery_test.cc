@@ -13,6 +13,7 @@
 #include "mocap_io/bvh.h"
 #include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
+#include "marker_topology.h"
 #include "rigid_bodies.h"
 
 namespace {
@@ -41,18 +42,8 @@ struct Recovered {
 Recovered RecoverFromMarkers(const std::string& path, const std::string& markerset) {
   const mocap::LoadedRecording loaded = mocap::LoadRecording(path);
   const auto resolved = mocap::ResolveSegments(mocap::SegmentMapPreset(markerset), loaded.recording);
-  Recovered r;
-  for (const auto& segment : app::SegmentMarkers(loaded.recording, resolved)) {
-    r.tracks.push_back(topo::FitRigidTrack(segment));
-  }
-  std::vector<std::string> names;
-  std::optional<int> root;
-  for (const auto& t : r.tracks) {
-    if (t.name == "Pelvis") root = static_cast<int>(names.size());
-    names.push_back(t.name);
-  }
-  r.topology = topo::TreeFromWeights(names, topo::JointWeights(r.tracks).weight, root);
-  return r;
+  app::MarkerTopology r = app::RecoverMarkerTopology(loaded.recording, resolved);
+  return {std::move(r.tracks), std::move(r.topology)};
 }
 
 std::set<Edge> Edges(const topo::Topology& t) {
@@ -191,6 +182,63 @@ TEST(BvhTopology, GroundRootAndLockedJointsAreSetAside) {
   EXPECT_EQ(names.count("Hips"), 1u);
   EXPECT_EQ(names.count("LeftUpLeg"), 1u);
   EXPECT_FALSE(cmu.notes.empty());
+}
+
+}  // namespace
+
+// The virtual-marker experiment (see 'mocaptopo virtual-markers'): floors on what the main job
+// recovers now from markers on real motion, 20 placements and noise draws each, to be raised as
+// the weights improve. Measured: dance 396/400 edges at 1 mm (16/20 exact trees), run 333/400.
+#include "virtual_markers.h"
+
+namespace {
+
+double EdgeRate(const std::filesystem::path& clip_path, double noise, int seeds, int* exact) {
+  const mocap::Skeleton clip = mocap::ReadBvh(clip_path.string());
+  size_t right = 0, total = 0;
+  *exact = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    app::VirtualMarkerOptions options;
+    options.noise_mm = noise;
+    const app::VirtualMarkerSet set = app::MakeVirtualMarkers(clip, options, static_cast<std::uint64_t>(seed));
+    const app::MarkerTopology r = app::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
+    const std::set<Edge> found = Edges(r.topology);
+    size_t here = 0;
+    for (const Edge& e : set.truth) here += found.count(e);
+    *exact += here == set.truth.size();
+    right += here;
+    total += set.truth.size();
+  }
+  return static_cast<double>(right) / static_cast<double>(total);
+}
+
+TEST(VirtualMarkers, MarkersFollowTheirBonesWithTheNoiseAsked) {
+  REQUIRE_SHARED_DATA(shared);
+  const mocap::Skeleton clip = mocap::ReadBvh((shared / "samples/bvh/bandai/dataset-1_run_normal_001.bvh").string());
+  app::VirtualMarkerOptions options;
+  options.noise_mm = 0.0;
+  options.missing = 0.0;
+  const app::VirtualMarkerSet set = app::MakeVirtualMarkers(clip, options, 1);
+  EXPECT_EQ(set.map.segments.size(), 21u);
+  EXPECT_EQ(set.truth.size(), 20u);
+  EXPECT_NEAR(set.mm_per_unit, 10.0, 1.0);  // Bandai clips are in centimetres
+  // Without noise the markers are rigid on their segments: every pose fits exactly.
+  const app::MarkerTopology r = app::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
+  for (const auto& t : r.tracks) EXPECT_LT(t.rms, 1e-6) << t.name;
+}
+
+TEST(VirtualMarkers, DanceClipAtOneMillimetre) {
+  REQUIRE_SHARED_DATA(shared);
+  int exact = 0;
+  const double rate = EdgeRate(shared / "samples/bvh/bandai/dataset-1_dance-short_normal_001.bvh", 1.0, 20, &exact);
+  EXPECT_GE(rate, 0.98);
+  EXPECT_GE(exact, 14);
+}
+
+TEST(VirtualMarkers, RunClipAtOneMillimetre) {
+  REQUIRE_SHARED_DATA(shared);
+  int exact = 0;
+  EXPECT_GE(EdgeRate(shared / "samples/bvh/bandai/dataset-1_run_normal_001.bvh", 1.0, 20, &exact), 0.80);
 }
 
 }  // namespace

@@ -1,0 +1,30 @@
+// The topology of labelled markers on rigid segments: the core of 'skeleton', shared with the
+// tests and the virtual-marker experiments.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "libtopo/joint_centre.h"
+#include "libtopo/rigid_fit.h"
+#include "libtopo/topology.h"
+#include "mocap_io/marker_recording.h"
+#include "mocap_io/segment_map.h"
+
+namespace app {
+
+struct MarkerTopology {
+  std::vector<topo::RigidTrack> tracks;  // one per resolved segment, in its order
+  topo::PairwiseJoints joints;           // joint-centre weights of every pair
+  topo::Topology topology;               // the maximum spanning tree of `joints.weight`
+};
+
+// Fits every segment's rigid poses (in parallel), weighs every pair and takes the tree, rooted
+// at `root` when it names a segment (default "Pelvis"), else at the tree's centre.
+MarkerTopology RecoverMarkerTopology(const mocap::MarkerRecording& recording,
+                                     const mocap::ResolvedSegments& segments,
+                                     const std::string& root = "Pelvis",
+                                     const topo::JointFitOptions& options = {});
+
+}  // namespace app

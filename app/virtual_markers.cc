@@ -1,0 +1,69 @@
+#include "virtual_markers.h"
+
+#include <algorithm>
+#include <random>
+
+#include "libtopo/known_motion.h"
+#include "rigid_bodies.h"
+
+namespace app {
+
+VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMarkerOptions& options,
+                                    std::uint64_t seed) {
+  const topo::PreparedBodies bodies = topo::PrepareKnownMotion(KnownBodies(clip));
+  VirtualMarkerSet set;
+  // Units: the hips' height in the first frame.
+  double lowest = INFINITY, hips = 0.0;
+  for (const auto& t : bodies.tracks) lowest = std::min(lowest, t.poses[0]->translation().y());
+  for (size_t s = 0; s < bodies.tracks.size(); ++s) {
+    if (bodies.file_parent[s] < 0) hips = bodies.tracks[s].poses[0]->translation().y();
+  }
+  set.mm_per_unit = hips > lowest ? options.hip_height_mm / (hips - lowest) : 1.0;
+
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<std::vector<Eigen::Vector3d>> local(bodies.tracks.size());  // markers, in mm
+  for (size_t s = 0; s < bodies.tracks.size(); ++s) {
+    const auto& track = bodies.tracks[s];
+    // The bone: from the joint to its farthest point.
+    Eigen::Vector3d tip = Eigen::Vector3d::Zero();
+    for (const auto& p : track.model_points) {
+      if (p.norm() > tip.norm()) tip = p;
+    }
+    tip *= set.mm_per_unit;
+    mocap::SegmentMap::Segment segment{track.name, {}};
+    for (int k = 0; k < options.markers_per_segment; ++k) {
+      Eigen::Vector3d side(gauss(rng), gauss(rng), gauss(rng));
+      if (tip.norm() > 1e-9) side -= side.dot(tip.normalized()) * tip.normalized();
+      const double offset = options.min_offset_mm + unit(rng) * (options.max_offset_mm - options.min_offset_mm);
+      local[s].push_back((0.15 + 0.7 * unit(rng)) * tip + offset * side.normalized());
+      segment.labels.push_back(track.name + "_M" + std::to_string(k + 1));
+      set.recording.labels.push_back(segment.labels.back());
+    }
+    set.map.segments.push_back(std::move(segment));
+    if (bodies.file_parent[s] >= 0) set.truth.insert({bodies.tracks[bodies.file_parent[s]].name, track.name});
+  }
+  set.recording.dims = 3;
+  set.recording.rate = clip.frame_time > 0 ? 1.0 / clip.frame_time : 0.0;
+  set.recording.ResizeMissing(clip.num_frames);
+  for (size_t t = 0; t < clip.num_frames; ++t) {
+    size_t column = 0;
+    for (size_t s = 0; s < bodies.tracks.size(); ++s) {
+      Eigen::Isometry3d pose = *bodies.tracks[s].poses[t];
+      pose.translation() *= set.mm_per_unit;
+      for (const Eigen::Vector3d& m : local[s]) {
+        const Eigen::Vector3d p = pose * m;
+        const bool drop = unit(rng) < options.missing;
+        for (int axis = 0; axis < 3; ++axis) {
+          const double noisy = p[axis] + options.noise_mm * gauss(rng);
+          if (!drop) set.recording.At(t, column, axis) = noisy;
+        }
+        ++column;
+      }
+    }
+  }
+  return set;
+}
+
+}  // namespace app

@@ -1,0 +1,38 @@
+// Virtual markers on a BVH clip's bones: recordings whose true tree is known, for measuring the
+// main job on real motion.
+#pragma once
+
+#include <cstdint>
+#include <set>
+#include <string>
+
+#include "mocap_io/marker_recording.h"
+#include "mocap_io/segment_map.h"
+#include "mocap_io/skeleton.h"
+
+namespace app {
+
+struct VirtualMarkerOptions {
+  int markers_per_segment = 4;
+  double noise_mm = 1.0;          // Gaussian, each coordinate
+  double missing = 0.03;          // fraction of samples dropped at random
+  double min_offset_mm = 30.0;    // how far from the bone a marker sits
+  double max_offset_mm = 60.0;
+  // The clip's hips stand this high above its lowest joint in the first frame: what sets the
+  // clip's unknown units in millimetres.
+  double hip_height_mm = 900.0;
+};
+
+struct VirtualMarkerSet {
+  mocap::MarkerRecording recording;  // millimetres
+  mocap::SegmentMap map;             // segment -> its markers
+  std::set<std::set<std::string>> truth;  // the clip's own tree, as undirected edges
+  double mm_per_unit = 1.0;
+};
+
+// One segment per rigid body of the clip (ground root left out, locked joints merged), with
+// markers at random places along and beside its bone. Deterministic for a seed.
+VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMarkerOptions& options,
+                                    std::uint64_t seed);
+
+}  // namespace app

@@ -1,0 +1,69 @@
+#include <iostream>
+#include <set>
+
+#include <spdlog/spdlog.h>
+
+#include "commands.h"
+#include "marker_topology.h"
+#include "mocap_io/bvh.h"
+#include "mocap_io/io_error.h"
+#include "virtual_markers.h"
+
+namespace app {
+namespace {
+
+struct VirtualArgs {
+  std::string clip;
+  int seeds = 20;
+  VirtualMarkerOptions options;
+};
+
+int RunVirtualMarkers(const VirtualArgs& args) {
+  mocap::Skeleton clip;
+  try {
+    clip = mocap::ReadBvh(args.clip);
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  int exact = 0;
+  size_t edges_right = 0, edges_total = 0;
+  for (int seed = 1; seed <= args.seeds; ++seed) {
+    const VirtualMarkerSet set = MakeVirtualMarkers(clip, args.options, static_cast<std::uint64_t>(seed));
+    const MarkerTopology recovered =
+        RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
+    std::set<std::set<std::string>> found;
+    const topo::Topology& t = recovered.topology;
+    for (const auto& e : t.edges) found.insert({t.segments[e.parent], t.segments[e.child]});
+    size_t right = 0;
+    for (const auto& e : set.truth) right += found.count(e);
+    exact += right == set.truth.size();
+    edges_right += right;
+    edges_total += set.truth.size();
+    spdlog::info("seed {}: {} of {} edges ({} mm a unit)", seed, right, set.truth.size(), set.mm_per_unit);
+  }
+  std::cout << args.clip << ": noise " << args.options.noise_mm << " mm, " << args.options.missing * 100
+            << " % missing: exact tree " << exact << " / " << args.seeds << ", edges " << edges_right
+            << " / " << edges_total << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code) {
+  auto args = std::make_shared<VirtualArgs>();
+  CLI::App* cmd = cli.add_subcommand(
+      "virtual-markers",
+      "Measure the main job on a BVH clip: put 4 markers on each of its rigid segments at random "
+      "places a few centimetres from the bone, add Gaussian noise and drop some samples, recover "
+      "the tree as 'skeleton' does, and count how often it is the clip's own (ground root left "
+      "out, locked joints merged). Units are set by taking the hips to stand 0.9 m high.");
+  cmd->add_option("CLIP", args->clip, "BVH clip")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--seeds", args->seeds, "Marker placements and noise draws (seeds 1..N)")
+      ->capture_default_str()->check(CLI::Range(1, 10000));
+  cmd->add_option("--noise", args->options.noise_mm, "Marker noise, mm")->capture_default_str()->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--missing", args->options.missing, "Fraction of samples dropped")->capture_default_str()->check(CLI::Range(0.0, 0.9));
+  cmd->callback([args, exit_code] { *exit_code = RunVirtualMarkers(*args); });
+}
+
+}  // namespace app
