@@ -7,6 +7,8 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include "pairwise.h"
+
 namespace topo {
 namespace {
 
@@ -93,21 +95,15 @@ PairwiseJoints JointWeights(const std::vector<RigidTrack>& tracks, const JointFi
   w = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
   w.diagonal().setZero();
   result.rotation_rms = Eigen::MatrixXd::Zero(n, n);
-  std::vector<std::pair<int, int>> pairs;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
-  }
-#pragma omp parallel for schedule(dynamic)
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    const auto [i, j] = pairs[p];
+  ForEachPairInParallel(n, [&](int i, int j) {
     const auto joint = FitJointCentre(tracks[i], tracks[j], options);
-    if (!joint) continue;
+    if (!joint) return;
     // Both terms floored alike, so that exact (noiseless) motion stays finite.
     const double floor = 1e-9;
     const double displacement = std::min(joint->rotation_rms, options.rotation_cap) * options.lever;
     w(i, j) = w(j, i) = std::log((displacement + floor) / (joint->rms + floor));
     result.rotation_rms(i, j) = result.rotation_rms(j, i) = joint->rotation_rms;
-  }
+  });
   double lowest = 0.0;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "libtopo/relative_motion.h"
+#include "pairwise.h"
 
 namespace topo {
 namespace {
@@ -106,19 +107,13 @@ Eigen::MatrixXd MutualInformationMatrix(const std::vector<PoseTrack>& tracks,
   };
 
   Eigen::MatrixXd mi = Eigen::MatrixXd::Zero(n, n);
-  std::vector<std::pair<int, int>> pairs;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
-  }
-#pragma omp parallel for schedule(dynamic)
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    const auto [i, j] = pairs[p];
+  ForEachPairInParallel(n, [&](int i, int j) {
     const std::vector<size_t> frames = CommonFrames(tracks[i], tracks[j]);
-    if (!EnoughFrames(frames, options)) continue;
+    if (!EnoughFrames(frames, options)) return;
     mi(i, j) = mi(j, i) = SymmetricMutualInformation(tracks[i], tracks[j], frames,
                                                      marginal(i, frames), marginal(j, frames),
                                                      options);
-  }
+  });
   return mi;
 }
 
