@@ -2,6 +2,8 @@
 # The subcommands are a library of their own so that tests can call the conversions they use.
 add_library(mocaptopo_app STATIC
   eval_command.cc
+  figures.cc
+  graphviz_dot.cc
   info_command.cc
   marker_topology.cc
   rigid_bodies.cc
@@ -14,9 +16,13 @@ add_library(mocaptopo_app STATIC
   virtual_markers_command.cc
 )
 target_include_directories(mocaptopo_app PUBLIC .)
+# GCC 12 reports Boost's own edge iterator as maybe uninitialised inside write_graphviz.
+set_source_files_properties(graphviz_dot.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 target_link_libraries(mocaptopo_app
   PUBLIC libtopo mocap_io CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog
-  PRIVATE OpenMP::OpenMP_CXX mocaptopo_warnings)
+  PRIVATE OpenMP::OpenMP_CXX PkgConfig::RSVG Boost::headers mocaptopo_warnings)
 
 add_executable(mocaptopo main.cc)
 target_link_libraries(mocaptopo PRIVATE mocaptopo_app mocaptopo_warnings)

@@ -20,6 +20,7 @@
 #include "mocap_io/io_error.h"
 #include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
+#include "figures.h"
 #include "marker_topology.h"
 #include "rigid_bodies.h"
 #include "topology_json.h"
@@ -29,6 +30,7 @@ namespace {
 
 struct SkeletonArgs {
   std::string input, segments, markerset, output, json, gltf, root, weights = "joint", view = "auto";
+  std::string figures, dot;
   // Half the joint weight's rotation cap: T.trc, a held T-pose, turns at most 4.4 degrees.
   double min_rotation = 0.1;
 };
@@ -178,6 +180,25 @@ int RunSkeleton(const SkeletonArgs& args) {
     mocap::WriteFileAtomically(args.output, [&](std::ostream& out) { mocap::WriteBvh(out, bvh); });
     if (!args.gltf.empty()) mocap::ExportSkeleton(bvh, args.gltf);
     if (!args.json.empty()) WriteJson(args.json, report);
+    if (!args.dot.empty()) WriteDot(args.dot, topology);
+    if (!args.figures.empty()) {
+      // The stick figure over the markers at the first, middle and last frame, seen in the
+      // projection plane.
+      const auto [u, v] = ViewAxes(rec, args.view);
+      std::vector<StickFrame> frames;
+      for (const size_t t : {size_t{0}, rec.NumFrames() / 2, rec.NumFrames() - 1}) {
+        StickFrame frame{"frame " + std::to_string(t), {}, {}, {}};
+        for (size_t p = 0; p < rec.NumPoints(); ++p) {
+          if (rec.Present(t, p)) frame.markers.emplace_back(rec.At(t, p, u), rec.At(t, p, v));
+        }
+        for (const Eigen::Vector3d& j : topo::JointPositions(skeleton, t)) frame.joints.emplace_back(j[u], j[v]);
+        for (size_t s = 0; s < skeleton.names.size(); ++s) {
+          if (skeleton.parent[s] >= 0) frame.bones.emplace_back(skeleton.parent[s], static_cast<int>(s));
+        }
+        frames.push_back(std::move(frame));
+      }
+      WriteFigures(args.figures, topology, args.weights == "mi" ? "mutual information" : "joint weight", frames);
+    }
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;
@@ -218,6 +239,10 @@ void AddSkeletonCommand(CLI::App& cli, int* exit_code) {
                   "and fit RMS in mm");
   cmd->add_option("--gltf", args->gltf, "Also write the skeleton and motion as glTF 2.0 (.gltf/.glb) or Collada (.dae)");
   cmd->add_option("--root", args->root, "Root segment (default Pelvis when present, else the tree's centre)");
+  cmd->add_option("--figures", args->figures,
+                  "Write mi.svg/png (the weight matrix), tree.svg/png (the tree) and frames.svg/png "
+                  "(the skeleton over the markers at three frames, in the --view plane) here");
+  cmd->add_option("--dot", args->dot, "Write the tree in Graphviz DOT");
   cmd->add_option("--weights", args->weights,
                   "Edge weights: joint (default; log of how far two segments move against each "
                   "other over their joint-centre residual, after O'Brien et al. 2000) or mi (the "

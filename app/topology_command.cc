@@ -14,6 +14,7 @@
 #include "mocap_io/bvh.h"
 #include "mocap_io/points2d.h"
 #include "mocap_io/recording_file.h"
+#include "figures.h"
 #include "rigid_bodies.h"
 #include "segment_points.h"
 #include "topology_json.h"
@@ -22,7 +23,7 @@ namespace app {
 namespace {
 
 struct TopologyArgs {
-  std::string input, json, root;
+  std::string input, json, root, figures, dot;
   topo::MutualInformationOptions mi;
   topo::SpmFitOptions fit;
 };
@@ -34,18 +35,24 @@ std::optional<int> FindRoot(const std::vector<std::string>& names, const std::st
   return std::nullopt;
 }
 
-int Report(const TopologyArgs& args, const topo::Topology& topology, nlohmann::json json) {
+// Three frames spread over the recording: first, middle, last.
+std::vector<size_t> ShownFrames(size_t frames) { return {0, frames / 2, frames - 1}; }
+
+int Report(const TopologyArgs& args, const topo::Topology& topology, nlohmann::json json,
+           const std::vector<StickFrame>& frames) {
   for (const topo::TopologyEdge& e : topology.edges) {
     std::cout << topology.segments[e.parent] << " -> " << topology.segments[e.child]
               << "  (weight " << e.weight << ")\n";
   }
-  if (!args.json.empty()) {
-    try {
-      WriteJson(args.json, json);
-    } catch (const mocap::IoError& e) {
-      spdlog::error("{}", e.what());
-      return kExitBadInput;
+  try {
+    if (!args.json.empty()) WriteJson(args.json, json);
+    if (!args.dot.empty()) WriteDot(args.dot, topology);
+    if (!args.figures.empty()) {
+      WriteFigures(args.figures, topology, json["weights"] == "mi" ? "mutual information" : "joint weight", frames);
     }
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
   }
   return kExitOk;
 }
@@ -80,7 +87,22 @@ int RunBvhTopology(const TopologyArgs& args) {
   nlohmann::json json = TopologyToJson(topology);
   json["weights"] = "joint";
   json["notes"] = bodies.notes;
-  return Report(args, topology, std::move(json));
+  // Seen from the front (BVH's x and y): bone ends as markers, segment origins as joints.
+  std::vector<StickFrame> frames;
+  for (const size_t t : ShownFrames(skeleton.num_frames)) {
+    StickFrame frame{"frame " + std::to_string(t), {}, {}, {}};
+    for (const auto& track : bodies.tracks) {
+      const Eigen::Isometry3d& pose = *track.poses[t];
+      frame.joints.emplace_back(pose.translation().x(), pose.translation().y());
+      for (const auto& p : track.model_points) {
+        const Eigen::Vector3d w = pose * p;
+        frame.markers.emplace_back(w.x(), w.y());
+      }
+    }
+    for (const auto& e : topology.edges) frame.bones.emplace_back(e.parent, e.child);
+    frames.push_back(std::move(frame));
+  }
+  return Report(args, topology, std::move(json), frames);
 }
 
 int RunTopology(const TopologyArgs& args) {
@@ -135,7 +157,29 @@ int RunTopology(const TopologyArgs& args) {
   const topo::Topology topology = topo::RecoverTopology(tracks, options);
   nlohmann::json json = TopologyToJson(topology);
   json["weights"] = "mi";
-  return Report(args, topology, std::move(json));
+  // The points, and each segment's centroid joined along the recovered tree.
+  std::vector<StickFrame> frames;
+  const mocap::MarkerRecording& rec = points.recording;
+  const mocap::ResolvedSegments resolved = mocap::ResolveSegments(points.segments, rec, 2);
+  for (const size_t t : ShownFrames(rec.NumFrames())) {
+    StickFrame frame{"frame " + std::to_string(t), {}, {}, {}};
+    for (size_t p = 0; p < rec.NumPoints(); ++p) {
+      if (rec.Present(t, p)) frame.markers.emplace_back(rec.At(t, p, 0), rec.At(t, p, 1));
+    }
+    for (const auto& segment : resolved.segments) {
+      Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+      int present = 0;
+      for (const size_t p : segment.points) {
+        if (!rec.Present(t, p)) continue;
+        centroid += Eigen::Vector2d(rec.At(t, p, 0), rec.At(t, p, 1));
+        ++present;
+      }
+      frame.joints.push_back(present > 0 ? Eigen::Vector2d(centroid / present) : centroid);
+    }
+    for (const auto& e : topology.edges) frame.bones.emplace_back(e.parent, e.child);
+    frames.push_back(std::move(frame));
+  }
+  return Report(args, topology, std::move(json), frames);
 }
 
 }  // namespace
@@ -158,6 +202,10 @@ void AddTopologyCommand(CLI::App& cli, int* exit_code) {
   cmd->add_option("--json", args->json,
                   R"(Write {"segments", "mi", "root", "edges": [{parent, child, weight}]} here)");
   cmd->add_option("--root", args->root, "Root segment (default: the tree's centre)");
+  cmd->add_option("--figures", args->figures,
+                  "Write mi.svg/png (the weight matrix), tree.svg/png (the tree) and frames.svg/png "
+                  "(the points and the tree at three frames) here");
+  cmd->add_option("--dot", args->dot, "Write the tree in Graphviz DOT");
   cmd->add_option("--rotation-sigmas", args->mi.rotation_sigmas,
                   "A motion whose rotation is within this many noise standard deviations of none "
                   "counts as a translation (the noise is measured from the pose-fit residuals)")

@@ -37,8 +37,10 @@ mocaptopo_test(mocap_io_tests
 )
 target_link_libraries(mocap_io_tests PRIVATE mocap_io nlohmann_json::nlohmann_json)
 
-mocaptopo_test(app_tests app/skeleton_recovery_test.cc)
-target_link_libraries(app_tests PRIVATE mocaptopo_app)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FIGURE_CHECKS REQUIRED IMPORTED_TARGET tinyxml2 cairo)
+mocaptopo_test(app_tests app/figures_test.cc app/skeleton_recovery_test.cc)
+target_link_libraries(app_tests PRIVATE mocaptopo_app PkgConfig::FIGURE_CHECKS)
 
 mocaptopo_test(cli_tests app/cli_test.cc)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)

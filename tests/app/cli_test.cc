@@ -286,3 +286,19 @@ TEST(CliTopology, BvhClipGivesItsHierarchyWithoutTheGroundRoot) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliFigures, TopologyAndSkeletonWriteAllSixPicturesAndDot) {
+  testing_files::ScratchDir dir;
+  const std::string points = dir.File("t.csv");
+  ASSERT_EQ(Cli("synth torso5 --seed 3 -o " + points).exit_code, 0);
+  const CliRun run = Cli("-q topology " + points + " --figures " + dir.File("fig") + " --dot " + dir.File("t.dot"));
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  for (const char* f : {"mi.svg", "mi.png", "tree.svg", "tree.png", "frames.svg", "frames.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(dir.File("fig")) / f)) << f;
+  }
+  EXPECT_NE(testing_files::ReadAll(dir.File("t.dot")).find("digraph"), std::string::npos);
+}
+
+}  // namespace
