@@ -10,28 +10,6 @@
 #include "pairwise.h"
 
 namespace topo {
-namespace {
-
-// rms displacement of b's model points in a's frame about their mean positions.
-double Spread(const RigidTrack& a, const RigidTrack& b, const std::vector<size_t>& frames) {
-  std::vector<Eigen::Vector3d> points = b.model_points;
-  if (points.empty()) points.push_back(Eigen::Vector3d::Zero());
-  double total = 0.0;
-  for (const Eigen::Vector3d& m : points) {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    std::vector<Eigen::Vector3d> seen;
-    seen.reserve(frames.size());
-    for (const size_t t : frames) {
-      seen.push_back(a.poses[t]->inverse() * (*b.poses[t] * m));
-      mean += seen.back() / static_cast<double>(frames.size());
-    }
-    for (const auto& p : seen) total += (p - mean).squaredNorm();
-  }
-  return std::sqrt(total / static_cast<double>(frames.size() * points.size()));
-}
-
-}  // namespace
-
 std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack& b,
                                           const JointFitOptions& options) {
   std::vector<size_t> frames;
@@ -76,7 +54,6 @@ std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack&
   double sum_sq = 0.0;
   for (const double r : residuals) sum_sq += r * r;
   joint.rms = std::sqrt(sum_sq / static_cast<double>(frames.size()));
-  joint.spread = std::sqrt(Spread(a, b, frames) * Spread(b, a, frames));
   const Eigen::Matrix3d first = a.poses[frames[0]]->linear().transpose() * b.poses[frames[0]]->linear();
   double angle_sq = 0.0;
   for (const size_t t : frames) {

@@ -16,7 +16,6 @@ struct JointCentre {
   Eigen::Vector3d in_a = Eigen::Vector3d::Zero();  // the centre in segment a's frame
   Eigen::Vector3d in_b = Eigen::Vector3d::Zero();  // ... and in b's
   double rms = 0.0;     // rms distance between the two over the frames: 0 for a perfect joint
-  double spread = 0.0;  // how far the segments move against each other (rms, length units)
   // How far they turn against each other: the rms angle of the relative rotation away from the
   // first common frame's (radians).
   double rotation_rms = 0.0;
