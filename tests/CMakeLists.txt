@@ -35,7 +35,7 @@ mocaptopo_test(mocap_io_tests
   mocap_io/segment_map_test.cc
   mocap_io/trc_test.cc
 )
-target_link_libraries(mocap_io_tests PRIVATE mocap_io nlohmann_json::nlohmann_json)
+target_link_libraries(mocap_io_tests PRIVATE mocap_io nlohmann_json::nlohmann_json assimp::assimp)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FIGURE_CHECKS REQUIRED IMPORTED_TARGET tinyxml2 cairo)

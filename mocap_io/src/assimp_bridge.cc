@@ -10,6 +10,7 @@
 
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
+#include <assimp/config.h>
 #include <assimp/scene.h>
 
 #include "mocap_io/io_error.h"
@@ -77,6 +78,8 @@ const std::vector<Channel> kSixChannels{Channel::kXposition, Channel::kYposition
 
 Skeleton ImportSkeleton(const std::string& path) {
   Assimp::Importer importer;
+  // FBX: one node a joint, not assimp's helper nodes for each pivot transform.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
   const aiScene* scene = importer.ReadFile(path, 0);
   if (!scene || !scene->mRootNode) {
     throw IoError(path, "", std::string("assimp cannot read it: ") + importer.GetErrorString());

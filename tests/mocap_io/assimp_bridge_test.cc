@@ -2,6 +2,10 @@
 
 #include <sstream>
 
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+
 #include <gtest/gtest.h>
 
 #include "../shared_data.h"
@@ -85,6 +89,38 @@ TEST_P(AssimpSamples, GltfAndColladaExportsKeepHierarchyAndMotion) {
 INSTANTIATE_TEST_SUITE_P(Clips, AssimpSamples,
                          ::testing::Values("bvh/bandai/dataset-1_run_normal_001.bvh",
                                            "cmu/01_01.bvh"));
+
+// No FBX sample is shared, so assimp writes one (ASCII FBX) from a BVH clip. Its exporter
+// folds the clip's top node into the FBX scene and resamples the keys, so what can be compared
+// is the hierarchy below that node and the pose in the first frame.
+TEST(Assimp, FbxImportGivesTheHierarchyAndPose) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::string clip = (shared / "samples/bvh/bandai/dataset-1_run_normal_001.bvh").string();
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(clip, 0);
+  ASSERT_NE(scene, nullptr);
+  Assimp::Exporter exporter;
+  ASSERT_EQ(exporter.Export(scene, "fbxa", dir.File("clip.fbx")), AI_SUCCESS) << exporter.GetErrorString();
+  const Skeleton ours = ReadBvh(clip);
+  const Skeleton fbx = ImportSkeleton(dir.File("clip.fbx"));
+  ASSERT_EQ(fbx.joints.size(), ours.joints.size() - 1);
+  for (const SkeletonJoint& j : fbx.joints) {
+    const int k = ours.Find(j.name);
+    ASSERT_GE(k, 1) << j.name;
+    const int p = ours.joints[k].parent;
+    if (j.parent >= 0) {
+      EXPECT_EQ(fbx.joints[j.parent].name, ours.joints[p].name);
+    }
+  }
+  const auto a = GlobalPoses(ours, 0), b = GlobalPoses(fbx, 0);
+  const int ha = ours.Find("Hips"), hb = fbx.Find("Hips");
+  for (size_t j = 0; j < fbx.joints.size(); ++j) {
+    const int k = ours.Find(fbx.joints[j].name);
+    EXPECT_LT(((a[k].translation() - a[ha].translation()) - (b[j].translation() - b[hb].translation())).norm(), 1e-2)
+        << fbx.joints[j].name;
+  }
+}
 
 TEST(Assimp, UnreadableFileIsAnIoError) {
   testing_files::ScratchDir dir;
