@@ -1,6 +1,6 @@
 #include "marker_topology.h"
 
-#include "rigid_bodies.h"
+#include "segment_points.h"
 
 namespace app {
 

@@ -21,27 +21,6 @@ std::vector<topo::KnownBody> KnownBodies(const mocap::Skeleton& skeleton) {
   return bodies;
 }
 
-std::vector<topo::SegmentPoints3d> SegmentMarkers(const mocap::MarkerRecording& recording,
-                                                  const mocap::ResolvedSegments& segments) {
-  std::vector<topo::SegmentPoints3d> result;
-  for (const auto& segment : segments.segments) {
-    topo::SegmentPoints3d points{segment.name, {}};
-    points.frames.resize(recording.NumFrames());
-    for (size_t t = 0; t < recording.NumFrames(); ++t) {
-      for (const size_t p : segment.points) {
-        if (recording.Present(t, p)) {
-          points.frames[t].emplace_back(
-              Eigen::Vector3d(recording.At(t, p, 0), recording.At(t, p, 1), recording.At(t, p, 2)));
-        } else {
-          points.frames[t].emplace_back(std::nullopt);
-        }
-      }
-    }
-    result.push_back(std::move(points));
-  }
-  return result;
-}
-
 namespace {
 
 // Z, Y, X angles in degrees with R = Rz Ry Rx, as BVH's "Zrotation Yrotation Xrotation".

@@ -6,8 +6,6 @@
 #include "libtopo/known_motion.h"
 #include "libtopo/recovered_skeleton.h"
 #include "libtopo/rigid_fit.h"
-#include "mocap_io/marker_recording.h"
-#include "mocap_io/segment_map.h"
 #include "mocap_io/skeleton.h"
 
 namespace app {
@@ -15,10 +13,6 @@ namespace app {
 // Every joint of a BVH as a rigid body with its global motion; its points are the joint's
 // origin, its children's origins and its End Site.
 std::vector<topo::KnownBody> KnownBodies(const mocap::Skeleton& skeleton);
-
-// The markers of each resolved segment, frame by frame.
-std::vector<topo::SegmentPoints3d> SegmentMarkers(const mocap::MarkerRecording& recording,
-                                                  const mocap::ResolvedSegments& segments);
 
 // The recovered skeleton as BVH joints: the root with position and Z, Y, X rotation channels,
 // the others with Z, Y, X rotations; offsets constant; an End Site at each leaf's centroid.

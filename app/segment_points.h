@@ -1,18 +1,29 @@
-// From a recording and its segment map to the per-segment point tracks libtopo fits poses to.
+// From a recording and its segments to the per-segment point tracks libtopo fits poses to.
 #pragma once
 
+#include <utility>
 #include <vector>
 
+#include "libtopo/rigid_fit.h"
 #include "libtopo/spm_fit.h"
 #include "mocap_io/marker_recording.h"
 #include "mocap_io/segment_map.h"
 
 namespace app {
 
-// Requires a 2-D recording (the first two coordinates are used). A segment with fewer than 2
-// of its markers in the recording is dropped with a warning; labels in no segment are counted
-// in the log.
+// Resolves the map against the recording (a segment with fewer than 2 of its markers is
+// dropped with a warning; labels in no segment are counted in the log) and takes the first two
+// coordinates of each marker.
 std::vector<topo::SegmentPoints2d> SegmentPoints(const mocap::MarkerRecording& recording,
                                                  const mocap::SegmentMap& map);
+
+// Each segment's markers seen in the plane of coordinates axes.first and axes.second.
+std::vector<topo::SegmentPoints2d> SegmentPointsInPlane(const mocap::MarkerRecording& recording,
+                                                        const mocap::ResolvedSegments& segments,
+                                                        std::pair<int, int> axes);
+
+// Each segment's markers in 3-D. Requires a 3-D recording.
+std::vector<topo::SegmentPoints3d> SegmentMarkers(const mocap::MarkerRecording& recording,
+                                                  const mocap::ResolvedSegments& segments);
 
 }  // namespace app

@@ -23,6 +23,7 @@
 #include "figures.h"
 #include "marker_topology.h"
 #include "rigid_bodies.h"
+#include "segment_points.h"
 #include "topology_json.h"
 
 namespace app {
@@ -59,22 +60,11 @@ std::pair<int, int> ViewAxes(const mocap::MarkerRecording& rec, const std::strin
 }
 
 // The paper's weights: MI of SPM poses fitted to the markers projected on a plane.
-Eigen::MatrixXd SpmMutualInformation(const std::vector<topo::SegmentPoints3d>& markers,
-                                     std::pair<int, int> axes) {
+Eigen::MatrixXd SpmMutualInformation(const mocap::MarkerRecording& recording,
+                                     const mocap::ResolvedSegments& segments, std::pair<int, int> axes) {
   std::vector<topo::PoseTrack> tracks;
-  for (const auto& segment : markers) {
-    topo::SegmentPoints2d projected{segment.name, {}};
-    for (const auto& frame : segment.frames) {
-      auto& out = projected.frames.emplace_back();
-      for (const auto& p : frame) {
-        if (p) {
-          out.emplace_back(Eigen::Vector2d((*p)[axes.first], (*p)[axes.second]));
-        } else {
-          out.emplace_back(std::nullopt);
-        }
-      }
-    }
-    tracks.push_back(topo::FitPoseTrack(projected, {2.0 * 5.0, 50}));
+  for (const auto& segment : SegmentPointsInPlane(recording, segments, axes)) {
+    tracks.push_back(topo::FitPoseTrack(segment, {2.0 * 5.0, 50}));
   }
   return topo::MutualInformationMatrix(tracks);
 }
@@ -142,7 +132,7 @@ int RunSkeleton(const SkeletonArgs& args) {
   if (args.weights == "mi") {
     const auto axes = ViewAxes(rec, args.view);
     spdlog::info("MI of SPM poses in the plane of axes {} and {}", "xyz"[axes.first], "xyz"[axes.second]);
-    weights = SpmMutualInformation(SegmentMarkers(rec, resolved), axes);
+    weights = SpmMutualInformation(rec, resolved, axes);
     std::optional<int> root;
     if (topology.segments[topology.root] == (args.root.empty() ? "Pelvis" : args.root)) root = topology.root;
     topology = topo::TreeFromWeights(names, weights, root);

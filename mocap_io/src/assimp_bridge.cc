@@ -30,33 +30,33 @@ Eigen::Isometry3d ToIsometry(const aiMatrix4x4& m) {
   return pose;
 }
 
+// The key at or before `time` among n sorted keys, and how far towards the next one `time` is
+// (0 to 1; 0 past the last key).
+template <typename Key>
+std::pair<unsigned, float> Bracket(const Key* keys, unsigned n, double time) {
+  unsigned k = 0;
+  while (k + 1 < n && keys[k + 1].mTime <= time) ++k;
+  if (k + 1 >= n || keys[k + 1].mTime <= keys[k].mTime) return {k, 0.0f};
+  const auto a = static_cast<float>((time - keys[k].mTime) / (keys[k + 1].mTime - keys[k].mTime));
+  return {k, std::clamp(a, 0.0f, 1.0f)};
+}
+
 // A node's local transform at `time`: its animation channel where it has one, linear in
 // position and spherical in rotation between keys; its rest transform otherwise.
 Eigen::Isometry3d Sample(const aiNode* node, const aiNodeAnim* channel, double time) {
   Eigen::Isometry3d pose = ToIsometry(node->mTransformation);
   if (!channel) return pose;
-  if (channel->mNumPositionKeys > 0) {
+  if (const unsigned n = channel->mNumPositionKeys; n > 0) {
     const aiVectorKey* keys = channel->mPositionKeys;
-    const unsigned n = channel->mNumPositionKeys;
-    unsigned k = 0;
-    while (k + 1 < n && keys[k + 1].mTime <= time) ++k;
-    aiVector3D v = keys[k].mValue;
-    if (k + 1 < n && keys[k + 1].mTime > keys[k].mTime) {
-      const auto a = static_cast<float>((time - keys[k].mTime) / (keys[k + 1].mTime - keys[k].mTime));
-      v = keys[k].mValue + (keys[k + 1].mValue - keys[k].mValue) * std::clamp(a, 0.0f, 1.0f);
-    }
+    const auto [k, a] = Bracket(keys, n, time);
+    const aiVector3D v = a > 0.0f ? keys[k].mValue + (keys[k + 1].mValue - keys[k].mValue) * a : keys[k].mValue;
     pose.translation() = Eigen::Vector3d(v.x, v.y, v.z);
   }
-  if (channel->mNumRotationKeys > 0) {
+  if (const unsigned n = channel->mNumRotationKeys; n > 0) {
     const aiQuatKey* keys = channel->mRotationKeys;
-    const unsigned n = channel->mNumRotationKeys;
-    unsigned k = 0;
-    while (k + 1 < n && keys[k + 1].mTime <= time) ++k;
+    const auto [k, a] = Bracket(keys, n, time);
     aiQuaternion q = keys[k].mValue;
-    if (k + 1 < n && keys[k + 1].mTime > keys[k].mTime) {
-      const auto a = static_cast<float>((time - keys[k].mTime) / (keys[k + 1].mTime - keys[k].mTime));
-      aiQuaternion::Interpolate(q, keys[k].mValue, keys[k + 1].mValue, std::clamp(a, 0.0f, 1.0f));
-    }
+    if (a > 0.0f) aiQuaternion::Interpolate(q, keys[k].mValue, keys[k + 1].mValue, a);
     pose.linear() = Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized().toRotationMatrix();
   }
   return pose;
