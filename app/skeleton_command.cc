@@ -32,7 +32,8 @@ namespace {
 struct SkeletonArgs {
   std::string input, segments, markerset, output, json, gltf, root, weights = "joint", view = "auto";
   std::string figures, dot;
-  // Half the joint weight's rotation cap: T.trc, a held T-pose, turns at most 4.4 degrees.
+  // The most any pair must turn (rms, radians) before a topology is told: T.trc, a held T-pose,
+  // turns at most 4.4 degrees; every shared motion recording turns some pair far more.
   double min_rotation = 0.1;
 };
 

@@ -21,6 +21,8 @@ mocaptopo_test(libtopo_tests
   libtopo/mutual_information_test.cc
   libtopo/spanning_tree_test.cc
   libtopo/spm_fit_test.cc
+  libtopo/rigid_fit_test.cc
+  libtopo/joint_centre_test.cc
   libtopo/synthetic_topology_test.cc
 )
 target_link_libraries(libtopo_tests PRIVATE libtopo)

@@ -86,6 +86,41 @@ std::optional<Eigen::Isometry3d> FitRigidPose(const std::vector<Eigen::Vector3d>
   return pose;
 }
 
+namespace {
+
+// One frame's pose from the markers present: the model's rigid pose, or with 2 markers the swing
+// that turns the model axis onto the observed one, about their midpoint (the spin about the axis
+// is not observable and is left at zero).
+std::optional<Eigen::Isometry3d> FitFramePose(const RigidTrack& track,
+                                              const std::vector<std::optional<Eigen::Vector3d>>& observed,
+                                              const RigidFitOptions& options) {
+  if (track.model == RigidModel::kRigid) return FitRigidPose(track.model_points, observed, options);
+  size_t a = 0, b = 0, found = 0;
+  for (size_t k = 0; k < observed.size(); ++k) {
+    if (observed[k]) (found++ == 0 ? a : b) = k;
+  }
+  if (found != 2) return std::nullopt;
+  const Eigen::Vector3d model_axis = track.model_points[b] - track.model_points[a];
+  const Eigen::Vector3d seen_axis = *observed[b] - *observed[a];
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::Quaterniond::FromTwoVectors(model_axis, seen_axis).toRotationMatrix();
+  pose.translation() = 0.5 * (*observed[a] + *observed[b]) -
+                       pose.linear() * (0.5 * (track.model_points[a] + track.model_points[b]));
+  return pose;
+}
+
+// The markers seen in frame t that belong to the model.
+std::vector<std::optional<Eigen::Vector3d>> ModelMarkers(const SegmentPoints3d& segment, size_t t,
+                                                         const std::vector<bool>& in_model) {
+  std::vector<std::optional<Eigen::Vector3d>> observed(in_model.size());
+  for (size_t k = 0; k < in_model.size() && k < segment.frames[t].size(); ++k) {
+    if (in_model[k]) observed[k] = segment.frames[t][k];
+  }
+  return observed;
+}
+
+}  // namespace
+
 RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& options) {
   RigidTrack track;
   track.name = segment.name;
@@ -101,49 +136,60 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   }
   if (most < 2) return track;
   const auto& ref = segment.frames[reference];
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : ref) {
-    if (p) centroid += *p / static_cast<double>(most);
-  }
   std::vector<bool> in_model(ref.size());
   track.model_points.assign(ref.size(), Eigen::Vector3d::Zero());
   for (size_t k = 0; k < ref.size(); ++k) {
     in_model[k] = ref[k].has_value();
-    if (ref[k]) track.model_points[k] = *ref[k] - centroid;
+    if (ref[k]) track.model_points[k] = *ref[k];
   }
   track.model = most >= 3 ? RigidModel::kRigid : RigidModel::kAxis;
+  // The first model is one frame's markers, noise and all; every pose fitted to it inherits that
+  // frame's noise as a fixed error. Each round re-estimates the model as the markers' mean place
+  // in the segment's frame over all posed frames (generalised Procrustes), which averages it out.
+  for (int round = 0; round <= options.model_rounds; ++round) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    size_t in = 0;
+    for (size_t k = 0; k < ref.size(); ++k) {
+      if (in_model[k]) {
+        centroid += track.model_points[k];
+        ++in;
+      }
+    }
+    centroid /= static_cast<double>(in);
+    for (size_t k = 0; k < ref.size(); ++k) {
+      if (in_model[k]) track.model_points[k] -= centroid;
+    }
+    for (size_t t = 0; t < segment.frames.size(); ++t) {
+      track.poses[t] = FitFramePose(track, ModelMarkers(segment, t, in_model), options);
+    }
+    if (round == options.model_rounds) break;
+    std::vector<Eigen::Vector3d> sum(ref.size(), Eigen::Vector3d::Zero());
+    std::vector<size_t> count(ref.size(), 0);
+    for (size_t t = 0; t < segment.frames.size(); ++t) {
+      if (!track.poses[t]) continue;
+      const Eigen::Isometry3d to_segment = track.poses[t]->inverse();
+      for (size_t k = 0; k < ref.size(); ++k) {
+        const auto& seen = in_model[k] && k < segment.frames[t].size() ? segment.frames[t][k] : std::nullopt;
+        if (!seen) continue;
+        const Eigen::Vector3d local = to_segment * *seen;
+        // A marker far from its model place (swapped, or a ghost) is left out of the mean.
+        if ((local - track.model_points[k]).norm() > options.loss_scale) continue;
+        sum[k] += local;
+        ++count[k];
+      }
+    }
+    for (size_t k = 0; k < ref.size(); ++k) {
+      if (count[k] > 0) track.model_points[k] = sum[k] / static_cast<double>(count[k]);
+    }
+  }
   double sum_sq = 0.0;
   size_t count = 0;
   for (size_t t = 0; t < segment.frames.size(); ++t) {
-    std::vector<std::optional<Eigen::Vector3d>> observed(ref.size());
-    for (size_t k = 0; k < ref.size() && k < segment.frames[t].size(); ++k) {
-      if (in_model[k]) observed[k] = segment.frames[t][k];
-    }
-    std::optional<Eigen::Isometry3d> pose;
-    if (track.model == RigidModel::kRigid) {
-      pose = FitRigidPose(track.model_points, observed, options);
-    } else {
-      // Two markers: the swing that turns the model axis onto the observed one, about their
-      // midpoint; the spin about the axis is not observable and is left at zero.
-      size_t a = 0, b = 0, found = 0;
-      for (size_t k = 0; k < ref.size(); ++k) {
-        if (in_model[k] && observed[k]) (found++ == 0 ? a : b) = k;
-      }
-      if (found == 2) {
-        const Eigen::Vector3d model_axis = track.model_points[b] - track.model_points[a];
-        const Eigen::Vector3d seen_axis = *observed[b] - *observed[a];
-        Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-        p.linear() = Eigen::Quaterniond::FromTwoVectors(model_axis, seen_axis).toRotationMatrix();
-        p.translation() = 0.5 * (*observed[a] + *observed[b]) -
-                          p.linear() * (0.5 * (track.model_points[a] + track.model_points[b]));
-        pose = p;
-      }
-    }
-    if (!pose) continue;
-    track.poses[t] = pose;
+    if (!track.poses[t]) continue;
     for (size_t k = 0; k < ref.size(); ++k) {
-      if (!observed[k]) continue;
-      sum_sq += (*pose * track.model_points[k] - *observed[k]).squaredNorm();
+      const auto& seen = in_model[k] && k < segment.frames[t].size() ? segment.frames[t][k] : std::nullopt;
+      if (!seen) continue;
+      sum_sq += (*track.poses[t] * track.model_points[k] - *seen).squaredNorm();
       ++count;
     }
   }

@@ -25,11 +25,13 @@ struct JointCentre {
 struct JointFitOptions {
   int robust_iterations = 5;  // reweighting rounds of the Huber loss
   size_t min_frames = 10;
-  // The joint weight credits relative rotation up to this rms angle (radians): beyond it more
-  // turning shows the joint no better, and without the cap far-apart segments that turn a lot
-  // against each other outbid jointed ones. 0.2 gave the anatomical tree on every shared
-  // recording (0.1 failed one, 0.3 and 0.5 misplaced an arm or a thigh); see the tests.
-  double rotation_cap = 0.2;
+  // The joint weight credits relative rotation up to this rms angle (radians): a pair that turns
+  // less than this cannot show where its joint is, and its small residual says nothing. Measured
+  // with virtual markers on the Bandai clips (20 placements each, 1 mm noise): 0.02 and below rank
+  // pairs by residual alone and give the most exact trees; 0.05 loses trees on the walks, 0.1 and
+  // 0.2 lose most of them (trunk joints turn 0.03-0.1 rad); every value from 0.01 to 0.2 gives the
+  // anatomical tree on the shared marker recordings.
+  double rotation_cap = 0.02;
   // The residual is compared with the displacement the capped rotation makes this far from the
   // joint (length units): a common factor, it changes no tree, only makes the weight read as
   // log(displacement / residual).

@@ -35,6 +35,9 @@ struct RigidTrack {
 struct RigidFitOptions {
   // Cauchy loss scale (length units) of the robust refinement: a swapped marker loses its pull.
   double loss_scale = 10.0;
+  // Rounds of re-estimating the marker model from all fitted frames (0: the reference frame's
+  // markers as they were seen).
+  int model_rounds = 2;
 };
 
 // The pose from a model and the markers present: closed-form least squares (Kabsch), then a
@@ -43,8 +46,9 @@ std::optional<Eigen::Isometry3d> FitRigidPose(const std::vector<Eigen::Vector3d>
                                               const std::vector<std::optional<Eigen::Vector3d>>& observed,
                                               const RigidFitOptions& options = {});
 
-// Fits every frame of a segment. The model is the frame with the most markers present, centred
-// on them. Segments with 2 markers get the kAxis model; with fewer, no poses.
+// Fits every frame of a segment. The model starts as the frame with the most markers present and
+// is then re-estimated as each marker's mean place in the segment's frame; it is centred on its
+// markers. Segments with 2 markers get the kAxis model; with fewer, no poses.
 RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& options = {});
 
 }  // namespace topo

@@ -1,0 +1,119 @@
+// 3-D rigid poses from markers: exact without noise, robust to a swapped marker, and a marker
+// model re-estimated from all frames rather than taken from one noisy frame.
+#include "libtopo/rigid_fit.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+Eigen::Isometry3d RandomPose(std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(g(rng), g(rng), g(rng)) * 500.0;
+  return pose;
+}
+
+double RotationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+}
+
+const std::vector<Eigen::Vector3d> kModel = {{60, 0, 0}, {0, 40, 0}, {-30, -20, 50}, {10, -40, -30}};
+
+TEST(FitRigidPose, RecoversAnExactPose) {
+  std::mt19937_64 rng(1);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Isometry3d truth = RandomPose(rng);
+    std::vector<std::optional<Eigen::Vector3d>> seen;
+    for (const auto& m : kModel) seen.emplace_back(truth * m);
+    const auto pose = topo::FitRigidPose(kModel, seen);
+    ASSERT_TRUE(pose);
+    EXPECT_LT(RotationError(*pose, truth), 1e-9);
+    EXPECT_LT((pose->translation() - truth.translation()).norm(), 1e-6);
+  }
+}
+
+TEST(FitRigidPose, NeedsThreeMarkersOffOneLine) {
+  std::vector<std::optional<Eigen::Vector3d>> two = {kModel[0], kModel[1], std::nullopt, std::nullopt};
+  EXPECT_FALSE(topo::FitRigidPose(kModel, two));
+  const std::vector<Eigen::Vector3d> line = {{0, 0, 0}, {10, 0, 0}, {25, 0, 0}};
+  std::vector<std::optional<Eigen::Vector3d>> seen(line.begin(), line.end());
+  EXPECT_FALSE(topo::FitRigidPose(line, seen));
+}
+
+TEST(FitRigidPose, ASwappedMarkerLosesItsPull) {
+  std::vector<Eigen::Vector3d> model = kModel;
+  model.push_back({-50, 30, -20});
+  std::mt19937_64 rng(2);
+  int good = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Isometry3d truth = RandomPose(rng);
+    std::vector<std::optional<Eigen::Vector3d>> seen;
+    for (const auto& m : model) seen.emplace_back(truth * m);
+    *seen[2] += Eigen::Vector3d(150, -80, 40);  // a marker 18 cm off, as a label swap gives
+    const auto pose = topo::FitRigidPose(model, seen);
+    topo::RigidFitOptions plain;
+    plain.loss_scale = 1e9;  // the Cauchy loss this wide is plain least squares
+    const auto unweighted = topo::FitRigidPose(model, seen, plain);
+    ASSERT_TRUE(pose && unweighted);
+    // Least squares turns the pose by 0.3-0.7 rad; the Cauchy loss leaves about 0.01.
+    good += RotationError(*pose, truth) < 0.02 && RotationError(*unweighted, truth) > 0.2;
+  }
+  EXPECT_GE(good, 18);
+}
+
+// Noisy markers over many frames: the re-estimated model gives better poses than the one frame's.
+TEST(FitRigidTrack, ReestimatedModelBeatsTheReferenceFrame) {
+  int better = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    topo::SegmentPoints3d segment{"Thigh", {}};
+    std::vector<Eigen::Isometry3d> truth;
+    for (int t = 0; t < 200; ++t) {
+      truth.push_back(RandomPose(rng));
+      std::vector<std::optional<Eigen::Vector3d>> frame;
+      for (const auto& m : kModel) frame.emplace_back(truth.back() * m + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+      segment.frames.push_back(frame);
+    }
+    // How far the fitted pose puts each marker from its true, noiseless place.
+    double error[2] = {0.0, 0.0};
+    for (int rounds = 0; rounds < 2; ++rounds) {
+      topo::RigidFitOptions options;
+      options.model_rounds = rounds == 0 ? 0 : 2;
+      const topo::RigidTrack track = topo::FitRigidTrack(segment, options);
+      ASSERT_EQ(track.model, topo::RigidModel::kRigid);
+      for (size_t t = 0; t < truth.size(); ++t) {
+        for (size_t k = 0; k < kModel.size(); ++k) {
+          error[rounds] += (*track.poses[t] * track.model_points[k] - truth[t] * kModel[k]).squaredNorm();
+        }
+      }
+    }
+    // The pose itself misplaces markers by 1.5 mm² on average here; one frame's model adds as much again.
+    better += error[1] < 0.8 * error[0];
+  }
+  EXPECT_GE(better, 18);
+}
+
+TEST(FitRigidTrack, TwoMarkersGetTheAxisModel) {
+  topo::SegmentPoints3d segment{"Hand", {}};
+  std::mt19937_64 rng(3);
+  std::vector<Eigen::Isometry3d> truth;
+  for (int t = 0; t < 30; ++t) {
+    truth.push_back(RandomPose(rng));
+    segment.frames.push_back({truth.back() * kModel[0], truth.back() * kModel[1]});
+  }
+  const topo::RigidTrack track = topo::FitRigidTrack(segment);
+  EXPECT_EQ(track.model, topo::RigidModel::kAxis);
+  EXPECT_LT(track.rms, 1e-6);
+  // The axis between the two markers turns as the segment does.
+  const Eigen::Vector3d axis = (kModel[1] - kModel[0]).normalized();
+  for (size_t t = 0; t < truth.size(); ++t) {
+    const Eigen::Vector3d fitted = track.poses[t]->linear() * (track.model_points[1] - track.model_points[0]).normalized();
+    EXPECT_LT((fitted - truth[t].linear() * axis).norm(), 1e-6);
+  }
+}
+
+}  // namespace
