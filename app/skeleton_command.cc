@@ -12,6 +12,7 @@
 #include "libtopo/joint_centre.h"
 #include "libtopo/recovered_skeleton.h"
 #include "libtopo/rigid_fit.h"
+#include "libtopo/rigid_mutual_information.h"
 #include "libtopo/spm_fit.h"
 #include "libtopo/topology.h"
 #include "mocap_io/assimp_bridge.h"
@@ -30,7 +31,9 @@ namespace app {
 namespace {
 
 struct SkeletonArgs {
-  std::string input, segments, markerset, output, json, gltf, root, weights = "joint", view = "auto";
+  std::string input, segments, markerset, output, json, gltf, root, view = "auto";
+  std::string model = "auto";
+  std::string weights;  // default: joint, or mi with --model spm
   std::string figures, dot;
   // The most any pair must turn (rms, radians) before a topology is told: T.trc, a held T-pose,
   // turns at most 4.4 degrees; every shared motion recording turns some pair far more.
@@ -60,14 +63,14 @@ std::pair<int, int> ViewAxes(const mocap::MarkerRecording& rec, const std::strin
   return smallest == 0 ? std::pair{1, 2} : smallest == 1 ? std::pair{0, 2} : std::pair{0, 1};
 }
 
-// The paper's weights: MI of SPM poses fitted to the markers projected on a plane.
-Eigen::MatrixXd SpmMutualInformation(const mocap::MarkerRecording& recording,
-                                     const mocap::ResolvedSegments& segments, std::pair<int, int> axes) {
+// The paper's own setting: SPM poses fitted to the markers projected on a plane.
+std::vector<topo::PoseTrack> SpmTracks(const mocap::MarkerRecording& recording,
+                                       const mocap::ResolvedSegments& segments, std::pair<int, int> axes) {
   std::vector<topo::PoseTrack> tracks;
   for (const auto& segment : SegmentPointsInPlane(recording, segments, axes)) {
     tracks.push_back(topo::FitPoseTrack(segment, {2.0 * 5.0, 50}));
   }
-  return topo::MutualInformationMatrix(tracks);
+  return tracks;
 }
 
 int RunSkeleton(const SkeletonArgs& args) {
@@ -90,8 +93,17 @@ int RunSkeleton(const SkeletonArgs& args) {
                   args.input);
     return kExitBadInput;
   }
-  const mocap::ResolvedSegments resolved = mocap::ResolveSegments(map, rec, 2);
-  for (const auto& name : resolved.dropped) spdlog::warn("segment {} left out: fewer than 2 of its markers", name);
+  const std::string weights = !args.weights.empty() ? args.weights : args.model == "spm" ? "mi" : "joint";
+  if (args.model == "spm" && weights == "joint") {
+    spdlog::error("--weights joint needs 3-D poses: use --model rigid or auto, or --weights mi");
+    return kExitBadInput;
+  }
+  // A rigid 3-D pose needs 3 markers; the axis model (auto) and the SPM get by with 2.
+  const size_t min_markers = args.model == "rigid" ? 3 : 2;
+  const mocap::ResolvedSegments resolved = mocap::ResolveSegments(map, rec, min_markers);
+  for (const auto& name : resolved.dropped) {
+    spdlog::warn("segment {} left out: fewer than {} of its markers", name, min_markers);
+  }
   spdlog::info("{}: {} frames, {} segments; {} labels in no segment ignored", args.input,
                rec.NumFrames(), resolved.segments.size(), resolved.unknown.size());
   if (resolved.segments.size() < 2) {
@@ -128,15 +140,23 @@ int RunSkeleton(const SkeletonArgs& args) {
                   args.input, most_turning * 180.0 / M_PI, args.min_rotation * 180.0 / M_PI);
     return kExitTooLittle;
   }
-  Eigen::MatrixXd weights = recovered.joints.weight;
+  // The tree: from the joint weights already computed, or from MI of 3-D or of SPM poses.
+  Eigen::MatrixXd weight_matrix = recovered.joints.weight;
   topo::Topology topology = std::move(recovered.topology);
-  if (args.weights == "mi") {
+  std::vector<topo::PoseTrack> spm_tracks;
+  if (args.model == "spm") {
     const auto axes = ViewAxes(rec, args.view);
-    spdlog::info("MI of SPM poses in the plane of axes {} and {}", "xyz"[axes.first], "xyz"[axes.second]);
-    weights = SpmMutualInformation(rec, resolved, axes);
+    spdlog::info("SPM poses in the plane of axes {} and {}, weighed by their MI", "xyz"[axes.first], "xyz"[axes.second]);
+    spm_tracks = SpmTracks(rec, resolved, axes);
+    weight_matrix = topo::MutualInformationMatrix(spm_tracks);
+  } else if (weights == "mi") {
+    spdlog::info("3-D rigid poses weighed by their MI");
+    weight_matrix = topo::RigidMutualInformationMatrix(tracks);
+  }
+  if (args.model == "spm" || weights == "mi") {
     std::optional<int> root;
     if (topology.segments[topology.root] == (args.root.empty() ? "Pelvis" : args.root)) root = topology.root;
-    topology = topo::TreeFromWeights(names, weights, root);
+    topology = topo::TreeFromWeights(names, weight_matrix, root);
   }
   std::vector<topo::UndirectedEdge> tree;
   std::vector<topo::DirectedEdge> directed;
@@ -144,28 +164,37 @@ int RunSkeleton(const SkeletonArgs& args) {
     tree.emplace_back(std::min(e.parent, e.child), std::max(e.parent, e.child));
     directed.push_back({e.parent, e.child});
   }
-  const std::vector<double> margins = topo::EdgeMargins(weights, tree);
+  const std::vector<double> margins = topo::EdgeMargins(weight_matrix, tree);
   const topo::RecoveredSkeleton skeleton = topo::BuildSkeleton(tracks, directed, topology.root, fit_options);
   const double frame_time = rec.rate > 0 ? 1.0 / rec.rate : 1.0 / 30.0;
   const mocap::Skeleton bvh = ToBvhSkeleton(skeleton, frame_time);
 
   nlohmann::json report = TopologyToJson(topology);
-  report["weights"] = args.weights;
+  report["weights"] = weights;
+  report["model"] = args.model;
+  const topo::JointChainSummary chain = topo::SummariseJointChain(skeleton);
   for (size_t e = 0; e < topology.edges.size(); ++e) {
     const int child_segment = topology.edges[e].child;
     size_t s = 0;
     while (skeleton.track[s] != child_segment) ++s;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (size_t t = 0; t < skeleton.poses[s].size(); ++t) mean += topo::JointPositions(skeleton, t)[s];
-    mean /= static_cast<double>(std::max<size_t>(1, skeleton.poses[s].size()));
+    const Eigen::Vector3d& mean = chain.mean_position[s];
     report["edges"][e]["joint_centre_mean_mm"] = {mean.x(), mean.y(), mean.z()};
     report["edges"][e]["joint_centre_in_parent_mm"] = {skeleton.joint[s].in_a.x(), skeleton.joint[s].in_a.y(), skeleton.joint[s].in_a.z()};
     report["edges"][e]["joint_fit_rms_mm"] = skeleton.joint[s].rms;
-    report["edges"][e]["bone_deviation_rms_mm"] = topo::JointDeviation(skeleton, s);
+    report["edges"][e]["bone_deviation_rms_mm"] = chain.deviation_rms[s];
     report["edges"][e]["confidence"] = std::isfinite(margins[e]) ? nlohmann::json(margins[e]) : nlohmann::json(nullptr);
   }
   nlohmann::json segments = nlohmann::json::object();
-  for (const auto& t : tracks) segments[t.name] = {{"model", topo::ToString(t.model)}, {"fit_rms_mm", t.rms}};
+  for (size_t s = 0; s < tracks.size(); ++s) {
+    const auto& t = tracks[s];
+    if (spm_tracks.empty()) {
+      segments[t.name] = {{"model", topo::ToString(t.model)}, {"fit_rms_mm", t.rms}};
+    } else {
+      // The tree came from the SPM fits; the joints and the BVH's motion from the 3-D ones.
+      segments[t.name] = {{"model", "spm"}, {"fit_rms_mm", spm_tracks[s].rms},
+                          {"skeleton_model", topo::ToString(t.model)}, {"skeleton_fit_rms_mm", t.rms}};
+    }
+  }
   report["segment_fits"] = segments;
   try {
     mocap::WriteFileAtomically(args.output, [&](std::ostream& out) { mocap::WriteBvh(out, bvh); });
@@ -188,7 +217,7 @@ int RunSkeleton(const SkeletonArgs& args) {
         }
         frames.push_back(std::move(frame));
       }
-      WriteFigures(args.figures, topology, args.weights == "mi" ? "mutual information" : "joint weight", frames);
+      WriteFigures(args.figures, topology, weights == "mi" ? "mutual information" : "joint weight", frames);
     }
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());
@@ -234,15 +263,26 @@ void AddSkeletonCommand(CLI::App& cli, int* exit_code) {
                   "Write mi.svg/png (the weight matrix), tree.svg/png (the tree) and frames.svg/png "
                   "(the skeleton over the markers at three frames, in the --view plane) here");
   cmd->add_option("--dot", args->dot, "Write the tree in Graphviz DOT");
-  cmd->add_option("--weights", args->weights,
-                  "Edge weights: joint (default; log of how far two segments move against each "
-                  "other over their joint-centre residual, after O'Brien et al. 2000) or mi (the "
-                  "paper's mutual information of 2-D SPM poses in the --view plane)")
-      ->check(CLI::IsMember({"joint", "mi"}))
+  cmd->add_option("--model", args->model,
+                  "Pose model for finding the tree: auto (default: a 3-D rigid pose for every "
+                  "segment of 3 or more markers, an axis without spin for those of 2; the log and "
+                  "the report say which each got), rigid (3-D rigid only; segments of fewer than "
+                  "3 markers are left out) or spm (the paper's 2-D scaled prismatic model of the "
+                  "markers projected on the --view plane; implies --weights mi). The joints and "
+                  "the BVH's motion always come from the 3-D fits.")
+      ->check(CLI::IsMember({"auto", "rigid", "spm"}))
       ->capture_default_str();
+  cmd->add_option("--weights", args->weights,
+                  "Edge weights: joint (default with 3-D poses: the joint-centre residual of "
+                  "O'Brien et al. 2000, credited only once a pair turns 0.02 rad against each "
+                  "other) or mi (the paper's mutual information: of 3-D relative motion, its "
+                  "kernel comparing how far two motions are from sharing a fixed point, or of "
+                  "2-D SPM poses with --model spm)")
+      ->check(CLI::IsMember({"joint", "mi"}));
   cmd->add_option("--view", args->view,
-                  "Projection plane for --weights mi: xy, xz, yz, or auto (default: the two axes "
-                  "along which the markers spread most)")
+                  "Projection plane for --model spm and the figures: xy, xz, yz, or auto "
+                  "(default: the plane of the two coordinate axes along which the markers spread "
+                  "most, which for a standing subject is the frontal or the sagittal plane)")
       ->check(CLI::IsMember({"auto", "xy", "xz", "yz"}))
       ->capture_default_str();
   cmd->callback([args, exit_code, cmd] {

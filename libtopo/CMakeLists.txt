@@ -7,6 +7,7 @@ add_library(libtopo
   src/recovered_skeleton.cc
   src/relative_motion.cc
   src/rigid_fit.cc
+  src/rigid_mutual_information.cc
   src/scaled_twist.cc
   src/spanning_tree.cc
   src/spm.cc

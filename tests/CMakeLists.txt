@@ -23,6 +23,7 @@ mocaptopo_test(libtopo_tests
   libtopo/spm_fit_test.cc
   libtopo/rigid_fit_test.cc
   libtopo/joint_centre_test.cc
+  libtopo/rigid_mutual_information_test.cc
   libtopo/synthetic_topology_test.cc
 )
 target_link_libraries(libtopo_tests PRIVATE libtopo)

@@ -1,5 +1,7 @@
 #include "libtopo/recovered_skeleton.h"
 
+#include <cmath>
+
 namespace topo {
 namespace {
 
@@ -71,15 +73,26 @@ std::vector<Eigen::Vector3d> JointPositions(const RecoveredSkeleton& skeleton, s
   return positions;
 }
 
-double JointDeviation(const RecoveredSkeleton& skeleton, size_t s) {
-  const int parent = skeleton.parent[s];
-  if (parent < 0 || skeleton.poses[s].empty()) return 0.0;
-  double sum_sq = 0.0;
-  for (size_t t = 0; t < skeleton.poses[s].size(); ++t) {
-    const Eigen::Vector3d carried = skeleton.poses[parent][t] * (skeleton.origin[parent] + skeleton.offset[s]);
-    sum_sq += (JointPositions(skeleton, t)[s] - carried).squaredNorm();
+JointChainSummary SummariseJointChain(const RecoveredSkeleton& skeleton) {
+  const size_t n = skeleton.names.size();
+  const size_t frames = n > 0 ? skeleton.poses[0].size() : 0;
+  JointChainSummary summary{std::vector<Eigen::Vector3d>(n, Eigen::Vector3d::Zero()), std::vector<double>(n, 0.0)};
+  for (size_t t = 0; t < frames; ++t) {
+    const std::vector<Eigen::Vector3d> chain = JointPositions(skeleton, t);
+    for (size_t s = 0; s < n; ++s) {
+      summary.mean_position[s] += chain[s];
+      const int parent = skeleton.parent[s];
+      if (parent < 0) continue;
+      const Eigen::Vector3d carried = skeleton.poses[parent][t] * (skeleton.origin[parent] + skeleton.offset[s]);
+      summary.deviation_rms[s] += (chain[s] - carried).squaredNorm();
+    }
   }
-  return std::sqrt(sum_sq / static_cast<double>(skeleton.poses[s].size()));
+  if (frames == 0) return summary;
+  for (size_t s = 0; s < n; ++s) {
+    summary.mean_position[s] /= static_cast<double>(frames);
+    summary.deviation_rms[s] = std::sqrt(summary.deviation_rms[s] / static_cast<double>(frames));
+  }
+  return summary;
 }
 
 }  // namespace topo

@@ -128,7 +128,8 @@ PoseTrack FitPoseTrack(const SegmentPoints2d& segment, const SpmFitOptions& opti
 
   // Residuals beyond this are outliers the loss set aside: they would inflate the noise figure.
   const double inlier_bound = 5.0 * options.loss_scale;
-  double sum_sq = 0.0, dof = 0.0;
+  double sum_sq = 0.0, dof = 0.0, all_sq = 0.0;
+  size_t all_points = 0;
   for (size_t t = 0; t < segment.frames.size(); ++t) {
     std::vector<std::optional<Eigen::Vector2d>> observed(num_points);
     for (size_t k = 0; k < num_points && k < segment.frames[t].size(); ++k) {
@@ -141,6 +142,8 @@ PoseTrack FitPoseTrack(const SegmentPoints2d& segment, const SpmFitOptions& opti
     for (size_t k = 0; k < num_points; ++k) {
       if (!observed[k]) continue;
       const double r2 = (fit->pose * model[k] - *observed[k]).squaredNorm();
+      all_sq += r2;
+      ++all_points;
       if (r2 < inlier_bound * inlier_bound) {
         sum_sq += r2;
         ++inliers;
@@ -155,6 +158,7 @@ PoseTrack FitPoseTrack(const SegmentPoints2d& segment, const SpmFitOptions& opti
   // sigma^2 / sum |m_k|^2 and centroid variance sigma^2 / n.
   track.angle_sigma = spread > 0.0 ? point_sigma / std::sqrt(spread) : 0.0;
   track.shift_sigma = point_sigma / std::sqrt(static_cast<double>(most));
+  track.rms = all_points > 0 ? std::sqrt(all_sq / static_cast<double>(all_points)) : 0.0;
   return track;
 }
 

@@ -242,6 +242,44 @@ TEST(CliSkeleton, BalletGivesABvhAReportAndAGltf) {
   EXPECT_TRUE(std::filesystem::exists(gltf));
 }
 
+// --model picks the pose model the tree is found with; the report says which each segment got.
+TEST(CliSkeleton, ModelsAndWeights) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::string trc = (shared / "samples/trc/MOTEK/ballet_reduced.trc").string();
+  const std::string bvh = dir.File("b.bvh"), report = dir.File("r.json");
+  // The paper's 2-D SPM: MI weights, joints still from the 3-D fits.
+  CliRun run = Cli("-q skeleton " + trc + " --markerset cmu41 --model spm --view xy -o " + bvh + " --json " + report);
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  nlohmann::json json = ReadJson(report);
+  EXPECT_EQ(json["model"], "spm");
+  EXPECT_EQ(json["weights"], "mi");
+  EXPECT_EQ(json["edges"].size(), 14u);
+  EXPECT_EQ(json["segment_fits"]["Head"]["model"], "spm");
+  EXPECT_GT(json["segment_fits"]["Head"]["fit_rms_mm"].get<double>(), 0.0);
+  EXPECT_EQ(json["segment_fits"]["Thigh_L"]["skeleton_model"], "axis");
+  // Joint weights need 3-D poses.
+  run = Cli("skeleton " + trc + " --markerset cmu41 --model spm --weights joint -o " + dir.File("x.bvh"));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.out.find("needs 3-D poses"), std::string::npos) << run.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("x.bvh")));
+  // Rigid only: the 2-marker thighs are left out, with a warning; every other segment is rigid.
+  run = Cli("skeleton " + trc + " --markerset cmu41 --model rigid -o " + bvh + " --json " + report);
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  EXPECT_NE(run.out.find("segment Thigh_L left out: fewer than 3"), std::string::npos) << run.out;
+  json = ReadJson(report);
+  EXPECT_EQ(json["segments"].size(), 13u);
+  for (const auto& [name, fit] : json["segment_fits"].items()) EXPECT_EQ(fit["model"], "rigid") << name;
+  // MI of 3-D relative motion.
+  run = Cli("-q skeleton " + trc + " --markerset cmu41 --weights mi -o " + bvh + " --json " + report);
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  json = ReadJson(report);
+  EXPECT_EQ(json["model"], "auto");
+  EXPECT_EQ(json["weights"], "mi");
+  EXPECT_EQ(json["segment_fits"]["Shank_L"]["model"], "rigid");
+  EXPECT_EQ(json["mi"].size(), 15u);
+}
+
 TEST(CliSkeleton, AStaticTPoseIsTooLittleMotion) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;

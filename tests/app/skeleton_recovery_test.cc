@@ -9,6 +9,7 @@
 #include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
 #include "libtopo/recovered_skeleton.h"
+#include "libtopo/rigid_mutual_information.h"
 #include "libtopo/topology.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/recording_file.h"
@@ -87,6 +88,27 @@ INSTANTIATE_TEST_SUITE_P(
                       MarkerCase{"c3d/PiG/PiG_Motion-FlatFoot-Hole.c3d", "plugin-gait"},
                       MarkerCase{"c3d/PiG/PiG_Motion3_FF.c3d", "plugin-gait"}));
 
+// The paper's MI carried to 3-D (--weights mi) on the same recordings: what it gets now, below
+// the joint weight. Measured: 49 of 62 edges over the five, no tree exact; the misses are hips
+// and shoulders, where limbs swing a lot in the world and so share much with everything.
+TEST(AnatomicalTopology, RigidMutualInformationGetsMostEdges) {
+  REQUIRE_SHARED_DATA(shared);
+  size_t right = 0, total = 0;
+  for (const MarkerCase& c : {MarkerCase{"trc/MOTEK/ballet_reduced.trc", "cmu41"}, MarkerCase{"cmu/01_01.c3d", "cmu41"},
+                              MarkerCase{"c3d/PiG/PiG_Motion-FlatFoot-Full.c3d", "plugin-gait"},
+                              MarkerCase{"c3d/PiG/PiG_Motion-FlatFoot-Hole.c3d", "plugin-gait"},
+                              MarkerCase{"c3d/PiG/PiG_Motion3_FF.c3d", "plugin-gait"}}) {
+    const Recovered r = RecoverFromMarkers((shared / "samples" / c.file).string(), c.markerset);
+    const topo::Topology tree =
+        topo::TreeFromWeights(r.topology.segments, topo::RigidMutualInformationMatrix(r.tracks));
+    const std::set<Edge> expected = ExpectedOver(r.topology.segments);
+    for (const Edge& e : Edges(tree)) right += expected.count(e);
+    total += expected.size();
+  }
+  EXPECT_EQ(total, 62u);
+  EXPECT_GE(right, 47u);
+}
+
 TEST(SkeletonExport, BvhFollowsTheJointChainWithConstantBones) {
   REQUIRE_SHARED_DATA(shared);
   const Recovered r = RecoverFromMarkers((shared / "samples/trc/MOTEK/ballet_reduced.trc").string(), "cmu41");
@@ -119,9 +141,16 @@ TEST(SkeletonExport, BvhFollowsTheJointChainWithConstantBones) {
   }
   EXPECT_LT(worst, 1.0);
   // And the chain stays near what each joint's own segments say: a few marker-noise widths.
+  const topo::JointChainSummary summary = topo::SummariseJointChain(skeleton);
+  EXPECT_EQ(summary.deviation_rms[0], 0.0);  // the root's joint is its own origin
   for (size_t s = 1; s < skeleton.names.size(); ++s) {
-    EXPECT_LT(topo::JointDeviation(skeleton, s), 60.0) << skeleton.names[s];
+    EXPECT_LT(summary.deviation_rms[s], 60.0) << skeleton.names[s];
+    EXPECT_GT(summary.deviation_rms[s], 0.0) << skeleton.names[s];  // noisy centres: never exact
   }
+  // The mean chained position is the mean over frames of JointPositions.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (size_t t = 0; t < back.num_frames; ++t) mean += topo::JointPositions(skeleton, t)[3];
+  EXPECT_LT((mean / static_cast<double>(back.num_frames) - summary.mean_position[3]).norm(), 1e-9);
 }
 
 // BVH clips: the joints' known rigid motion gives back the file's own hierarchy.

@@ -19,6 +19,7 @@ struct PoseTrack {
   // (length units), from the fit residuals; they set what motion is indistinguishable from noise.
   double angle_sigma = 0.0;
   double shift_sigma = 0.0;
+  double rms = 0.0;  // root mean square point residual over every fitted frame (length units)
 };
 
 }  // namespace topo

@@ -39,8 +39,13 @@ RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
 // this chain sits from the centre each segment's own markers put it at.
 std::vector<Eigen::Vector3d> JointPositions(const RecoveredSkeleton& skeleton, size_t t);
 
-// The rms over frames of the distance between segment s's chained joint position and the
-// centre as its parent's pose carries it (0 for the root).
-double JointDeviation(const RecoveredSkeleton& skeleton, size_t s);
+// Per segment, over all frames (the chain computed once a frame): the mean chained joint
+// position, and the rms distance between it and the centre as the parent's pose carries it
+// (0 for the root).
+struct JointChainSummary {
+  std::vector<Eigen::Vector3d> mean_position;
+  std::vector<double> deviation_rms;
+};
+JointChainSummary SummariseJointChain(const RecoveredSkeleton& skeleton);
 
 }  // namespace topo

@@ -1,0 +1,62 @@
+// The paper's mutual information carried to 3-D rigid motion (Taycher et al. 2002, Eqs. 10-16
+// with 3-D poses in place of 2-D SPMs).
+//
+// What the kernel compares. In 2-D the Eq. 14 kernel puts two rotations close when their centres
+// of rotation are close, so that a joint, whose relative motions all turn about one point, gives
+// a concentrated density and a low entropy. A 3-D rotation has an axis, not a centre; what a ball
+// joint's relative motions share is a point on every axis, with no slide along any. So K_R
+// compares two rotations g1, g2 (angles theta_k, s_k = 2 sin(theta_k / 2)) by
+//     d²(g1, g2) = min_x |g1 x - x|² / s1² + |g2 x - x|² / s2²,
+// which for pure rotations is the least summed squared distance of a point from both axes (zero
+// when they meet) and adds (slide / s)² for a screw. Condition 4 and the noise follow the 2-D
+// estimator: a motion whose angle is within rotation_sigmas of the pair's rotation noise is no
+// rotation; a translation if its shift exceeds shift_sigmas of the shift noise (K_T: a Gaussian
+// on the axis of translation, both ways one axis), else the identity atom. Bandwidths: Silverman's
+// rule in 3 dimensions on a robust scale. The Eq. 12 correction carried to 3-D: a twist
+// xi = theta (omega, v) has |det d xi / d tau| = theta^5, so H(xi) = H(tau) + 5 E[log theta]
+// over the rotations.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "libtopo/rigid_fit.h"
+
+namespace topo {
+
+struct RigidMutualInformationOptions {
+  // Frames used, evenly spread: the estimator is quadratic in them.
+  size_t max_frames = 400;
+  size_t min_common_frames = 10;
+  double rotation_sigmas = 2.0;  // as the 2-D estimator's defaults
+  double shift_sigmas = 0.6;
+  double min_centre_bandwidth = 1e-6;     // length units
+  double min_direction_bandwidth = 1e-3;  // radians
+  bool jacobian = true;  // the Eq. 12 term
+};
+
+// Pose noise of a fitted track, from its marker residual and marker layout: the standard
+// deviation of one pose's rotation angle (radians) and of its origin (length units).
+struct PoseNoise {
+  double angle = 0.0;
+  double shift = 0.0;
+};
+PoseNoise RigidPoseNoise(const RigidTrack& track);
+
+// d²(g1, g2) above; both must turn (theta > 0).
+double SharedCentreDistanceSq(const Eigen::Isometry3d& g1, const Eigen::Isometry3d& g2);
+
+// H(xi) of a set of motions (each against the first frame) under the kernel above, given the
+// noise of one motion; leave-one-out (Eq. 13). Requires at least 2 motions.
+double RigidMotionEntropy(const std::vector<Eigen::Isometry3d>& motions, const PoseNoise& noise,
+                          const RigidMutualInformationOptions& options = {});
+
+// I(M_i; M_j) = H(xi_j) - H(xi_j|i) (Eqs. 10-11), averaged over both directions: motions from the
+// first frame in the world (Eq. 15) and in the other segment's frame (Eq. 16). Pairs with fewer
+// than min_common_frames common frames get the matrix's lowest value minus 1. Zero diagonal.
+Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& tracks,
+                                             const RigidMutualInformationOptions& options = {});
+
+}  // namespace topo
