@@ -42,7 +42,7 @@ std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack&
     }
     std::vector<double> sorted = residuals;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double scale = std::max(2.0 * sorted[sorted.size() / 2], 1e-9);
+    const double scale = std::max(options.huber_scale * sorted[sorted.size() / 2], 1e-9);
     for (size_t k = 0; k < frames.size(); ++k) {
       weights[k] = residuals[k] <= scale ? 1.0 : scale / residuals[k];  // Huber
     }
@@ -51,9 +51,14 @@ std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack&
   joint.in_a = x.head<3>();
   joint.in_b = x.tail<3>();
   joint.frames = frames.size();
-  double sum_sq = 0.0;
-  for (const double r : residuals) sum_sq += r * r;
-  joint.rms = std::sqrt(sum_sq / static_cast<double>(frames.size()));
+  // The rms under the loss's weights: frames the loss discounts (a segment fitted from fewer
+  // markers that frame, a swapped marker) count as little in the weight as in the fit.
+  double sum_sq = 0.0, sum_weights = 0.0;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    sum_sq += weights[k] * residuals[k] * residuals[k];
+    sum_weights += weights[k];
+  }
+  joint.rms = std::sqrt(sum_sq / sum_weights);
   const Eigen::Matrix3d first = a.poses[frames[0]]->linear().transpose() * b.poses[frames[0]]->linear();
   double angle_sq = 0.0;
   for (const size_t t : frames) {

@@ -217,8 +217,8 @@ TEST(BvhTopology, GroundRootAndLockedJointsAreSetAside) {
 
 // The virtual-marker experiment (see 'mocaptopo virtual-markers'): floors on what the main job
 // recovers now from markers on real motion, 20 placements and noise draws each, to be raised as
-// the weights improve. Measured at 1 mm: dance 399/400 edges (19/20 exact trees), kick 392/400
-// (13/20), run 385/400 (9/20).
+// the weights improve. Measured at 1 mm: dance 399/400 edges (19/20 exact trees), kick 396/400
+// (16/20), run 387/400 (10/20).
 #include "virtual_markers.h"
 
 namespace {
@@ -268,15 +268,15 @@ TEST(VirtualMarkers, DanceClipAtOneMillimetre) {
 TEST(VirtualMarkers, KickClipAtOneMillimetre) {
   REQUIRE_SHARED_DATA(shared);
   int exact = 0;
-  EXPECT_GE(EdgeRate(shared / "samples/bvh/bandai/dataset-1_kick_normal_001.bvh", 1.0, 20, &exact), 0.97);
-  EXPECT_GE(exact, 11);
+  EXPECT_GE(EdgeRate(shared / "samples/bvh/bandai/dataset-1_kick_normal_001.bvh", 1.0, 20, &exact), 0.98);
+  EXPECT_GE(exact, 14);
 }
 
 TEST(VirtualMarkers, RunClipAtOneMillimetre) {
   REQUIRE_SHARED_DATA(shared);
   int exact = 0;
   EXPECT_GE(EdgeRate(shared / "samples/bvh/bandai/dataset-1_run_normal_001.bvh", 1.0, 20, &exact), 0.95);
-  EXPECT_GE(exact, 7);
+  EXPECT_GE(exact, 8);
 }
 
 }  // namespace

@@ -15,7 +15,9 @@ namespace topo {
 struct JointCentre {
   Eigen::Vector3d in_a = Eigen::Vector3d::Zero();  // the centre in segment a's frame
   Eigen::Vector3d in_b = Eigen::Vector3d::Zero();  // ... and in b's
-  double rms = 0.0;     // rms distance between the two over the frames: 0 for a perfect joint
+  // rms distance between the two over the frames, each weighted as the robust loss weighs it:
+  // 0 for a perfect joint
+  double rms = 0.0;
   // How far they turn against each other: the rms angle of the relative rotation away from the
   // first common frame's (radians).
   double rotation_rms = 0.0;
@@ -24,6 +26,10 @@ struct JointCentre {
 
 struct JointFitOptions {
   int robust_iterations = 5;  // reweighting rounds of the Huber loss
+  // The Huber loss's scale, in medians of the residuals. Measured with virtual markers (20
+  // placements on each Bandai clip, 1 mm): 0.5-1 give the most exact trees, 2 loses 1-5 a clip
+  // and 3 more; the shared marker recordings stay exact throughout.
+  double huber_scale = 1.0;
   size_t min_frames = 10;
   // The joint weight credits relative rotation up to this rms angle (radians): a pair that turns
   // less than this cannot show where its joint is, and its small residual says nothing. Measured
@@ -40,7 +46,8 @@ struct JointFitOptions {
 
 // The point fixed in both segments' frames: c_a, c_b minimising sum_t rho(|A_t c_a - B_t c_b|)
 // over the frames both have, by iteratively reweighted least squares under a Huber loss whose
-// scale follows the residuals' median. nullopt with fewer than min_frames common frames.
+// scale follows the residuals' median (huber_scale). nullopt with fewer than min_frames common
+// frames.
 std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack& b,
                                           const JointFitOptions& options = {});
 
