@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "libtopo/joint_centre.h"
+#include "libtopo/rigid_mutual_information.h"
 #include "libtopo/known_motion.h"
 #include "libtopo/spm_fit.h"
 #include "libtopo/topology.h"
@@ -24,6 +25,7 @@ namespace {
 
 struct TopologyArgs {
   std::string input, json, root, figures, dot;
+  std::string weights = "mi";  // BVH input only
   topo::MutualInformationOptions mi;
   topo::SpmFitOptions fit;
 };
@@ -58,7 +60,7 @@ int Report(const TopologyArgs& args, const topo::Topology& topology, nlohmann::j
 }
 
 // A BVH: every joint a rigid segment with its known global motion (the paper's setting); the
-// file's hierarchy is ignored and recovered with the joint-centre weights.
+// file's hierarchy is ignored and recovered with the joint-centre weights or the 3-D MI.
 int RunBvhTopology(const TopologyArgs& args) {
   mocap::Skeleton skeleton;
   try {
@@ -81,11 +83,13 @@ int RunBvhTopology(const TopologyArgs& args) {
     spdlog::error("--root {}: no such segment", args.root);
     return kExitBadInput;
   }
-  spdlog::info("joint fits over {} segment pairs", names.size() * (names.size() - 1) / 2);
-  const topo::Topology topology =
-      topo::TreeFromWeights(names, topo::JointWeights(bodies.tracks).weight, root);
+  spdlog::info("{} over {} segment pairs", args.weights == "mi" ? "3-D MI" : "joint fits",
+               names.size() * (names.size() - 1) / 2);
+  const Eigen::MatrixXd weights = args.weights == "mi" ? topo::RigidMutualInformationMatrix(bodies.tracks)
+                                                       : topo::JointWeights(bodies.tracks).weight;
+  const topo::Topology topology = topo::TreeFromWeights(names, weights, root);
   nlohmann::json json = TopologyToJson(topology);
-  json["weights"] = "joint";
+  json["weights"] = args.weights;
   json["notes"] = bodies.notes;
   // Seen from the front (BVH's x and y): bone ends as markers, segment origins as joints.
   std::vector<StickFrame> frames;
@@ -196,7 +200,7 @@ void AddTopologyCommand(CLI::App& cli, int* exit_code) {
                   "Points file (points2d CSV, as 'synth' writes), or a BVH: its joints become rigid "
                   "segments with their known motion, a ground-projection root is left out, joints "
                   "that never move against their parent are merged, and the hierarchy is recovered "
-                  "from joint-centre weights (the file's own is ignored)")
+                  "with --weights (the file's own is ignored)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--json", args->json,
@@ -206,6 +210,13 @@ void AddTopologyCommand(CLI::App& cli, int* exit_code) {
                   "Write mi.svg/png (the weight matrix), tree.svg/png (the tree) and frames.svg/png "
                   "(the points and the tree at three frames) here");
   cmd->add_option("--dot", args->dot, "Write the tree in Graphviz DOT");
+  cmd->add_option("--weights", args->weights,
+                  "BVH input: mi (default: the paper's MI carried to 3-D relative motion; with the "
+                  "known motion of a BVH it recovers every shared Bandai hierarchy and 24 of 26 "
+                  "CMU 01_01 edges) or joint (the joint-centre residual: 23 of 26). Points2d "
+                  "input always uses the paper's 2-D MI")
+      ->check(CLI::IsMember({"joint", "mi"}))
+      ->capture_default_str();
   cmd->add_option("--rotation-sigmas", args->mi.rotation_sigmas,
                   "A motion whose rotation is within this many noise standard deviations of none "
                   "counts as a translation (the noise is measured from the pose-fit residuals)")

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.h"
+#include "libtopo/rigid_mutual_information.h"
 #include "marker_topology.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
@@ -15,6 +16,7 @@ namespace {
 struct VirtualArgs {
   std::string clip;
   int seeds = 20;
+  std::string weights = "joint";
   VirtualMarkerOptions options;
 };
 
@@ -30,8 +32,11 @@ int RunVirtualMarkers(const VirtualArgs& args) {
   size_t edges_right = 0, edges_total = 0;
   for (int seed = 1; seed <= args.seeds; ++seed) {
     const VirtualMarkerSet set = MakeVirtualMarkers(clip, args.options, static_cast<std::uint64_t>(seed));
-    const MarkerTopology recovered =
-        RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
+    MarkerTopology recovered = RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
+    if (args.weights == "mi") {
+      recovered.topology = topo::TreeFromWeights(recovered.topology.segments,
+                                                 topo::RigidMutualInformationMatrix(recovered.tracks));
+    }
     std::set<std::set<std::string>> found;
     const topo::Topology& t = recovered.topology;
     for (const auto& e : t.edges) found.insert({t.segments[e.parent], t.segments[e.child]});
@@ -42,7 +47,7 @@ int RunVirtualMarkers(const VirtualArgs& args) {
     edges_total += set.truth.size();
     spdlog::info("seed {}: {} of {} edges ({} mm a unit)", seed, right, set.truth.size(), set.mm_per_unit);
   }
-  std::cout << args.clip << ": noise " << args.options.noise_mm << " mm, " << args.options.missing * 100
+  std::cout << args.clip << ": " << args.weights << " weights, noise " << args.options.noise_mm << " mm, " << args.options.missing * 100
             << " % missing: exact tree " << exact << " / " << args.seeds << ", edges " << edges_right
             << " / " << edges_total << "\n";
   return kExitOk;
@@ -61,6 +66,9 @@ void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code) {
   cmd->add_option("CLIP", args->clip, "BVH clip")->required()->check(CLI::ExistingFile);
   cmd->add_option("--seeds", args->seeds, "Marker placements and noise draws (seeds 1..N)")
       ->capture_default_str()->check(CLI::Range(1, 10000));
+  cmd->add_option("--weights", args->weights, "Edge weights, as skeleton's: joint or mi (3-D)")
+      ->check(CLI::IsMember({"joint", "mi"}))
+      ->capture_default_str();
   cmd->add_option("--noise", args->options.noise_mm, "Marker noise, mm")->capture_default_str()->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--missing", args->options.missing, "Fraction of samples dropped")->capture_default_str()->check(CLI::Range(0.0, 0.9));
   cmd->callback([args, exit_code] { *exit_code = RunVirtualMarkers(*args); });

@@ -321,6 +321,11 @@ TEST(CliTopology, BvhClipGivesItsHierarchyWithoutTheGroundRoot) {
   EXPECT_EQ(t["root"], "Hips");
   EXPECT_EQ(t["edges"].size(), 20u);
   EXPECT_FALSE(t["notes"].empty());
+  EXPECT_EQ(t["weights"], "mi");
+  const CliRun joint = Cli("-q topology " + (shared / "samples/bvh/bandai/dataset-1_run_normal_001.bvh").string() +
+                           " --weights joint --json " + json);
+  ASSERT_EQ(joint.exit_code, 0) << joint.out;
+  EXPECT_EQ(ReadJson(json)["weights"], "joint");
 }
 
 }  // namespace

@@ -156,13 +156,16 @@ TEST(SkeletonExport, BvhFollowsTheJointChainWithConstantBones) {
 // BVH clips: the joints' known rigid motion gives back the file's own hierarchy.
 class BvhTopology : public ::testing::TestWithParam<const char*> {};
 
-// The recovered tree's edges and the file's own (after the ground root and merges).
-std::pair<std::set<Edge>, std::set<Edge>> RecoveredAndTrue(const std::filesystem::path& file) {
+// The recovered tree's edges and the file's own (after the ground root and merges), under the
+// 3-D MI (the default for BVH input) or the joint weight.
+std::pair<std::set<Edge>, std::set<Edge>> RecoveredAndTrue(const std::filesystem::path& file, bool mi) {
   const mocap::Skeleton skeleton = mocap::ReadBvh(file.string());
   const topo::PreparedBodies bodies = topo::PrepareKnownMotion(app::KnownBodies(skeleton));
   std::vector<std::string> names;
   for (const auto& t : bodies.tracks) names.push_back(t.name);
-  const topo::Topology topology = topo::TreeFromWeights(names, topo::JointWeights(bodies.tracks).weight);
+  const Eigen::MatrixXd weights =
+      mi ? topo::RigidMutualInformationMatrix(bodies.tracks) : topo::JointWeights(bodies.tracks).weight;
+  const topo::Topology topology = topo::TreeFromWeights(names, weights);
   std::set<Edge> truth;
   for (size_t s = 0; s < names.size(); ++s) {
     if (bodies.file_parent[s] >= 0) truth.insert({names[bodies.file_parent[s]], names[s]});
@@ -172,8 +175,10 @@ std::pair<std::set<Edge>, std::set<Edge>> RecoveredAndTrue(const std::filesystem
 
 TEST_P(BvhTopology, RecoversTheFilesOwnHierarchy) {
   REQUIRE_SHARED_DATA(shared);
-  const auto [recovered, truth] = RecoveredAndTrue(shared / "samples" / GetParam());
-  EXPECT_EQ(recovered, truth);
+  for (const bool mi : {true, false}) {
+    const auto [recovered, truth] = RecoveredAndTrue(shared / "samples" / GetParam(), mi);
+    EXPECT_EQ(recovered, truth) << (mi ? "mi" : "joint");
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -185,16 +190,19 @@ INSTANTIATE_TEST_SUITE_P(
                       "bvh/bandai/dataset-1_walk_normal_001.bvh",
                       "bvh/bandai/dataset-1_walk_normal_002.bvh"));
 
-// Not yet the whole tree: in this walk the elbows barely bend, so upper arm and hand look
-// jointed about as well as upper arm and forearm, and the chest's two spine joints swap. A
-// floor on what is recovered now (23 of 26 edges), to be raised when the weight improves.
+// Not yet the whole tree. In this clip the forearm turns against the upper arm almost only about
+// its own long axis, so the wrist is as fixed in the upper arm as the elbow is and the motion
+// cannot tell upper arm-hand from upper arm-forearm; the joint weight also swaps the chest's two
+// spine joints. Floors on what is recovered now (MI 24 of 26 edges, joint 23).
 TEST(BvhTopology, Cmu0101RecoversMostOfItsHierarchy) {
   REQUIRE_SHARED_DATA(shared);
-  const auto [recovered, truth] = RecoveredAndTrue(shared / "samples/cmu/01_01.bvh");
-  size_t correct = 0;
-  for (const Edge& e : truth) correct += recovered.count(e);
-  EXPECT_EQ(truth.size(), 26u);
-  EXPECT_GE(correct, 23u);
+  for (const bool mi : {true, false}) {
+    const auto [recovered, truth] = RecoveredAndTrue(shared / "samples/cmu/01_01.bvh", mi);
+    size_t correct = 0;
+    for (const Edge& e : truth) correct += recovered.count(e);
+    EXPECT_EQ(truth.size(), 26u);
+    EXPECT_GE(correct, mi ? 24u : 23u) << (mi ? "mi" : "joint");
+  }
 }
 
 TEST(BvhTopology, GroundRootAndLockedJointsAreSetAside) {
