@@ -1,6 +1,5 @@
 // Reading the largest shared C3D and BVH files (and a TRC): parse throughput in MB/s, from
 // bytes already in memory so that the disk is not what is measured.
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -10,13 +9,9 @@
 #include "mocap_io/bvh.h"
 #include "mocap_io/c3d.h"
 #include "mocap_io/trc.h"
+#include "shared_samples.h"
 
 namespace {
-
-std::filesystem::path Shared() {
-  const char* env = std::getenv("MOCAP_SHARED");
-  return env && *env ? env : MOCAPTOPO_DEFAULT_SHARED;
-}
 
 std::string Slurp(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -24,7 +19,7 @@ std::string Slurp(const std::filesystem::path& path) {
 }
 
 void BM_ParseC3d(benchmark::State& state, const char* file) {
-  const std::string bytes = Slurp(Shared() / "samples/c3d" / file);
+  const std::string bytes = Slurp(SharedSamples() / "c3d" / file);
   if (bytes.empty()) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
   const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
   for (auto _ : state) benchmark::DoNotOptimize(mocap::ParseC3d({data, bytes.size()}, file));
@@ -35,7 +30,7 @@ BENCHMARK_CAPTURE(BM_ParseC3d, FunctionalLHip, "others/FunctionalLHip.c3d")->Uni
 BENCHMARK_CAPTURE(BM_ParseC3d, Cmu0101, "../cmu/01_01.c3d")->Unit(benchmark::kMillisecond);
 
 void BM_ParseBvh(benchmark::State& state, const char* file) {
-  const std::string text = Slurp(Shared() / "samples/bvh/bandai" / file);
+  const std::string text = Slurp(SharedSamples() / "bvh/bandai" / file);
   if (text.empty()) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
   for (auto _ : state) benchmark::DoNotOptimize(mocap::ParseBvh(text, file));
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * text.size()));
@@ -43,7 +38,7 @@ void BM_ParseBvh(benchmark::State& state, const char* file) {
 BENCHMARK_CAPTURE(BM_ParseBvh, DanceShort, "dataset-1_dance-short_normal_001.bvh")->Unit(benchmark::kMillisecond);
 
 void BM_ParseTrc(benchmark::State& state, const char* file) {
-  const std::string text = Slurp(Shared() / "samples/trc" / file);
+  const std::string text = Slurp(SharedSamples() / "trc" / file);
   if (text.empty()) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
   for (auto _ : state) benchmark::DoNotOptimize(mocap::ParseTrc(text, file));
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * text.size()));

@@ -1,0 +1,74 @@
+// The main job's stages on the largest shared marker recording, CMU 01_01.c3d (2751 frames, 41
+// markers, 15 segments with the cmu41 preset): 3-D pose fits, the joint weights of every pair,
+// the 3-D MI of every pair, and the whole topology recovery.
+#include <benchmark/benchmark.h>
+
+#include "libtopo/joint_centre.h"
+#include "libtopo/rigid_mutual_information.h"
+#include "marker_topology.h"
+#include "mocap_io/recording_file.h"
+#include "mocap_io/segment_map.h"
+#include "segment_points.h"
+#include "shared_samples.h"
+
+namespace {
+
+struct Cmu0101 {
+  mocap::MarkerRecording recording;
+  mocap::ResolvedSegments segments;
+};
+
+const Cmu0101* LoadCmu0101() {
+  static const Cmu0101* loaded = [] () -> Cmu0101* {
+    const auto path = SharedSamples() / "cmu/01_01.c3d";
+    if (!std::filesystem::exists(path)) return nullptr;
+    auto* data = new Cmu0101{mocap::LoadRecording(path.string()).recording, {}};
+    data->segments = mocap::ResolveSegments(mocap::SegmentMapPreset("cmu41"), data->recording);
+    return data;
+  }();
+  return loaded;
+}
+
+std::vector<topo::RigidTrack> FitAll(const Cmu0101& data) {
+  std::vector<topo::RigidTrack> tracks;
+  for (const auto& segment : app::SegmentMarkers(data.recording, data.segments)) {
+    tracks.push_back(topo::FitRigidTrack(segment));
+  }
+  return tracks;
+}
+
+void BM_RigidPoseFits(benchmark::State& state) {
+  const Cmu0101* data = LoadCmu0101();
+  if (!data) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
+  for (auto _ : state) benchmark::DoNotOptimize(FitAll(*data));
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(data->recording.NumFrames() * data->segments.segments.size()));
+}
+BENCHMARK(BM_RigidPoseFits)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_JointWeights(benchmark::State& state) {
+  const Cmu0101* data = LoadCmu0101();
+  if (!data) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
+  const auto tracks = FitAll(*data);
+  for (auto _ : state) benchmark::DoNotOptimize(topo::JointWeights(tracks));
+}
+BENCHMARK(BM_JointWeights)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RigidMutualInformation(benchmark::State& state) {
+  const Cmu0101* data = LoadCmu0101();
+  if (!data) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
+  const auto tracks = FitAll(*data);
+  topo::RigidMutualInformationOptions options;
+  options.max_frames = static_cast<size_t>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(topo::RigidMutualInformationMatrix(tracks, options));
+  state.counters["frames"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_RigidMutualInformation)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RecoverMarkerTopology(benchmark::State& state) {
+  const Cmu0101* data = LoadCmu0101();
+  if (!data) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
+  for (auto _ : state) benchmark::DoNotOptimize(app::RecoverMarkerTopology(data->recording, data->segments));
+}
+BENCHMARK(BM_RecoverMarkerTopology)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
