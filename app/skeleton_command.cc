@@ -127,6 +127,9 @@ int RunSkeleton(const SkeletonArgs& args) {
       RecoverMarkerTopology(rec, resolved, args.root.empty() ? "Pelvis" : args.root, fit_options);
   const std::vector<topo::RigidTrack>& tracks = recovered.tracks;
   for (const auto& t : tracks) {
+    if (args.model == "rigid" && t.model != topo::RigidModel::kRigid) {
+      spdlog::warn("segment {}: never 3 of its markers in one frame, so only its axis is posed", t.name);
+    }
     const size_t posed = static_cast<size_t>(std::count_if(t.poses.begin(), t.poses.end(), [](const auto& p) { return p.has_value(); }));
     spdlog::info("segment {:<11} model {:<5} fit rms {:.2f} mm, {} of {} frames posed", t.name,
                  topo::ToString(t.model), t.rms, posed, t.poses.size());

@@ -7,8 +7,8 @@
 
 #include "commands.h"
 #include "libtopo/joint_centre.h"
-#include "libtopo/rigid_mutual_information.h"
 #include "libtopo/known_motion.h"
+#include "libtopo/rigid_mutual_information.h"
 #include "libtopo/spm_fit.h"
 #include "libtopo/topology.h"
 #include "mocap_io/io_error.h"

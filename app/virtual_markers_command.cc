@@ -47,8 +47,8 @@ int RunVirtualMarkers(const VirtualArgs& args) {
     edges_total += set.truth.size();
     spdlog::info("seed {}: {} of {} edges ({} mm a unit)", seed, right, set.truth.size(), set.mm_per_unit);
   }
-  std::cout << args.clip << ": " << args.weights << " weights, noise " << args.options.noise_mm << " mm, " << args.options.missing * 100
-            << " % missing: exact tree " << exact << " / " << args.seeds << ", edges " << edges_right
+  std::cout << args.clip << ": " << args.weights << " weights, noise " << args.options.noise_mm << " mm, "
+            << args.options.missing * 100 << " % missing: exact tree " << exact << " / " << args.seeds << ", edges " << edges_right
             << " / " << edges_total << "\n";
   return kExitOk;
 }
