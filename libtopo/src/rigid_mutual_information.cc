@@ -170,6 +170,8 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
     const Eigen::Isometry3d first_inverse = relative(common[0]).inverse();
     std::vector<Eigen::Isometry3d> motions;
     for (const size_t t : Spread(common, options.max_frames)) motions.push_back(relative(t) * first_inverse);
+    // A relative motion since the first frame carries the noise of four poses: two segments in
+    // two frames, so its standard deviation is sqrt(2) hypot(sigma_i, sigma_j).
     const PoseNoise pair{2.0 * std::hypot(noise[i].angle, noise[j].angle) / std::sqrt(2.0),
                          2.0 * std::hypot(noise[i].shift, noise[j].shift) / std::sqrt(2.0)};
     mi(i, j) = mi(j, i) = 0.5 * (marginal[i] + marginal[j]) - RigidMotionEntropy(motions, pair, options);
