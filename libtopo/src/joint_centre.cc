@@ -86,17 +86,7 @@ PairwiseJoints JointWeights(const std::vector<RigidTrack>& tracks, const JointFi
     w(i, j) = w(j, i) = std::log((displacement + floor) / (joint->rms + floor));
     result.rotation_rms(i, j) = result.rotation_rms(j, i) = joint->rotation_rms;
   });
-  double lowest = 0.0;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (!std::isnan(w(i, j))) lowest = std::min(lowest, w(i, j));
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (std::isnan(w(i, j))) w(i, j) = lowest - 1.0;
-    }
-  }
+  RankUnweighedPairsLowest(w);
   return result;
 }
 

@@ -1,8 +1,12 @@
 // Work over every unordered pair of N items, spread over the machine's cores.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace topo {
 
@@ -16,6 +20,18 @@ void ForEachPairInParallel(int n, F&& f) {
   }
 #pragma omp parallel for schedule(dynamic)
   for (size_t p = 0; p < pairs.size(); ++p) f(pairs[p].first, pairs[p].second);
+}
+
+// Pairs left NaN (too few common frames to weigh) get the matrix's lowest weight (or 0, when
+// that is lower) minus 1, so that a spanning tree takes them only when nothing else connects.
+inline void RankUnweighedPairsLowest(Eigen::MatrixXd& weights) {
+  double lowest = 0.0;
+  for (const double w : weights.reshaped()) {
+    if (!std::isnan(w)) lowest = std::min(lowest, w);
+  }
+  for (double& w : weights.reshaped()) {
+    if (std::isnan(w)) w = lowest - 1.0;
+  }
 }
 
 }  // namespace topo

@@ -176,13 +176,8 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
                          2.0 * std::hypot(noise[i].shift, noise[j].shift) / std::sqrt(2.0)};
     mi(i, j) = mi(j, i) = 0.5 * (marginal[i] + marginal[j]) - RigidMotionEntropy(motions, pair, options);
   });
-  double lowest = 0.0;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (!std::isnan(mi(i, j))) lowest = std::min(lowest, mi(i, j));
-    }
-  }
-  return mi.unaryExpr([&](double v) { return std::isnan(v) ? lowest - 1.0 : v; });
+  RankUnweighedPairsLowest(mi);
+  return mi;
 }
 
 }  // namespace topo
