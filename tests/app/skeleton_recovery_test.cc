@@ -2,6 +2,10 @@
 // forward kinematics follows the recovered joints; BVH clips -> their own hierarchy.
 #include <cmath>
 #include <set>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -202,6 +206,30 @@ TEST(BvhTopology, Cmu0101RecoversMostOfItsHierarchy) {
     for (const Edge& e : truth) correct += recovered.count(e);
     EXPECT_EQ(truth.size(), 26u);
     EXPECT_GE(correct, mi ? 24u : 23u) << (mi ? "mi" : "joint");
+  }
+}
+
+// Why no weight gets the whole tree from this clip: pairs that are not jointed in the file turn
+// against each other about a point fixed in both, as exactly as the file's own joints do. The
+// forearms turn against the upper arms about their own long axis, which holds the wrist still in
+// the upper arm; Spine1 is a point, so Spine turns against Neck about it; the thumb and the finger
+// base both start at the hand's end. The motion alone cannot choose between these and the truth.
+TEST(BvhTopology, Cmu0101HasFalsePairsThatAreExactJoints) {
+  REQUIRE_SHARED_DATA(shared);
+  const topo::PreparedBodies bodies =
+      topo::PrepareKnownMotion(app::KnownBodies(mocap::ReadBvh((shared / "samples/cmu/01_01.bvh").string())));
+  auto track = [&](const std::string& name) -> const topo::RigidTrack& {
+    for (const auto& t : bodies.tracks) {
+      if (t.name == name) return t;
+    }
+    throw std::runtime_error("no segment " + name);
+  };
+  for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
+           {"LeftArm", "LeftHand"}, {"RightArm", "RightHand"}, {"Spine", "Neck"}, {"RightFingerBase", "RThumb"}}) {
+    const auto joint = topo::FitJointCentre(track(a), track(b));
+    ASSERT_TRUE(joint.has_value()) << a << "-" << b;
+    EXPECT_GT(joint->rotation_rms, 0.3) << a << "-" << b;  // they do turn against each other ...
+    EXPECT_LT(joint->rms, 1e-5) << a << "-" << b;          // ... about a point fixed in both
   }
 }
 
