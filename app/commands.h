@@ -7,7 +7,8 @@ namespace app {
 
 // Exit codes shared by the subcommands.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitBadInput = 1;    // unreadable or malformed input, unwritable output
+// Unreadable or malformed input, a segment map that fits too few markers, unwritable output.
+inline constexpr int kExitBadInput = 1;
 inline constexpr int kExitTooLittle = 3;   // too little data to tell a topology
 
 // Each Add*Command registers a subcommand whose callback stores its exit code in *exit_code.

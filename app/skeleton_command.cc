@@ -107,9 +107,20 @@ int RunSkeleton(const SkeletonArgs& args) {
   spdlog::info("{}: {} frames, {} segments; {} labels in no segment ignored", args.input,
                rec.NumFrames(), resolved.segments.size(), resolved.unknown.size());
   if (resolved.segments.size() < 2) {
-    spdlog::error("{}: a skeleton needs at least 2 segments with markers, found {}", args.input,
-                  resolved.segments.size());
-    return kExitTooLittle;
+    // The file and the map name different markers: say what the file has, so that a map can be
+    // written for it.
+    std::string sample;
+    for (size_t i = 0; i < resolved.unknown.size() && i < 8; ++i) {
+      sample += (i ? ", " : "") + resolved.unknown[i];
+    }
+    if (resolved.unknown.size() > 8) sample += ", ...";
+    spdlog::error("{}: a skeleton needs at least 2 segments with {} of their markers, found {}; {} names "
+                  "markers the file does not have{}{}",
+                  args.input, min_markers, resolved.segments.size(),
+                  args.segments.empty() ? "--markerset " + args.markerset : args.segments,
+                  sample.empty() ? "" : " (its labels: " + sample + ")",
+                  args.segments.empty() ? ": give a segment map for them with --segments MAP.json" : "");
+    return kExitBadInput;
   }
   const topo::JointFitOptions fit_options;
   if (rec.NumFrames() < fit_options.min_frames) {

@@ -280,6 +280,18 @@ TEST(CliSkeleton, ModelsAndWeights) {
   EXPECT_EQ(json["mi"].size(), 15u);
 }
 
+TEST(CliSkeleton, AMarkerSetTheFileDoesNotUseSaysWhatTheFileHas) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const CliRun run = Cli("skeleton " + (shared / "samples/trc/Gait.trc").string() +
+                         " --markerset plugin-gait -o " + dir.File("g.bvh"));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.out.find("found 0"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("its labels: R.Shoulder, R.Offset"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("--segments MAP.json"), std::string::npos) << run.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("g.bvh")));
+}
+
 TEST(CliSkeleton, AStaticTPoseIsTooLittleMotion) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;
