@@ -257,7 +257,8 @@ void AddSkeletonCommand(CLI::App& cli, int* exit_code) {
       "(by default 3-D rigid: Kabsch, then Ceres under a Cauchy loss; segments of 2 markers get "
       "an axis without spin; see --model), weighs every pair of segments, takes the maximum "
       "spanning tree (root Pelvis when present, else the tree's centre), fits each joint's centre as the point fixed "
-      "in both segments' frames (robust least squares over all frames), and writes the hierarchy "
+      "in both segments' frames (robust least squares over all frames, then each frame weighed by "
+      "its predicted pose noise), and writes the hierarchy "
       "with constant bone offsets and the whole motion.");
   cmd->add_option("INPUT", args->input, "C3D or TRC recording of labelled markers")->required()->check(CLI::ExistingFile);
   auto* segments = cmd->add_option("--segments", args->segments,

@@ -1,8 +1,10 @@
 #include "virtual_markers.h"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
+#include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
 #include "rigid_bodies.h"
 
@@ -42,7 +44,13 @@ VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMa
       set.recording.labels.push_back(segment.labels.back());
     }
     set.map.segments.push_back(std::move(segment));
-    if (bodies.file_parent[s] >= 0) set.truth.insert({bodies.tracks[bodies.file_parent[s]].name, track.name});
+    if (bodies.file_parent[s] >= 0) {
+      set.truth.insert({bodies.tracks[bodies.file_parent[s]].name, track.name});
+      // A body's frame has its origin at its joint with its parent.
+      auto& joint = set.true_joints[track.name];
+      joint.parent = bodies.tracks[bodies.file_parent[s]].name;
+      for (const auto& pose : track.poses) joint.place.push_back(pose->translation() * set.mm_per_unit);
+    }
   }
   set.recording.dims = 3;
   set.recording.rate = clip.frame_time > 0 ? 1.0 / clip.frame_time : 0.0;
@@ -64,6 +72,30 @@ VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMa
     }
   }
   return set;
+}
+
+std::map<std::string, double> JointCentreErrors(const VirtualMarkerSet& set, const std::vector<topo::RigidTrack>& tracks) {
+  std::map<std::string, const topo::RigidTrack*> by_name;
+  for (const auto& t : tracks) by_name[t.name] = &t;
+  std::map<std::string, double> errors;
+  for (const auto& [child, joint] : set.true_joints) {
+    if (!by_name.count(child) || !by_name.count(joint.parent)) continue;
+    const topo::RigidTrack& a = *by_name[joint.parent];
+    const topo::RigidTrack& b = *by_name[child];
+    const auto centre = topo::LocateJoint(a, b);
+    if (!centre) continue;
+    const std::vector<Eigen::Vector3d>& truth = joint.place;
+    double sum_sq = 0.0;
+    size_t frames = 0;
+    for (size_t t = 0; t < truth.size() && t < a.poses.size() && t < b.poses.size(); ++t) {
+      if (!a.poses[t] || !b.poses[t]) continue;
+      const Eigen::Vector3d fitted = 0.5 * (*a.poses[t] * centre->in_a + *b.poses[t] * centre->in_b);
+      sum_sq += (fitted - truth[t]).squaredNorm();
+      ++frames;
+    }
+    if (frames > 0) errors[child] = std::sqrt(sum_sq / static_cast<double>(frames));
+  }
+  return errors;
 }
 
 }  // namespace app

@@ -3,11 +3,16 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <set>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "mocap_io/marker_recording.h"
 #include "mocap_io/segment_map.h"
+#include "libtopo/rigid_fit.h"
 #include "mocap_io/skeleton.h"
 
 namespace app {
@@ -27,6 +32,12 @@ struct VirtualMarkerSet {
   mocap::MarkerRecording recording;  // millimetres
   mocap::SegmentMap map;             // segment -> its markers
   std::set<std::set<std::string>> truth;  // the clip's own tree, as undirected edges
+  // Each segment but the root, by name: its parent and where their joint is in each frame, mm.
+  struct Joint {
+    std::string parent;
+    std::vector<Eigen::Vector3d> place;
+  };
+  std::map<std::string, Joint> true_joints;
   double mm_per_unit = 1.0;
 };
 
@@ -34,5 +45,11 @@ struct VirtualMarkerSet {
 // markers at random places along and beside its bone. Deterministic for a seed.
 VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMarkerOptions& options,
                                     std::uint64_t seed);
+
+// How far the joint centres fitted from the markers (LocateJoint on the segments' rigid tracks,
+// as skeleton places them) are from the true joints: for each true edge, by its child segment's name, the rms over
+// the frames both segments were posed of the distance between the fitted centre (the mean of its
+// places in the two segments) and the true joint, mm.
+std::map<std::string, double> JointCentreErrors(const VirtualMarkerSet& set, const std::vector<topo::RigidTrack>& tracks);
 
 }  // namespace app

@@ -1,5 +1,9 @@
+#include <algorithm>
+#include <iomanip>
 #include <iostream>
+#include <map>
 #include <set>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -30,6 +34,8 @@ int RunVirtualMarkers(const VirtualArgs& args) {
   }
   int exact = 0;
   size_t edges_right = 0, edges_total = 0;
+  std::vector<double> joint_errors;
+  std::map<std::string, double> error_sum;
   for (int seed = 1; seed <= args.seeds; ++seed) {
     const VirtualMarkerSet set = MakeVirtualMarkers(clip, args.options, static_cast<std::uint64_t>(seed));
     MarkerTopology recovered = RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
@@ -45,11 +51,25 @@ int RunVirtualMarkers(const VirtualArgs& args) {
     exact += right == set.truth.size();
     edges_right += right;
     edges_total += set.truth.size();
+    for (const auto& [joint, error] : JointCentreErrors(set, recovered.tracks)) {
+      joint_errors.push_back(error);
+      error_sum[joint] += error;
+    }
     spdlog::info("seed {}: {} of {} edges ({} mm a unit)", seed, right, set.truth.size(), set.mm_per_unit);
   }
   std::cout << args.clip << ": " << args.weights << " weights, noise " << args.options.noise_mm << " mm, "
             << args.options.missing * 100 << " % missing: exact tree " << exact << " / " << args.seeds << ", edges " << edges_right
             << " / " << edges_total << "\n";
+  if (!joint_errors.empty()) {
+    std::sort(joint_errors.begin(), joint_errors.end());
+    const auto worst = std::max_element(error_sum.begin(), error_sum.end(),
+                                        [](const auto& a, const auto& b) { return a.second < b.second; });
+    std::cout << "joint centres (the true edges' own, fitted as skeleton fits them): rms distance from the true "
+              << "joint, median " << std::fixed << std::setprecision(1)
+              << joint_errors[joint_errors.size() / 2] << " mm, 90th percentile "
+              << joint_errors[joint_errors.size() * 9 / 10] << " mm; farthest on average: " << worst->first << "'s, "
+              << worst->second / args.seeds << " mm\n";
+  }
   return kExitOk;
 }
 
@@ -62,7 +82,8 @@ void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code) {
       "Measure the main job on a BVH clip: put 4 markers on each of its rigid segments at random "
       "places a few centimetres from the bone, add Gaussian noise and drop some samples, recover "
       "the tree as 'skeleton' does, and count how often it is the clip's own (ground root left "
-      "out, locked joints merged). Units are set by taking the hips to stand 0.9 m high.");
+      "out, locked joints merged), and how far the joint centres fitted as 'skeleton' fits them are "
+      "from the clip's own joints. Units are set by taking the hips to stand 0.9 m high.");
   cmd->add_option("CLIP", args->clip, "BVH clip")->required()->check(CLI::ExistingFile);
   cmd->add_option("--seeds", args->seeds, "Marker placements and noise draws (seeds 1..N)")
       ->capture_default_str()->check(CLI::Range(1, 10000));

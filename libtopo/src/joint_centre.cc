@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
+#include <ceres/ceres.h>
 
 #include "pairwise.h"
 
@@ -68,6 +69,124 @@ std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack&
   }
   joint.rotation_rms = std::sqrt(angle_sq / static_cast<double>(frames.size()));
   return joint;
+}
+
+namespace {
+
+// One frame's joint residual whitened by its predicted covariance: L⁻¹ r with L Lᵀ = C_t(c).
+class WhitenedJointResidual {
+ public:
+  WhitenedJointResidual(const Eigen::Isometry3d& pose_a, const PoseCovariance& noise_a,
+                        const Eigen::Isometry3d& pose_b, const PoseCovariance& noise_b)
+      : pose_a_(pose_a), pose_b_(pose_b), noise_a_(noise_a), noise_b_(noise_b) {}
+
+  template <typename T>
+  bool operator()(const T* const centre_a, const T* const centre_b, T* residual) const {
+    using Vector = Eigen::Matrix<T, 3, 1>;
+    using Matrix = Eigen::Matrix<T, 3, 3>;
+    const Vector ca = Eigen::Map<const Vector>(centre_a), cb = Eigen::Map<const Vector>(centre_b);
+    const Matrix ra = pose_a_.linear().cast<T>(), rb = pose_b_.linear().cast<T>();
+    const Vector r = ra * ca + pose_a_.translation().cast<T>() - rb * cb - pose_b_.translation().cast<T>();
+    const Matrix c = ra * AtPoint(noise_a_, ca) * ra.transpose() + rb * AtPoint(noise_b_, cb) * rb.transpose();
+    // Cholesky of the 3x3 covariance, then forward substitution.
+    using std::sqrt;
+    Matrix l = Matrix::Zero();
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        T sum = c(i, j);
+        for (int k = 0; k < j; ++k) sum -= l(i, k) * l(j, k);
+        if (i == j) {
+          if (!(sum > T(0))) return false;
+          l(i, i) = sqrt(sum);
+        } else {
+          l(i, j) = sum / l(j, j);
+        }
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      T sum = r(i);
+      for (int k = 0; k < i; ++k) sum -= l(i, k) * residual[k];
+      residual[i] = sum / l(i, i);
+    }
+    return true;
+  }
+
+ private:
+  template <typename T>
+  static Eigen::Matrix<T, 3, 3> AtPoint(const PoseCovariance& noise, const Eigen::Matrix<T, 3, 1>& q) {
+    const Eigen::Matrix<T, 3, 1> d = q - noise.centroid.cast<T>();
+    Eigen::Matrix<T, 3, 3> cross;
+    cross << T(0), -d.z(), d.y(), d.z(), T(0), -d.x(), -d.y(), d.x(), T(0);
+    return T(noise.centroid_variance) * Eigen::Matrix<T, 3, 3>::Identity() +
+           cross * noise.rotation.cast<T>() * cross.transpose();
+  }
+
+  Eigen::Isometry3d pose_a_, pose_b_;
+  PoseCovariance noise_a_, noise_b_;
+};
+
+// The tie to the least-squares centre: (c - c0) / tie.
+struct CentreTie {
+  template <typename T>
+  bool operator()(const T* const centre_a, const T* const centre_b, T* residual) const {
+    for (int i = 0; i < 3; ++i) {
+      residual[i] = (centre_a[i] - T(start.head<3>()[i])) / T(tie);
+      residual[3 + i] = (centre_b[i] - T(start.tail<3>()[i])) / T(tie);
+    }
+    return true;
+  }
+  Eigen::Matrix<double, 6, 1> start;
+  double tie;
+};
+
+}  // namespace
+
+JointCentre RefineJointCentre(const RigidTrack& a, const RigidTrack& b, const JointCentre& initial,
+                              const JointRefineOptions& options) {
+  if (a.pose_covariance.empty() || b.pose_covariance.empty() || options.tie <= 0) return initial;
+  std::vector<size_t> frames;
+  for (size_t t = 0; t < std::min(a.poses.size(), b.poses.size()); ++t) {
+    if (a.poses[t] && b.poses[t] && a.pose_covariance[t] && b.pose_covariance[t]) frames.push_back(t);
+  }
+  // Noiseless poses: least squares is already exact, and there is nothing to whiten by.
+  const double noise = a.rms + b.rms;
+  if (frames.empty() || !(noise > 1e-9)) return initial;
+  double centre_a[3] = {initial.in_a.x(), initial.in_a.y(), initial.in_a.z()};
+  double centre_b[3] = {initial.in_b.x(), initial.in_b.y(), initial.in_b.z()};
+  ceres::Problem problem;
+  for (const size_t t : frames) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<WhitenedJointResidual, 3, 3, 3>(
+                                 new WhitenedJointResidual(*a.poses[t], *a.pose_covariance[t], *b.poses[t],
+                                                           *b.pose_covariance[t])),
+                             new ceres::HuberLoss(options.huber), centre_a, centre_b);
+  }
+  Eigen::Matrix<double, 6, 1> start;
+  start << initial.in_a, initial.in_b;
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CentreTie, 6, 3, 3>(new CentreTie{start, options.tie}),
+                           nullptr, centre_a, centre_b);
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  if (!summary.IsSolutionUsable()) return initial;
+  JointCentre refined = initial;
+  refined.in_a = Eigen::Map<const Eigen::Vector3d>(centre_a);
+  refined.in_b = Eigen::Map<const Eigen::Vector3d>(centre_b);
+  double sum_sq = 0.0;
+  for (const size_t t : frames) {
+    sum_sq += (*a.poses[t] * refined.in_a - *b.poses[t] * refined.in_b).squaredNorm();
+  }
+  refined.rms = std::sqrt(sum_sq / static_cast<double>(frames.size()));
+  return refined;
+}
+
+std::optional<JointCentre> LocateJoint(const RigidTrack& a, const RigidTrack& b, const JointFitOptions& fit,
+                                       const JointRefineOptions& refine) {
+  const std::optional<JointCentre> joint = FitJointCentre(a, b, fit);
+  if (!joint) return joint;
+  return RefineJointCentre(a, b, *joint, refine);
 }
 
 PairwiseJoints JointWeights(const std::vector<RigidTrack>& tracks, const JointFitOptions& options) {

@@ -51,7 +51,7 @@ RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
     const int parent = index_of[e.parent];
     add(e.child, parent);
     const size_t c = s.names.size() - 1;
-    if (const auto joint = FitJointCentre(tracks[e.parent], tracks[e.child], options)) {
+    if (const auto joint = LocateJoint(tracks[e.parent], tracks[e.child], options)) {
       s.joint[c] = *joint;
       s.origin[c] = joint->in_b;
       s.offset[c] = joint->in_a - s.origin[parent];

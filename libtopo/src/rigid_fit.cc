@@ -1,7 +1,9 @@
 #include "libtopo/rigid_fit.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
@@ -194,7 +196,42 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
     }
   }
   track.rms = count > 0 ? std::sqrt(sum_sq / static_cast<double>(count)) : 0.0;
+  if (track.model == RigidModel::kRigid) {
+    // sigma² from the residual: n markers leave 3n - 6 degrees of freedom to 3n coordinates.
+    const auto n = static_cast<double>(std::count(in_model.begin(), in_model.end(), true));
+    const double sigma_sq = track.rms * track.rms * n / std::max(1.0, 3.0 * n - 6.0);
+    track.pose_covariance.resize(segment.frames.size());
+    for (size_t t = 0; t < segment.frames.size(); ++t) {
+      if (!track.poses[t]) continue;
+      PoseCovariance c;
+      size_t present = 0;
+      for (size_t k = 0; k < ref.size(); ++k) {
+        if (in_model[k] && k < segment.frames[t].size() && segment.frames[t][k]) {
+          c.centroid += track.model_points[k];
+          ++present;
+        }
+      }
+      c.centroid /= static_cast<double>(present);
+      Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+      for (size_t k = 0; k < ref.size(); ++k) {
+        if (in_model[k] && k < segment.frames[t].size() && segment.frames[t][k]) {
+          const Eigen::Vector3d m = track.model_points[k] - c.centroid;
+          inertia += m.squaredNorm() * Eigen::Matrix3d::Identity() - m * m.transpose();
+        }
+      }
+      c.centroid_variance = sigma_sq / static_cast<double>(present);
+      c.rotation = sigma_sq * inertia.inverse();
+      track.pose_covariance[t] = c;
+    }
+  }
   return track;
+}
+
+Eigen::Matrix3d PoseCovariance::AtPoint(const Eigen::Vector3d& q) const {
+  const Eigen::Vector3d d = q - centroid;
+  Eigen::Matrix3d cross;
+  cross << 0, -d.z(), d.y(), d.z(), 0, -d.x(), -d.y(), d.x(), 0;
+  return centroid_variance * Eigen::Matrix3d::Identity() + cross * rotation * cross.transpose();
 }
 
 }  // namespace topo

@@ -1,6 +1,8 @@
 // The main job on the shared recordings: labelled markers -> the anatomical tree -> a BVH whose
 // forward kinematics follows the recovered joints; BVH clips -> their own hierarchy.
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -291,6 +293,31 @@ TEST(VirtualMarkers, MarkersFollowTheirBonesWithTheNoiseAsked) {
   // Without noise the markers are rigid on their segments: every pose fits exactly.
   const app::MarkerTopology r = app::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
   for (const auto& t : r.tracks) EXPECT_LT(t.rms, 1e-6) << t.name;
+}
+
+// The fitted joint centres against the clip's own joints: none off without noise; with noise, the
+// farther the more noise.
+TEST(VirtualMarkers, JointCentreErrorsGrowWithTheNoise) {
+  REQUIRE_SHARED_DATA(shared);
+  const mocap::Skeleton clip = mocap::ReadBvh((shared / "samples/bvh/bandai/dataset-1_punch_normal_001.bvh").string());
+  auto median_error = [&](double noise, int seeds) {
+    std::vector<double> errors;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      app::VirtualMarkerOptions options;
+      options.noise_mm = noise;
+      const app::VirtualMarkerSet set = app::MakeVirtualMarkers(clip, options, static_cast<std::uint64_t>(seed));
+      const app::MarkerTopology r = app::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
+      const std::map<std::string, double> by_joint = app::JointCentreErrors(set, r.tracks);
+      EXPECT_EQ(by_joint.size(), set.truth.size());
+      for (const auto& [joint, error] : by_joint) errors.push_back(error);
+    }
+    std::sort(errors.begin(), errors.end());
+    return errors[errors.size() / 2];
+  };
+  const double exact = median_error(0.0, 1), low = median_error(0.25, 5), high = median_error(2.0, 5);
+  EXPECT_LT(exact, 0.01);
+  EXPECT_GT(low, exact);
+  EXPECT_GT(high, 2.0 * low);
 }
 
 TEST(VirtualMarkers, DanceClipAtOneMillimetre) {

@@ -1,9 +1,11 @@
 // The main job's stages on the largest shared marker recording, CMU 01_01.c3d (2751 frames, 41
 // markers, 15 segments with the cmu41 preset): 3-D pose fits, the joint weights of every pair,
-// the 3-D MI of every pair, and the whole topology recovery.
+// the 3-D MI of every pair, the whole topology recovery, and placing the tree's 14 joints (least
+// squares, then refined by the pose noise).
 #include <benchmark/benchmark.h>
 
 #include "libtopo/joint_centre.h"
+#include "libtopo/recovered_skeleton.h"
 #include "libtopo/rigid_mutual_information.h"
 #include "marker_topology.h"
 #include "mocap_io/recording_file.h"
@@ -70,5 +72,17 @@ void BM_RecoverMarkerTopology(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(app::RecoverMarkerTopology(data->recording, data->segments));
 }
 BENCHMARK(BM_RecoverMarkerTopology)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_BuildSkeleton(benchmark::State& state) {
+  const Cmu0101* data = LoadCmu0101();
+  if (!data) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
+  const app::MarkerTopology recovered = app::RecoverMarkerTopology(data->recording, data->segments);
+  std::vector<topo::DirectedEdge> edges;
+  for (const auto& e : recovered.topology.edges) edges.push_back({e.parent, e.child});
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(topo::BuildSkeleton(recovered.tracks, edges, recovered.topology.root));
+  }
+}
+BENCHMARK(BM_BuildSkeleton)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -1,6 +1,11 @@
 // Joint centres from 3-D rigid motion, and the joint-centre edge weight.
 #include "libtopo/joint_centre.h"
 
+#include <cmath>
+#include <optional>
+#include <random>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "libtopo/topology.h"
@@ -32,6 +37,110 @@ TEST(FitJointCentre, NeedsEnoughCommonFrames) {
   auto tracks = topo_test::RigidChain(2, 40, 3);
   for (size_t t = 0; t < 40; ++t) (t % 2 == 0 ? tracks[0] : tracks[1]).poses[t].reset();
   EXPECT_FALSE(topo::FitJointCentre(tracks[0], tracks[1]));
+}
+
+// Two segments measured by 4 markers each, 1 mm noise: a trunk-like pair that turns only ~0.1 rad
+// against each other about a joint 150 mm from either's markers. Returns their rigid tracks and
+// the joint's true place in each frame.
+struct MarkedPair {
+  std::vector<topo::RigidTrack> tracks;
+  std::vector<Eigen::Vector3d> joint;
+};
+MarkedPair MarkedTrunkPair(std::uint64_t seed, double noise_mm, int frames = 200) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const std::vector<Eigen::Vector3d> markers_a = {{40, 0, 0}, {-40, 10, 0}, {0, -30, 40}, {0, 20, -40}};
+  const std::vector<Eigen::Vector3d> markers_b = {{30, 150, 0}, {-30, 160, 10}, {0, 140, 35}, {5, 170, -30}};
+  const Eigen::Vector3d joint_in_a(0, 150, 0);  // b's frame: at the joint, aligned with a's at rest
+  std::vector<topo::SegmentPoints3d> segments(2);
+  MarkedPair pair;
+  Eigen::Vector3d turn_a(0.3, -0.2, 0.1), turn_b = Eigen::Vector3d::Zero(), place(0, 0, 1000);
+  auto rotation = [](const Eigen::Vector3d& v) {
+    return v.norm() > 0 ? Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  };
+  for (int t = 0; t < frames; ++t) {
+    turn_a += 0.05 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    turn_b = 0.9 * turn_b + 0.03 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    place += 5.0 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
+    a.linear() = rotation(turn_a);
+    a.translation() = place;
+    Eigen::Isometry3d b = a;
+    b.translation() = a * joint_in_a;
+    b.linear() = a.linear() * rotation(turn_b);
+    pair.joint.push_back(b.translation());
+    for (int s = 0; s < 2; ++s) {
+      std::vector<std::optional<Eigen::Vector3d>> seen;
+      for (const Eigen::Vector3d& m : s == 0 ? markers_a : markers_b) {
+        const Eigen::Vector3d at = s == 0 ? a * m : b * (m - joint_in_a);
+        seen.emplace_back(at + noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+      }
+      segments[s].frames.push_back(seen);
+    }
+  }
+  for (const auto& segment : segments) pair.tracks.push_back(topo::FitRigidTrack(segment));
+  return pair;
+}
+
+// rms distance of a fitted centre (as placed by segment a) from the true joint.
+double CentreError(const MarkedPair& pair, const topo::JointCentre& centre) {
+  double sum_sq = 0.0;
+  for (size_t t = 0; t < pair.joint.size(); ++t) {
+    sum_sq += (*pair.tracks[0].poses[t] * centre.in_a - pair.joint[t]).squaredNorm();
+  }
+  return std::sqrt(sum_sq / static_cast<double>(pair.joint.size()));
+}
+
+TEST(RefineJointCentre, WeighingByPoseNoiseComesCloserToTheJoint) {
+  int closer = 0;
+  double least_squares_sum = 0.0, refined_sum = 0.0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const MarkedPair pair = MarkedTrunkPair(seed, 1.0);
+    ASSERT_FALSE(pair.tracks[0].pose_covariance.empty());
+    const auto least_squares = topo::FitJointCentre(pair.tracks[0], pair.tracks[1]);
+    ASSERT_TRUE(least_squares);
+    const topo::JointCentre refined = topo::RefineJointCentre(pair.tracks[0], pair.tracks[1], *least_squares);
+    least_squares_sum += CentreError(pair, *least_squares);
+    refined_sum += CentreError(pair, refined);
+    closer += CentreError(pair, refined) < CentreError(pair, *least_squares);
+  }
+  EXPECT_GE(closer, 15);
+  EXPECT_LT(refined_sum, 0.75 * least_squares_sum);
+}
+
+TEST(RefineJointCentre, LeavesNoiselessOrKnownMotionAlone) {
+  const MarkedPair exact = MarkedTrunkPair(1, 0.0);
+  const auto joint = topo::FitJointCentre(exact.tracks[0], exact.tracks[1]);
+  ASSERT_TRUE(joint);
+  EXPECT_LT(CentreError(exact, *joint), 1e-3);
+  const topo::JointCentre refined = topo::RefineJointCentre(exact.tracks[0], exact.tracks[1], *joint);
+  EXPECT_EQ(refined.in_a, joint->in_a);
+  // Known motion has no pose covariance: nothing to weigh by.
+  const auto chain = topo_test::RigidChain(2, 200, 1, 0.01);
+  const auto chain_joint = topo::FitJointCentre(chain[0], chain[1]);
+  ASSERT_TRUE(chain_joint);
+  EXPECT_EQ(topo::RefineJointCentre(chain[0], chain[1], *chain_joint).in_a, chain_joint->in_a);
+}
+
+TEST(PoseCovariance, PredictsTheScatterOfFittedPoints) {
+  // A point 150 mm from the markers: its fitted place scatters as AtPoint says, within 15 %.
+  const MarkedPair pair = MarkedTrunkPair(3, 1.0, 2000);
+  const topo::RigidTrack& a = pair.tracks[0];
+  const MarkedPair exact = MarkedTrunkPair(3, 0.0, 2000);
+  const Eigen::Vector3d q = exact.tracks[0].poses[0]->inverse() * exact.joint[0];
+  // The noisy fit's frame differs from the exact one's by a fixed offset (the reference frame's
+  // noise), which the mean error in the segment's frame takes out.
+  std::vector<Eigen::Vector3d> error;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double predicted = 0.0;
+  for (size_t t = 0; t < a.poses.size(); ++t) {
+    error.push_back(exact.tracks[0].poses[t]->inverse() * (*a.poses[t] * q) - q);
+    mean += error.back() / static_cast<double>(a.poses.size());
+    predicted += a.pose_covariance[t]->AtPoint(q).trace();
+  }
+  double scatter = 0.0;
+  for (const Eigen::Vector3d& e : error) scatter += (e - mean).squaredNorm();
+  EXPECT_NEAR(scatter / predicted, 1.0, 0.15);
 }
 
 // The joint weight ranks jointed pairs above the rest: the chain's tree, over many seeds, with

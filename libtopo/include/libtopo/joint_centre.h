@@ -51,6 +51,34 @@ struct JointFitOptions {
 std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack& b,
                                           const JointFitOptions& options = {});
 
+// Where the least squares of FitJointCentre goes wrong: the poses are noisy, and the noise they
+// add to |A_t c_a - B_t c_b| grows with the distance of c from each segment's markers, so the
+// least-squares centre of a pair that turns little is pulled towards the markers (24-32 mm on
+// the trunk joints of virtual markers at 1 mm). Generalised least squares weighs each frame's
+// residual by the inverse of its predicted covariance, C_t(c) = A_t P_a,t(c_a) A_tᵀ +
+// B_t P_b,t(c_b) B_tᵀ (PoseCovariance::AtPoint), and minimises sum_t rho(r_tᵀ C_t⁻¹ r_t), C_t
+// moving with c; a weak tie to the least-squares centre holds the directions the motion leaves
+// free (a hinge's axis), where the weighed sum alone would let the centre run off.
+struct JointRefineOptions {
+  // The tie's scale (length units, as the markers). Measured with virtual markers (20 placements
+  // on each of the seven BVH clips, 1 mm): at 10 mm the median joint error falls on every clip
+  // (walk 001 11.6 -> 5.3 mm, punch 10.4 -> 3.7) and the 90th percentile on five; 5 mm helps
+  // CMU's knees but loosens the rest, 30-100 mm let hinge joints run along their axis.
+  double tie = 10.0;
+  double huber = 3.0;  // Huber scale on the whitened residual's norm (a frame's is ~sqrt(3))
+  int max_iterations = 50;
+};
+
+// FitJointCentre's centre refined by generalised least squares as above. Needs both tracks'
+// pose_covariance (3-D rigid fits from markers); returns `initial` unchanged otherwise, and where
+// the poses are noiseless. `rms` is then the plain rms distance at the refined centre.
+JointCentre RefineJointCentre(const RigidTrack& a, const RigidTrack& b, const JointCentre& initial,
+                              const JointRefineOptions& options = {});
+
+// Where skeleton puts a joint: FitJointCentre, then RefineJointCentre.
+std::optional<JointCentre> LocateJoint(const RigidTrack& a, const RigidTrack& b,
+                                       const JointFitOptions& fit = {}, const JointRefineOptions& refine = {});
+
 // The "joint" edge weight of every pair: log(min(rotation_rms, rotation_cap) * lever / rms),
 // large when a pair turns against each other about a point that stays fixed in both. Pairs that
 // hardly turn against each other get little credit however small their residual; pairs without

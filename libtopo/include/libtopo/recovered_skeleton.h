@@ -27,15 +27,16 @@ struct RecoveredSkeleton {
   std::vector<size_t> filled_frames;        // per segment, how many were held
 };
 
-// Requires edges that form a tree over the tracks, directed from `root`, and a joint fit for
-// each (nullopt fits get the child's origin as joint).
+// Requires edges that form a tree over the tracks, directed from `root`. Each joint is placed by
+// LocateJoint (least squares, then refined by the pose noise where the tracks carry it); where
+// it cannot be fitted, the child's origin is the joint.
 RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
                                 const std::vector<DirectedEdge>& edges, int root,
                                 const JointFitOptions& options = {});
 
 // Where every segment's joint is in the world in frame t, down the chain from the root: the
 // root's at its pose's origin, each other one its parent's plus the parent's rotation of the
-// constant offset. Rigid bones cannot follow noisy centres exactly; JointDeviation says how far
+// constant offset. Rigid bones cannot follow noisy centres exactly; SummariseJointChain says how far
 // this chain sits from the centre each segment's own markers put it at.
 std::vector<Eigen::Vector3d> JointPositions(const RecoveredSkeleton& skeleton, size_t t);
 

@@ -22,6 +22,19 @@ enum class RigidModel {
 };
 const char* ToString(RigidModel model);
 
+// What marker noise does to one frame's fitted pose, to first order: least squares over n
+// markers with isotropic noise of variance sigma² moves their centroid by sigma²/n per axis and
+// turns the segment about it with covariance sigma² J⁻¹ (J: the markers' inertia about their
+// centroid), the two uncorrelated. In the segment's frame.
+struct PoseCovariance {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // of the markers fitted that frame
+  double centroid_variance = 0.0;                      // per axis
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Zero();  // of the rotation vector, rad²
+  // The covariance of where the pose puts point q (segment frame): sigma²/n I + [d]x sigma² J⁻¹ [d]xᵀ
+  // with d = q - centroid.
+  Eigen::Matrix3d AtPoint(const Eigen::Vector3d& q) const;
+};
+
 struct RigidTrack {
   std::string name;
   RigidModel model = RigidModel::kRigid;
@@ -30,6 +43,9 @@ struct RigidTrack {
   std::vector<std::optional<Eigen::Isometry3d>> poses;
   std::vector<Eigen::Vector3d> model_points;  // the markers in the segment's frame
   double rms = 0.0;  // root mean square marker residual over all fitted frames
+  // Each frame's pose noise, with sigma² from `rms`; empty where not fitted from markers (known
+  // motion, the axis model), nullopt in frames without a pose.
+  std::vector<std::optional<PoseCovariance>> pose_covariance;
 };
 
 struct RigidFitOptions {
