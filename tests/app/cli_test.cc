@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -280,26 +281,25 @@ TEST(CliSkeleton, ModelsAndWeights) {
   EXPECT_EQ(json["mi"].size(), 15u);
 }
 
-TEST(CliSkeleton, AMarkerSetTheFileDoesNotUseSaysWhatTheFileHas) {
+// skeleton on a shared recording that it must refuse: the exit code, the messages, no output.
+void ExpectSkeletonRefuses(const std::string& recording, const std::string& markerset, int exit_code,
+                           const std::vector<std::string>& messages) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;
-  const CliRun run = Cli("skeleton " + (shared / "samples/trc/Gait.trc").string() +
-                         " --markerset plugin-gait -o " + dir.File("g.bvh"));
-  EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.out.find("found 0"), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find("its labels: R.Shoulder, R.Offset"), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find("--segments MAP.json"), std::string::npos) << run.out;
-  EXPECT_FALSE(std::filesystem::exists(dir.File("g.bvh")));
+  const CliRun run = Cli("skeleton " + (shared / "samples" / recording).string() + " --markerset " +
+                         markerset + " -o " + dir.File("out.bvh"));
+  EXPECT_EQ(run.exit_code, exit_code);
+  for (const std::string& message : messages) EXPECT_NE(run.out.find(message), std::string::npos) << run.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("out.bvh")));
+}
+
+TEST(CliSkeleton, AMarkerSetTheFileDoesNotUseSaysWhatTheFileHas) {
+  ExpectSkeletonRefuses("trc/Gait.trc", "plugin-gait", 1,
+                        {"found 0", "its labels: R.Shoulder, R.Offset", "--segments MAP.json"});
 }
 
 TEST(CliSkeleton, AStaticTPoseIsTooLittleMotion) {
-  REQUIRE_SHARED_DATA(shared);
-  testing_files::ScratchDir dir;
-  const CliRun run = Cli("skeleton " + (shared / "samples/trc/MOTEK/T.trc").string() +
-                         " --markerset cmu41 -o " + dir.File("t.bvh"));
-  EXPECT_EQ(run.exit_code, 3);
-  EXPECT_NE(run.out.find("too little motion"), std::string::npos) << run.out;
-  EXPECT_FALSE(std::filesystem::exists(dir.File("t.bvh")));
+  ExpectSkeletonRefuses("trc/MOTEK/T.trc", "cmu41", 3, {"too little motion"});
 }
 
 TEST(CliSkeleton, NeedsAMapAndReadsOne) {
