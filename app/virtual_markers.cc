@@ -74,7 +74,8 @@ VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMa
   return set;
 }
 
-std::map<std::string, double> JointCentreErrors(const VirtualMarkerSet& set, const std::vector<topo::RigidTrack>& tracks) {
+std::map<std::string, double> JointCentreErrors(const VirtualMarkerSet& set,
+                                                const std::vector<topo::RigidTrack>& tracks) {
   std::map<std::string, const topo::RigidTrack*> by_name;
   for (const auto& t : tracks) by_name[t.name] = &t;
   std::map<std::string, double> errors;

@@ -10,9 +10,9 @@
 
 #include <Eigen/Core>
 
+#include "libtopo/rigid_fit.h"
 #include "mocap_io/marker_recording.h"
 #include "mocap_io/segment_map.h"
-#include "libtopo/rigid_fit.h"
 #include "mocap_io/skeleton.h"
 
 namespace app {
@@ -47,9 +47,10 @@ VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMa
                                     std::uint64_t seed);
 
 // How far the joint centres fitted from the markers (LocateJoint on the segments' rigid tracks,
-// as skeleton places them) are from the true joints: for each true edge, by its child segment's name, the rms over
-// the frames both segments were posed of the distance between the fitted centre (the mean of its
-// places in the two segments) and the true joint, mm.
-std::map<std::string, double> JointCentreErrors(const VirtualMarkerSet& set, const std::vector<topo::RigidTrack>& tracks);
+// as skeleton places them) are from the true joints: for each true edge, by its child segment's
+// name, the rms over the frames both segments were posed of the distance between the fitted
+// centre (the mean of its places in the two segments) and the true joint, mm.
+std::map<std::string, double> JointCentreErrors(const VirtualMarkerSet& set,
+                                                const std::vector<topo::RigidTrack>& tracks);
 
 }  // namespace app

@@ -87,7 +87,7 @@ class WhitenedJointResidual {
     const Vector ca = Eigen::Map<const Vector>(centre_a), cb = Eigen::Map<const Vector>(centre_b);
     const Matrix ra = pose_a_.linear().cast<T>(), rb = pose_b_.linear().cast<T>();
     const Vector r = ra * ca + pose_a_.translation().cast<T>() - rb * cb - pose_b_.translation().cast<T>();
-    const Matrix c = ra * AtPoint(noise_a_, ca) * ra.transpose() + rb * AtPoint(noise_b_, cb) * rb.transpose();
+    const Matrix c = ra * noise_a_.AtPoint(ca) * ra.transpose() + rb * noise_b_.AtPoint(cb) * rb.transpose();
     // Cholesky of the 3x3 covariance, then forward substitution.
     using std::sqrt;
     Matrix l = Matrix::Zero();
@@ -112,15 +112,6 @@ class WhitenedJointResidual {
   }
 
  private:
-  template <typename T>
-  static Eigen::Matrix<T, 3, 3> AtPoint(const PoseCovariance& noise, const Eigen::Matrix<T, 3, 1>& q) {
-    const Eigen::Matrix<T, 3, 1> d = q - noise.centroid.cast<T>();
-    Eigen::Matrix<T, 3, 3> cross;
-    cross << T(0), -d.z(), d.y(), d.z(), T(0), -d.x(), -d.y(), d.x(), T(0);
-    return T(noise.centroid_variance) * Eigen::Matrix<T, 3, 3>::Identity() +
-           cross * noise.rotation.cast<T>() * cross.transpose();
-  }
-
   Eigen::Isometry3d pose_a_, pose_b_;
   PoseCovariance noise_a_, noise_b_;
 };

@@ -227,11 +227,5 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   return track;
 }
 
-Eigen::Matrix3d PoseCovariance::AtPoint(const Eigen::Vector3d& q) const {
-  const Eigen::Vector3d d = q - centroid;
-  Eigen::Matrix3d cross;
-  cross << 0, -d.z(), d.y(), d.z(), 0, -d.x(), -d.y(), d.x(), 0;
-  return centroid_variance * Eigen::Matrix3d::Identity() + cross * rotation * cross.transpose();
-}
 
 }  // namespace topo

@@ -30,9 +30,15 @@ struct PoseCovariance {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // of the markers fitted that frame
   double centroid_variance = 0.0;                      // per axis
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Zero();  // of the rotation vector, rad²
-  // The covariance of where the pose puts point q (segment frame): sigma²/n I + [d]x sigma² J⁻¹ [d]xᵀ
-  // with d = q - centroid.
-  Eigen::Matrix3d AtPoint(const Eigen::Vector3d& q) const;
+  // The covariance of where the pose puts point q (segment frame): sigma²/n I + [d]x sigma² J⁻¹
+  // [d]xᵀ with d = q - centroid. A template, for Ceres' automatic derivatives.
+  template <typename T>
+  Eigen::Matrix<T, 3, 3> AtPoint(const Eigen::Matrix<T, 3, 1>& q) const {
+    const Eigen::Matrix<T, 3, 1> d = q - centroid.cast<T>();
+    Eigen::Matrix<T, 3, 3> cross;
+    cross << T(0), -d.z(), d.y(), d.z(), T(0), -d.x(), -d.y(), d.x(), T(0);
+    return T(centroid_variance) * Eigen::Matrix<T, 3, 3>::Identity() + cross * rotation.cast<T>() * cross.transpose();
+  }
 };
 
 struct RigidTrack {
