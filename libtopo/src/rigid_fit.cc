@@ -52,6 +52,12 @@ std::optional<Eigen::Isometry3d> Kabsch(const std::vector<Eigen::Vector3d>& mode
 
 const char* ToString(RigidModel model) { return model == RigidModel::kRigid ? "rigid" : "axis"; }
 
+double MarkerNoiseVariance(double rms, size_t markers, RigidModel model) {
+  const auto n = static_cast<double>(markers);
+  const double dof = std::max(1.0, 3.0 * n - (model == RigidModel::kRigid ? 6.0 : 5.0));
+  return rms * rms * n / dof;
+}
+
 std::optional<Eigen::Isometry3d> FitRigidPose(const std::vector<Eigen::Vector3d>& model,
                                               const std::vector<std::optional<Eigen::Vector3d>>& observed,
                                               const RigidFitOptions& options) {
@@ -197,9 +203,8 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   }
   track.rms = count > 0 ? std::sqrt(sum_sq / static_cast<double>(count)) : 0.0;
   if (track.model == RigidModel::kRigid) {
-    // sigma² from the residual: n markers leave 3n - 6 degrees of freedom to 3n coordinates.
-    const auto n = static_cast<double>(std::count(in_model.begin(), in_model.end(), true));
-    const double sigma_sq = track.rms * track.rms * n / std::max(1.0, 3.0 * n - 6.0);
+    const double sigma_sq = MarkerNoiseVariance(
+        track.rms, static_cast<size_t>(std::count(in_model.begin(), in_model.end(), true)), track.model);
     track.pose_covariance.resize(segment.frames.size());
     for (size_t t = 0; t < segment.frames.size(); ++t) {
       if (!track.poses[t]) continue;

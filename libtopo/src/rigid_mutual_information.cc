@@ -62,9 +62,7 @@ double Bandwidth(const Eigen::MatrixXd& d2, int dims, double floor) {
 PoseNoise RigidPoseNoise(const RigidTrack& track) {
   const auto n = static_cast<double>(track.model_points.size());
   if (n < 2) return {};
-  // Per-coordinate marker noise: the residual has 3n - 6 degrees of freedom (3n - 5 for an axis).
-  const double dof = std::max(1.0, 3.0 * n - (track.model == RigidModel::kRigid ? 6.0 : 5.0));
-  const double sigma2 = track.rms * track.rms * n / dof;
+  const double sigma2 = MarkerNoiseVariance(track.rms, track.model_points.size(), track.model);
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
   for (const auto& m : track.model_points) inertia += m.squaredNorm() * Eigen::Matrix3d::Identity() - m * m.transpose();
   // Rotation covariance sigma² J^-1; an axis model has no spin, whose zero inertia is left out.
