@@ -1,6 +1,8 @@
 #include "libtopo/recovered_skeleton.h"
 
 #include <cmath>
+#include <optional>
+#include <vector>
 
 namespace topo {
 namespace {
@@ -46,12 +48,19 @@ RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
     s.poses.push_back(FilledPoses(tracks[track], filled));
     s.filled_frames.push_back(filled);
   };
+  // The joints first, each on its own (a Ceres fit over all frames), in parallel.
+  std::vector<std::optional<JointCentre>> joints(edges.size());
+#pragma omp parallel for schedule(dynamic)
+  for (size_t i = 0; i < edges.size(); ++i) {
+    joints[i] = LocateJoint(tracks[edges[i].parent], tracks[edges[i].child], options);
+  }
   add(root, -1);
-  for (const DirectedEdge& e : edges) {  // breadth first: the parent is already in
+  for (size_t i = 0; i < edges.size(); ++i) {  // breadth first: the parent is already in
+    const DirectedEdge& e = edges[i];
     const int parent = index_of[e.parent];
     add(e.child, parent);
     const size_t c = s.names.size() - 1;
-    if (const auto joint = LocateJoint(tracks[e.parent], tracks[e.child], options)) {
+    if (const auto& joint = joints[i]) {
       s.joint[c] = *joint;
       s.origin[c] = joint->in_b;
       s.offset[c] = joint->in_a - s.origin[parent];
