@@ -208,23 +208,21 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
     track.pose_covariance.resize(segment.frames.size());
     for (size_t t = 0; t < segment.frames.size(); ++t) {
       if (!track.poses[t]) continue;
+      // The model points of the markers this frame's pose was fitted to.
+      const auto observed = ModelMarkers(segment, t, in_model);
+      std::vector<Eigen::Vector3d> fitted;
+      for (size_t k = 0; k < observed.size(); ++k) {
+        if (observed[k]) fitted.push_back(track.model_points[k]);
+      }
       PoseCovariance c;
-      size_t present = 0;
-      for (size_t k = 0; k < ref.size(); ++k) {
-        if (in_model[k] && k < segment.frames[t].size() && segment.frames[t][k]) {
-          c.centroid += track.model_points[k];
-          ++present;
-        }
-      }
-      c.centroid /= static_cast<double>(present);
+      for (const Eigen::Vector3d& m : fitted) c.centroid += m;
+      c.centroid /= static_cast<double>(fitted.size());
       Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
-      for (size_t k = 0; k < ref.size(); ++k) {
-        if (in_model[k] && k < segment.frames[t].size() && segment.frames[t][k]) {
-          const Eigen::Vector3d m = track.model_points[k] - c.centroid;
-          inertia += m.squaredNorm() * Eigen::Matrix3d::Identity() - m * m.transpose();
-        }
+      for (const Eigen::Vector3d& m : fitted) {
+        const Eigen::Vector3d d = m - c.centroid;
+        inertia += d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose();
       }
-      c.centroid_variance = sigma_sq / static_cast<double>(present);
+      c.centroid_variance = sigma_sq / static_cast<double>(fitted.size());
       c.rotation = sigma_sq * inertia.inverse();
       track.pose_covariance[t] = c;
     }
