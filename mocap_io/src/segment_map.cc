@@ -56,6 +56,12 @@ SegmentMap ReadSegmentMap(const std::string& path) {
   return map;
 }
 
+void WriteSegmentMap(std::ostream& out, const SegmentMap& map) {
+  nlohmann::ordered_json segments = nlohmann::ordered_json::object();
+  for (const auto& s : map.segments) segments[s.name] = s.labels;
+  out << nlohmann::ordered_json{{"segments", segments}}.dump(2) << "\n";
+}
+
 std::vector<std::string> SegmentMapPresetNames() { return {"cmu41", "plugin-gait"}; }
 
 SegmentMap SegmentMapPreset(const std::string& name) {

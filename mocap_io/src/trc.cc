@@ -3,9 +3,11 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "mocap_io/io_error.h"
 #include "mocap_io/units.h"
@@ -174,6 +176,30 @@ TrcFile ParseTrc(const std::string& text, const std::string& name) {
   rec.samples = std::move(samples);
   NormaliseToMillimetres(rec);
   return file;
+}
+
+void WriteTrc(std::ostream& out, const MarkerRecording& rec, const std::string& name) {
+  if (rec.dims != 3) throw std::invalid_argument("a TRC holds 3-D markers, not " + std::to_string(rec.dims) + "-D");
+  const size_t frames = rec.NumFrames();
+  out << "PathFileType\t4\t(X/Y/Z)\t" << name << "\n"
+      << "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n";
+  out << std::setprecision(10) << rec.rate << '\t' << rec.rate << '\t' << frames << '\t'
+      << rec.NumPoints() << '\t' << rec.units << '\t' << rec.rate << '\t' << rec.first_frame << '\t' << frames << "\n";
+  out << "Frame#\tTime";
+  for (const std::string& label : rec.labels) out << '\t' << label << "\t\t";
+  out << "\n\t";
+  for (size_t k = 1; k <= rec.NumPoints(); ++k) out << "\tX" << k << "\tY" << k << "\tZ" << k;
+  out << "\n\n" << std::fixed << std::setprecision(5);
+  for (size_t t = 0; t < frames; ++t) {
+    out << rec.first_frame + static_cast<long long>(t) << '\t' << (rec.rate > 0 ? static_cast<double>(t) / rec.rate : 0.0);
+    for (size_t p = 0; p < rec.NumPoints(); ++p) {
+      for (int axis = 0; axis < 3; ++axis) {
+        out << '\t';
+        if (rec.Present(t, p)) out << rec.At(t, p, axis);
+      }
+    }
+    out << '\n';
+  }
 }
 
 TrcFile ReadTrc(const std::string& path) {

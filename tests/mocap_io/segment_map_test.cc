@@ -1,5 +1,7 @@
 #include "mocap_io/segment_map.h"
 
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "../shared_data.h"
@@ -28,6 +30,20 @@ TEST(SegmentMap, ReadsJsonInFileOrder) {
   ASSERT_EQ(map.segments.size(), 2u);
   EXPECT_EQ(map.segments[0].name, "Zeta");
   EXPECT_EQ(map.segments[1].labels, (std::vector<std::string>{"B", "C", "D"}));
+}
+
+TEST(SegmentMap, WrittenMapReadsBackTheSame) {
+  SegmentMap map;
+  map.segments = {{"Zeta", {"A", "B"}}, {"Alpha", {"B", "C \"quoted\""}}, {"Empty", {}}};
+  std::ostringstream out;
+  WriteSegmentMap(out, map);
+  testing_files::ScratchDir dir;
+  const SegmentMap back = ReadSegmentMap(dir.Write("m.json", out.str()));
+  ASSERT_EQ(back.segments.size(), 3u);
+  for (size_t s = 0; s < 3; ++s) {
+    EXPECT_EQ(back.segments[s].name, map.segments[s].name);
+    EXPECT_EQ(back.segments[s].labels, map.segments[s].labels);
+  }
 }
 
 TEST(SegmentMap, BadJsonNamesTheFault) {

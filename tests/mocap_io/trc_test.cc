@@ -1,5 +1,8 @@
 #include "mocap_io/trc.h"
 
+#include <sstream>
+#include <stdexcept>
+
 #include <gtest/gtest.h>
 
 #include "../shared_data.h"
@@ -33,6 +36,38 @@ TEST(Trc, ReadsTabbedFileWithBlankCellsAndUnits) {
   EXPECT_DOUBLE_EQ(rec.At(1, 1, 2), 300.0);
   EXPECT_FALSE(rec.Present(2, 0));          // NaN
   EXPECT_TRUE(trc.warnings.empty());
+}
+
+TEST(Trc, WrittenFileReadsBackTheSameSamples) {
+  MarkerRecording rec;
+  rec.labels = {"LASI", "Subject:RASI", "C7"};
+  rec.rate = 119.88;
+  rec.first_frame = 12;
+  rec.ResizeMissing(4);
+  for (size_t t = 0; t < 4; ++t) {
+    for (size_t p = 0; p < 3; ++p) {
+      if (t == 2 && p == 1) continue;  // a gap
+      for (int axis = 0; axis < 3; ++axis) rec.At(t, p, axis) = 1000.0 * axis - 37.123456 * t + 0.5 * p;
+    }
+  }
+  std::ostringstream out;
+  WriteTrc(out, rec, "gap.trc");
+  const TrcFile back = ParseTrc(out.str(), "gap.trc");
+  EXPECT_TRUE(back.warnings.empty());
+  EXPECT_EQ(back.recording.labels, rec.labels);
+  EXPECT_EQ(back.recording.rate, rec.rate);
+  EXPECT_EQ(back.recording.first_frame, 12);
+  ASSERT_EQ(back.recording.NumFrames(), 4u);
+  for (size_t t = 0; t < 4; ++t) {
+    for (size_t p = 0; p < 3; ++p) {
+      ASSERT_EQ(back.recording.Present(t, p), rec.Present(t, p)) << t << " " << p;
+      if (!rec.Present(t, p)) continue;
+      for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR(back.recording.At(t, p, axis), rec.At(t, p, axis), 1e-5);
+    }
+  }
+  MarkerRecording flat = rec;
+  flat.dims = 2;
+  EXPECT_THROW(WriteTrc(out, flat, "flat.trc"), std::invalid_argument);
 }
 
 TEST(Trc, ReadsSpaceSeparatedFile) {

@@ -1,6 +1,7 @@
 // Which labelled markers lie on which rigid segment.
 #pragma once
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ struct SegmentMap {
 // A JSON segment map: {"segments": {"SEGMENT": ["LABEL", ...], ...}}, segments in file order.
 // A marker may be on two segments (a marker set puts some on joints). Throws IoError.
 SegmentMap ReadSegmentMap(const std::string& path);
+// Writes the map in that form, which ReadSegmentMap reads back the same.
+void WriteSegmentMap(std::ostream& out, const SegmentMap& map);
 
 // Built-in marker sets: "cmu41" (the CMU / Vicon 41-marker full body) and "plugin-gait" (Vicon
 // Plug-in Gait, full or lower body). Segment names: Head, Thorax, Pelvis, UpperArm_L,

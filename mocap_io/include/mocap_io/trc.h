@@ -8,6 +8,7 @@
 //   1       0.000 93.08 1542.35 -121.98 ...
 #pragma once
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -24,5 +25,11 @@ struct TrcFile {
 // fault for an empty or truncated header, unknown units, or a malformed number.
 TrcFile ReadTrc(const std::string& path);
 TrcFile ParseTrc(const std::string& text, const std::string& name);
+
+// Writes a 3-D recording as a tab-separated TRC in its own units (OpenSim's layout: the five
+// header lines, a blank line, then a row a frame; a missing marker's cells are left empty), which
+// ParseTrc reads back to the same samples. `name` goes on the first line. Throws
+// std::invalid_argument for a recording that is not 3-D.
+void WriteTrc(std::ostream& out, const MarkerRecording& recording, const std::string& name);
 
 }  // namespace mocap
