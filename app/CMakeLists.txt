@@ -10,6 +10,7 @@ add_library(mocaptopo_app STATIC
   segment_points.cc
   skeleton_command.cc
   synth_command.cc
+  synthetic_humanoid.cc
   topology_command.cc
   topology_json.cc
   virtual_markers.cc

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -5,9 +7,14 @@
 #include "commands.h"
 #include "libtopo/synthetic_body.h"
 #include "mocap_io/atomic_file.h"
+#include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
 #include "mocap_io/points2d.h"
+#include "mocap_io/segment_map.h"
+#include "mocap_io/trc.h"
+#include "synthetic_humanoid.h"
 #include "topology_json.h"
+#include "virtual_markers.h"
 
 namespace app {
 namespace {
@@ -16,6 +23,9 @@ struct SynthArgs {
   topo::SyntheticPreset preset;
   std::uint64_t seed = 1;
   std::string output, truth;
+  // humanoid only
+  std::string map, bvh;
+  double missing = VirtualMarkerOptions{}.missing;
 };
 
 mocap::Points2d ToPoints2d(const topo::SyntheticRecording& rec) {
@@ -46,7 +56,44 @@ mocap::Points2d ToPoints2d(const topo::SyntheticRecording& rec) {
   return points;
 }
 
+// The humanoid: 4 markers a segment beside its bone, as virtual-markers puts them on a clip.
+int RunSynthHumanoid(const SynthArgs& args) {
+  HumanoidOptions humanoid;
+  if (args.preset.frames > 0) humanoid.frames = static_cast<size_t>(args.preset.frames);
+  const mocap::Skeleton clip = SyntheticHumanoid(args.seed, humanoid);
+  VirtualMarkerOptions markers;
+  markers.noise_mm = args.preset.noise_sigma;
+  markers.missing = args.missing;
+  // The clip is in millimetres already: keep its scale.
+  const std::vector<mocap::SkeletonJoint>& joints = clip.joints;
+  double lowest = INFINITY;
+  const auto first = mocap::GlobalPoses(clip, 0);
+  for (const auto& pose : first) lowest = std::min(lowest, pose.translation().y());
+  markers.hip_height_mm = first[0].translation().y() - lowest;
+  const VirtualMarkerSet set = MakeVirtualMarkers(clip, markers, args.seed);
+  std::vector<NamedEdge> truth;
+  for (const auto& j : joints) {
+    if (j.parent >= 0) truth.emplace_back(joints[j.parent].name, j.name);
+  }
+  try {
+    mocap::WriteFileAtomically(args.output, [&](std::ostream& out) { mocap::WriteTrc(out, set.recording, args.output); });
+    if (!args.map.empty()) {
+      mocap::WriteFileAtomically(args.map, [&](std::ostream& out) { mocap::WriteSegmentMap(out, set.map); });
+    }
+    if (!args.bvh.empty()) mocap::WriteFileAtomically(args.bvh, [&](std::ostream& out) { mocap::WriteBvh(out, clip); });
+    if (!args.truth.empty()) WriteJson(args.truth, EdgesToJson(truth));
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  spdlog::info("synth humanoid: {} segments, {} markers, {} frames at {} Hz, noise {} mm, {} % missing -> {}",
+               set.map.segments.size(), set.recording.NumPoints(), clip.num_frames, humanoid.rate,
+               markers.noise_mm, 100 * markers.missing, args.output);
+  return kExitOk;
+}
+
 int RunSynth(const SynthArgs& args) {
+  if (args.preset.name == "humanoid") return RunSynthHumanoid(args);
   topo::SyntheticRecording rec;
   try {
     rec = topo::SimulatePreset(args.preset, args.seed);
@@ -79,18 +126,23 @@ void AddSynthCommand(CLI::App& cli, int* exit_code) {
   auto args = std::make_shared<SynthArgs>();
   CLI::App* cmd = cli.add_subcommand(
       "synth",
-      "Generate a synthetic articulated 2-D body like the paper's Section 6: rigid segments "
-      "40-120 px long in a 640x480 image, joined by rotational and prismatic joints, moving along "
-      "random smooth trajectories; 3-6 feature points a segment with Gaussian noise. Writes the "
-      "points in the points2d CSV format (frame,segment,point,x,y), which 'topology' reads.");
+      "Generate a synthetic articulated body. chain3, torso5 and random are 2-D bodies like the "
+      "paper's Section 6: rigid segments 40-120 px long in a 640x480 image, joined by rotational "
+      "and prismatic joints, moving along random smooth trajectories; 3-6 feature points a segment "
+      "with Gaussian noise, written in the points2d CSV format (frame,segment,point,x,y), which "
+      "'topology' reads. humanoid is a 3-D marker recording for 'skeleton': a 15-segment adult "
+      "body (the marker sets' segment names) turning every joint on smooth random trajectories, 4 "
+      "markers a segment 3-6 cm beside its bone, written as TRC in millimetres, 600 frames at "
+      "60 Hz; --map writes its segment map.");
   cmd->add_option("PRESET", args->preset.name,
                   "chain3 (S1-S2 rotational, S2-S3 prismatic, 100 frames), torso5 (humanoid "
-                  "torso, 5 segments, 150 frames) or random (--segments N, 300 frames)")
+                  "torso, 5 segments, 150 frames), random (--segments N, 300 frames) or humanoid "
+                  "(3-D markers, TRC)")
       ->required()
-      ->check(CLI::IsMember({"chain3", "torso5", "random"}));
+      ->check(CLI::IsMember({"chain3", "torso5", "random", "humanoid"}));
   cmd->add_option("--seed", args->seed, "Random seed: the same seed gives the same file")
       ->capture_default_str();
-  cmd->add_option("-o,--output", args->output, "Points file to write (points2d CSV)")->required();
+  cmd->add_option("-o,--output", args->output, "File to write: points2d CSV, or TRC for humanoid")->required();
   cmd->add_option("--truth", args->truth,
                   R"(Also write the true tree as {"edges": [{"parent": a, "child": b}, ...]})");
   cmd->add_option("--segments", args->preset.num_segments, "Segments of a random body")
@@ -98,9 +150,15 @@ void AddSynthCommand(CLI::App& cli, int* exit_code) {
       ->check(CLI::Range(2, 200));
   cmd->add_option("--frames", args->preset.frames, "Frames (default: the preset's)")
       ->check(CLI::Range(3, 1000000));
-  cmd->add_option("--noise", args->preset.noise_sigma, "Point noise standard deviation, pixels")
+  cmd->add_option("--noise", args->preset.noise_sigma,
+                  "Point noise standard deviation, each coordinate: pixels, or mm for humanoid")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--map", args->map, "humanoid: also write its segment map (JSON, for skeleton --segments)");
+  cmd->add_option("--bvh", args->bvh, "humanoid: also write the clip the markers were put on (BVH)");
+  cmd->add_option("--missing", args->missing, "humanoid: fraction of marker samples dropped at random")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.9));
   cmd->callback([args, exit_code] { *exit_code = RunSynth(*args); });
 }
 

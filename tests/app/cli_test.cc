@@ -243,6 +243,27 @@ TEST(CliSkeleton, BalletGivesABvhAReportAndAGltf) {
   EXPECT_TRUE(std::filesystem::exists(gltf));
 }
 
+// The embedded default of the README's first command: a made-up humanoid's markers -> skeleton.
+TEST(CliSkeleton, SynthHumanoidGivesItsOwnTree) {
+  testing_files::ScratchDir dir;
+  const std::string trc = dir.File("h.trc"), map = dir.File("h.json"), truth = dir.File("truth.json"),
+                    clip = dir.File("clip.bvh"), bvh = dir.File("out.bvh"), report = dir.File("report.json");
+  const CliRun synth = Cli("synth humanoid --seed 2 -o " + trc + " --map " + map + " --truth " + truth + " --bvh " + clip);
+  ASSERT_EQ(synth.exit_code, 0) << synth.out;
+  const CliRun info = Cli("-q info --json " + trc);
+  ASSERT_EQ(info.exit_code, 0) << info.out;
+  EXPECT_EQ(nlohmann::json::parse(info.out)["points"], 60);
+  EXPECT_EQ(nlohmann::json::parse(info.out)["frames"], 600);
+  EXPECT_EQ(nlohmann::json::parse(info.out)["rate"], 60.0);
+  EXPECT_EQ(nlohmann::json::parse(Cli("-q info --json " + clip).out)["points"], 15);
+  const CliRun skeleton = Cli("-q skeleton " + trc + " --segments " + map + " -o " + bvh + " --json " + report);
+  ASSERT_EQ(skeleton.exit_code, 0) << skeleton.out;
+  EXPECT_EQ(ReadJson(report)["root"], "Pelvis");
+  const CliRun eval = Cli("eval " + report + " " + truth);
+  EXPECT_NE(eval.out.find("14 / 14"), std::string::npos) << eval.out;
+  EXPECT_NE(Cli("synth --help").out.find("humanoid"), std::string::npos);
+}
+
 // --model picks the pose model the tree is found with; the report says which each segment got.
 TEST(CliSkeleton, ModelsAndWeights) {
   REQUIRE_SHARED_DATA(shared);
