@@ -264,6 +264,36 @@ TEST(CliSkeleton, SynthHumanoidGivesItsOwnTree) {
   EXPECT_NE(Cli("synth --help").out.find("humanoid"), std::string::npos);
 }
 
+TEST(CliVirtualMarkers, CountsTreesAndSaysWhichEdgesWereMissed) {
+  testing_files::ScratchDir dir;
+  const std::string clip = dir.File("clip.bvh"), report = dir.File("vm.json");
+  ASSERT_EQ(Cli("synth humanoid --seed 3 --frames 300 -o " + dir.File("h.trc") + " --bvh " + clip).exit_code, 0);
+  const CliRun run = Cli("virtual-markers " + clip + " --seeds 3 --noise 3 --json " + report);
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  EXPECT_NE(run.out.find("exact tree"), std::string::npos) << run.out;
+  nlohmann::json json = ReadJson(report);
+  EXPECT_EQ(json["seeds"], 3);
+  EXPECT_EQ(json["edges_total"], 42);
+  EXPECT_GE(json["exact_trees"].get<int>(), 2);
+  EXPECT_GT(json["joint_centre_error_mm"]["median"].get<double>(), 0.0);
+  // At 20 mm edges are lost, and what each seed missed adds up to the edges not right and to the
+  // counts by edge.
+  ASSERT_EQ(Cli("virtual-markers " + clip + " --seeds 3 --noise 20 --json " + report).exit_code, 0);
+  json = ReadJson(report);
+  ASSERT_EQ(json["per_seed"].size(), 3u);
+  size_t missed = 0, took = 0, counted = 0;
+  for (const auto& s : json["per_seed"]) {
+    missed += s["missed"].size();
+    took += s["took"].size();
+  }
+  for (const auto& [edge, n] : json["missed"].items()) counted += n.get<size_t>();
+  EXPECT_GT(missed, 0u);
+  EXPECT_EQ(missed, 42u - json["edges_right"].get<size_t>());
+  EXPECT_EQ(took, missed);  // a tree swaps edges one for one
+  EXPECT_EQ(counted, missed);
+  EXPECT_EQ(Cli("virtual-markers " + dir.File("h.trc")).exit_code, 1);  // not a BVH
+}
+
 // --model picks the pose model the tree is found with; the report says which each segment got.
 TEST(CliSkeleton, ModelsAndWeights) {
   REQUIRE_SHARED_DATA(shared);
