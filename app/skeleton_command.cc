@@ -145,6 +145,22 @@ int RunSkeleton(const SkeletonArgs& args) {
     spdlog::info("segment {:<11} model {:<5} fit rms {:.2f} mm, {} of {} frames posed", t.name,
                  topo::ToString(t.model), t.rms, posed, t.poses.size());
   }
+  // Gaps: no two segments posed together in enough frames to weigh them.
+  size_t most_common = 0;
+  for (size_t a = 0; a < tracks.size(); ++a) {
+    for (size_t b = a + 1; b < tracks.size(); ++b) {
+      size_t common = 0;
+      for (size_t t = 0; t < tracks[a].poses.size(); ++t) common += tracks[a].poses[t] && tracks[b].poses[t];
+      most_common = std::max(most_common, common);
+    }
+  }
+  if (most_common < fit_options.min_frames) {
+    spdlog::error("{}: too little motion to tell the topology: no two segments are posed together in more "
+                  "than {} of its {} frames, and {} are needed (a segment is posed in a frame where 3 of its "
+                  "markers are present, or 2 for its axis alone)",
+                  args.input, most_common, rec.NumFrames(), fit_options.min_frames);
+    return kExitTooLittle;
+  }
   // A static pose: no pair turns against another enough to locate a joint.
   const double most_turning = recovered.joints.rotation_rms.maxCoeff();
   if (most_turning < args.min_rotation) {

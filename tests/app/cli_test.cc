@@ -353,6 +353,17 @@ TEST(CliSkeleton, AStaticTPoseIsTooLittleMotion) {
   ExpectSkeletonRefuses("trc/MOTEK/T.trc", "cmu41", 3, {"too little motion"});
 }
 
+// 90 % of the samples gone: hardly a frame has a segment's 3 markers, so no pair can be weighed.
+TEST(CliSkeleton, MostlyGapsIsTooLittleMotion) {
+  testing_files::ScratchDir dir;
+  const std::string trc = dir.File("h.trc"), map = dir.File("h.json"), bvh = dir.File("out.bvh");
+  ASSERT_EQ(Cli("synth humanoid --missing 0.9 -o " + trc + " --map " + map).exit_code, 0);
+  const CliRun run = Cli("skeleton " + trc + " --segments " + map + " -o " + bvh);
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_NE(run.out.find("no two segments are posed together in more than"), std::string::npos) << run.out;
+  EXPECT_FALSE(std::filesystem::exists(bvh));
+}
+
 TEST(CliSkeleton, NeedsAMapAndReadsOne) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;
