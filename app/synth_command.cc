@@ -26,6 +26,7 @@ struct SynthArgs {
   // humanoid only
   std::string map, bvh;
   double missing = VirtualMarkerOptions{}.missing;
+  int markers = VirtualMarkerOptions{}.markers_per_segment;
 };
 
 mocap::Points2d ToPoints2d(const topo::SyntheticRecording& rec) {
@@ -56,7 +57,7 @@ mocap::Points2d ToPoints2d(const topo::SyntheticRecording& rec) {
   return points;
 }
 
-// The humanoid: 4 markers a segment beside its bone, as virtual-markers puts them on a clip.
+// The humanoid: markers beside its bones, as virtual-markers puts them on a clip.
 int RunSynthHumanoid(const SynthArgs& args) {
   HumanoidOptions humanoid;
   if (args.preset.frames > 0) humanoid.frames = static_cast<size_t>(args.preset.frames);
@@ -64,14 +65,15 @@ int RunSynthHumanoid(const SynthArgs& args) {
   VirtualMarkerOptions markers;
   markers.noise_mm = args.preset.noise_sigma;
   markers.missing = args.missing;
+  markers.markers_per_segment = args.markers;
   // The clip is in millimetres already: keep its scale.
-  const std::vector<mocap::SkeletonJoint>& joints = clip.joints;
   double lowest = INFINITY;
   const auto first = mocap::GlobalPoses(clip, 0);
   for (const auto& pose : first) lowest = std::min(lowest, pose.translation().y());
   markers.hip_height_mm = first[0].translation().y() - lowest;
   const VirtualMarkerSet set = MakeVirtualMarkers(clip, markers, args.seed);
   std::vector<NamedEdge> truth;
+  const std::vector<mocap::SkeletonJoint>& joints = clip.joints;
   for (const auto& j : joints) {
     if (j.parent >= 0) truth.emplace_back(joints[j.parent].name, j.name);
   }
@@ -132,7 +134,7 @@ void AddSynthCommand(CLI::App& cli, int* exit_code) {
       "with Gaussian noise, written in the points2d CSV format (frame,segment,point,x,y), which "
       "'topology' reads. humanoid is a 3-D marker recording for 'skeleton': a 15-segment adult "
       "body (the marker sets' segment names) turning every joint on smooth random trajectories, 4 "
-      "markers a segment 3-6 cm beside its bone, written as TRC in millimetres, 600 frames at "
+      "markers a segment (--markers) 3-6 cm beside its bone, written as TRC in millimetres, 600 frames at "
       "60 Hz; --map writes its segment map.");
   cmd->add_option("PRESET", args->preset.name,
                   "chain3 (S1-S2 rotational, S2-S3 prismatic, 100 frames), torso5 (humanoid "
@@ -159,6 +161,7 @@ void AddSynthCommand(CLI::App& cli, int* exit_code) {
   cmd->add_option("--missing", args->missing, "humanoid: fraction of marker samples dropped at random")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.9));
+  cmd->add_option("--markers", args->markers, "humanoid: markers a segment")->capture_default_str()->check(CLI::Range(3, 32));
   cmd->callback([args, exit_code] { *exit_code = RunSynth(*args); });
 }
 

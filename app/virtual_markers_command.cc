@@ -83,7 +83,8 @@ int RunVirtualMarkers(const VirtualArgs& args) {
   // The true edges missed most often, most first.
   std::vector<std::pair<std::string, int>> most_missed(missed_count.begin(), missed_count.end());
   std::stable_sort(most_missed.begin(), most_missed.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-  std::cout << args.clip << ": " << args.weights << " weights, noise " << args.options.noise_mm << " mm, "
+  std::cout << args.clip << ": " << args.weights << " weights, " << args.options.markers_per_segment
+            << " markers a segment, noise " << args.options.noise_mm << " mm, "
             << args.options.missing * 100 << " % missing: exact tree " << exact << " / " << args.seeds << ", edges " << edges_right
             << " / " << edges_total << "\n";
   if (!most_missed.empty()) {
@@ -94,6 +95,7 @@ int RunVirtualMarkers(const VirtualArgs& args) {
     std::cout << "\n";
   }
   nlohmann::json report = {{"clip", args.clip},          {"weights", args.weights},
+                           {"markers_per_segment", args.options.markers_per_segment},
                            {"noise_mm", args.options.noise_mm}, {"missing", args.options.missing},
                            {"seeds", args.seeds},        {"exact_trees", exact},
                            {"edges_right", edges_right}, {"edges_total", edges_total},
@@ -127,7 +129,7 @@ void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code) {
   auto args = std::make_shared<VirtualArgs>();
   CLI::App* cmd = cli.add_subcommand(
       "virtual-markers",
-      "Measure the main job on a BVH clip: put 4 markers on each of its rigid segments at random "
+      "Measure the main job on a BVH clip: put 4 markers (--markers) on each of its rigid segments at random "
       "places a few centimetres from the bone, add Gaussian noise and drop some samples, recover "
       "the tree as 'skeleton' does, and count how often it is the clip's own (ground root left "
       "out, locked joints merged), and how far the joint centres fitted as 'skeleton' fits them are "
@@ -140,6 +142,9 @@ void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--noise", args->options.noise_mm, "Marker noise, mm")->capture_default_str()->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--missing", args->options.missing, "Fraction of samples dropped")->capture_default_str()->check(CLI::Range(0.0, 0.9));
+  cmd->add_option("--markers", args->options.markers_per_segment, "Markers a segment")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 32));
   cmd->add_option("--json", args->json,
                   "Also write the counts as JSON: exact_trees, edges_right / edges_total, missed (true "
                   "edge -> seeds that missed it), per_seed (missed and took), joint_centre_error_mm");

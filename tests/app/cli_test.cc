@@ -256,6 +256,8 @@ TEST(CliSkeleton, SynthHumanoidGivesItsOwnTree) {
   EXPECT_EQ(nlohmann::json::parse(info.out)["frames"], 600);
   EXPECT_EQ(nlohmann::json::parse(info.out)["rate"], 60.0);
   EXPECT_EQ(nlohmann::json::parse(Cli("-q info --json " + clip).out)["points"], 15);
+  ASSERT_EQ(Cli("synth humanoid --markers 5 -o " + dir.File("five.trc")).exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(Cli("-q info --json " + dir.File("five.trc")).out)["points"], 75);
   const CliRun skeleton = Cli("-q skeleton " + trc + " --segments " + map + " -o " + bvh + " --json " + report);
   ASSERT_EQ(skeleton.exit_code, 0) << skeleton.out;
   EXPECT_EQ(ReadJson(report)["root"], "Pelvis");
@@ -268,11 +270,12 @@ TEST(CliVirtualMarkers, CountsTreesAndSaysWhichEdgesWereMissed) {
   testing_files::ScratchDir dir;
   const std::string clip = dir.File("clip.bvh"), report = dir.File("vm.json");
   ASSERT_EQ(Cli("synth humanoid --seed 3 --frames 300 -o " + dir.File("h.trc") + " --bvh " + clip).exit_code, 0);
-  const CliRun run = Cli("virtual-markers " + clip + " --seeds 3 --noise 3 --json " + report);
+  const CliRun run = Cli("virtual-markers " + clip + " --seeds 3 --noise 3 --markers 5 --json " + report);
   ASSERT_EQ(run.exit_code, 0) << run.out;
   EXPECT_NE(run.out.find("exact tree"), std::string::npos) << run.out;
   nlohmann::json json = ReadJson(report);
   EXPECT_EQ(json["seeds"], 3);
+  EXPECT_EQ(json["markers_per_segment"], 5);
   EXPECT_EQ(json["edges_total"], 42);
   EXPECT_GE(json["exact_trees"].get<int>(), 2);
   EXPECT_GT(json["joint_centre_error_mm"]["median"].get<double>(), 0.0);
