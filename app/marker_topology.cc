@@ -4,22 +4,31 @@
 
 namespace app {
 
+std::vector<topo::RigidTrack> FitMarkerTracks(const mocap::MarkerRecording& recording,
+                                              const mocap::ResolvedSegments& segments) {
+  const std::vector<topo::SegmentPoints3d> markers = SegmentMarkers(recording, segments);
+  std::vector<topo::RigidTrack> tracks(markers.size());
+#pragma omp parallel for schedule(dynamic)
+  for (size_t s = 0; s < markers.size(); ++s) tracks[s] = topo::FitRigidTrack(markers[s]);
+  return tracks;
+}
+
+std::optional<int> SegmentIndex(const std::vector<topo::RigidTrack>& tracks, const std::string& root) {
+  for (size_t s = 0; s < tracks.size(); ++s) {
+    if (tracks[s].name == root) return static_cast<int>(s);
+  }
+  return std::nullopt;
+}
+
 MarkerTopology RecoverMarkerTopology(const mocap::MarkerRecording& recording,
                                      const mocap::ResolvedSegments& segments,
                                      const std::string& root, const topo::JointFitOptions& options) {
-  const std::vector<topo::SegmentPoints3d> markers = SegmentMarkers(recording, segments);
   MarkerTopology result;
-  result.tracks.resize(markers.size());
-#pragma omp parallel for schedule(dynamic)
-  for (size_t s = 0; s < markers.size(); ++s) result.tracks[s] = topo::FitRigidTrack(markers[s]);
+  result.tracks = FitMarkerTracks(recording, segments);
   result.joints = topo::JointWeights(result.tracks, options);
   std::vector<std::string> names;
-  std::optional<int> root_index;
-  for (const auto& t : result.tracks) {
-    if (t.name == root) root_index = static_cast<int>(names.size());
-    names.push_back(t.name);
-  }
-  result.topology = topo::TreeFromWeights(names, result.joints.weight, root_index);
+  for (const auto& t : result.tracks) names.push_back(t.name);
+  result.topology = topo::TreeFromWeights(names, result.joints.weight, SegmentIndex(result.tracks, root));
   return result;
 }
 

@@ -20,8 +20,15 @@ struct MarkerTopology {
   topo::Topology topology;               // the maximum spanning tree of `joints.weight`
 };
 
-// Fits every segment's rigid poses (in parallel), weighs every pair and takes the tree, rooted
-// at `root` when it names a segment (default "Pelvis"), else at the tree's centre.
+// Every resolved segment's rigid poses (FitRigidTrack), fitted in parallel, in its order.
+std::vector<topo::RigidTrack> FitMarkerTracks(const mocap::MarkerRecording& recording,
+                                              const mocap::ResolvedSegments& segments);
+
+// The index of the segment named `root`, if one is.
+std::optional<int> SegmentIndex(const std::vector<topo::RigidTrack>& tracks, const std::string& root);
+
+// FitMarkerTracks, then the joint weight of every pair and its tree, rooted at `root` when it
+// names a segment (default "Pelvis"), else at the tree's centre.
 MarkerTopology RecoverMarkerTopology(const mocap::MarkerRecording& recording,
                                      const mocap::ResolvedSegments& segments,
                                      const std::string& root = "Pelvis",

@@ -133,10 +133,8 @@ int RunSkeleton(const SkeletonArgs& args) {
     spdlog::error("--root {}: no such segment", args.root);
     return kExitBadInput;
   }
-  spdlog::info("pose fits and joint fits over {} segment pairs", names.size() * (names.size() - 1) / 2);
-  MarkerTopology recovered =
-      RecoverMarkerTopology(rec, resolved, args.root.empty() ? "Pelvis" : args.root, fit_options);
-  const std::vector<topo::RigidTrack>& tracks = recovered.tracks;
+  spdlog::info("pose fits of {} segments", names.size());
+  const std::vector<topo::RigidTrack> tracks = FitMarkerTracks(rec, resolved);
   for (const auto& t : tracks) {
     if (args.model == "rigid" && t.model != topo::RigidModel::kRigid) {
       spdlog::warn("segment {}: never 3 of its markers in one frame, so only its axis is posed", t.name);
@@ -161,8 +159,16 @@ int RunSkeleton(const SkeletonArgs& args) {
                   args.input, most_common, rec.NumFrames(), fit_options.min_frames);
     return kExitTooLittle;
   }
+  // The joint weights, when they are the tree's: their fits give the turning figures too.
+  const bool joint_weights = args.model != "spm" && weights == "joint";
+  topo::PairwiseJoints joints;
+  if (joint_weights) {
+    spdlog::info("joint fits over {} segment pairs", names.size() * (names.size() - 1) / 2);
+    joints = topo::JointWeights(tracks, fit_options);
+  }
   // A static pose: no pair turns against another enough to locate a joint.
-  const double most_turning = recovered.joints.rotation_rms.maxCoeff();
+  const double most_turning =
+      (joint_weights ? joints.rotation_rms : topo::RelativeRotationRms(tracks, fit_options.min_frames)).maxCoeff();
   if (most_turning < args.min_rotation) {
     spdlog::error("{}: too little motion to tell the topology: no two segments turn against each "
                   "other by more than {:.1f} degrees rms (a static or too short recording; at "
@@ -170,9 +176,8 @@ int RunSkeleton(const SkeletonArgs& args) {
                   args.input, most_turning * 180.0 / M_PI, args.min_rotation * 180.0 / M_PI);
     return kExitTooLittle;
   }
-  // The tree: from the joint weights already computed, or from MI of 3-D or of SPM poses.
-  Eigen::MatrixXd weight_matrix = recovered.joints.weight;
-  topo::Topology topology = std::move(recovered.topology);
+  // The tree: from the joint weights, or from the MI of 3-D or of SPM poses.
+  Eigen::MatrixXd weight_matrix = joints.weight;
   std::vector<topo::PoseTrack> spm_tracks;
   if (args.model == "spm") {
     const auto axes = ViewAxes(rec, args.view);
@@ -183,11 +188,8 @@ int RunSkeleton(const SkeletonArgs& args) {
     spdlog::info("3-D rigid poses weighed by their MI");
     weight_matrix = topo::RigidMutualInformationMatrix(tracks);
   }
-  if (args.model == "spm" || weights == "mi") {
-    std::optional<int> root;
-    if (topology.segments[topology.root] == (args.root.empty() ? "Pelvis" : args.root)) root = topology.root;
-    topology = topo::TreeFromWeights(names, weight_matrix, root);
-  }
+  const topo::Topology topology =
+      topo::TreeFromWeights(names, weight_matrix, SegmentIndex(tracks, args.root.empty() ? "Pelvis" : args.root));
   std::vector<topo::UndirectedEdge> tree;
   std::vector<topo::DirectedEdge> directed;
   for (const auto& e : topology.edges) {

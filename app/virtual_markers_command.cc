@@ -51,13 +51,20 @@ int RunVirtualMarkers(const VirtualArgs& args) {
   for (int seed = 1; seed <= args.seeds; ++seed) {
     const VirtualMarkerSet set = MakeVirtualMarkers(clip, args.options, static_cast<std::uint64_t>(seed));
     if (seed == 1) spdlog::info("{}: {:.4g} mm a unit (its hips taken to stand 0.9 m high)", args.clip, set.mm_per_unit);
-    MarkerTopology recovered = RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
+    const mocap::ResolvedSegments segments = mocap::ResolveSegments(set.map, set.recording);
+    std::vector<topo::RigidTrack> tracks;
+    topo::Topology t;
     if (args.weights == "mi") {
-      recovered.topology = topo::TreeFromWeights(recovered.topology.segments,
-                                                 topo::RigidMutualInformationMatrix(recovered.tracks));
+      tracks = FitMarkerTracks(set.recording, segments);
+      std::vector<std::string> names;
+      for (const auto& track : tracks) names.push_back(track.name);
+      t = topo::TreeFromWeights(names, topo::RigidMutualInformationMatrix(tracks));
+    } else {
+      MarkerTopology recovered = RecoverMarkerTopology(set.recording, segments);
+      tracks = std::move(recovered.tracks);
+      t = std::move(recovered.topology);
     }
     std::set<std::set<std::string>> found;
-    const topo::Topology& t = recovered.topology;
     for (const auto& e : t.edges) found.insert({t.segments[e.parent], t.segments[e.child]});
     size_t right = 0;
     std::vector<std::string> missed, took;
@@ -72,7 +79,7 @@ int RunVirtualMarkers(const VirtualArgs& args) {
     exact += right == set.truth.size();
     edges_right += right;
     edges_total += set.truth.size();
-    for (const auto& [joint, error] : JointCentreErrors(set, recovered.tracks)) {
+    for (const auto& [joint, error] : JointCentreErrors(set, tracks)) {
       joint_errors.push_back(error);
       error_sum[joint] += error;
     }

@@ -11,12 +11,33 @@
 #include "pairwise.h"
 
 namespace topo {
-std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack& b,
-                                          const JointFitOptions& options) {
+namespace {
+
+std::vector<size_t> CommonFrames(const RigidTrack& a, const RigidTrack& b) {
   std::vector<size_t> frames;
   for (size_t t = 0; t < std::min(a.poses.size(), b.poses.size()); ++t) {
     if (a.poses[t] && b.poses[t]) frames.push_back(t);
   }
+  return frames;
+}
+
+// The rms angle of b's rotation against a's away from the first of `frames`.
+double RotationRms(const RigidTrack& a, const RigidTrack& b, const std::vector<size_t>& frames) {
+  const Eigen::Matrix3d first = a.poses[frames[0]]->linear().transpose() * b.poses[frames[0]]->linear();
+  double angle_sq = 0.0;
+  for (const size_t t : frames) {
+    const Eigen::Matrix3d q = a.poses[t]->linear().transpose() * b.poses[t]->linear();
+    const double angle = Eigen::AngleAxisd(first.transpose() * q).angle();
+    angle_sq += angle * angle;
+  }
+  return std::sqrt(angle_sq / static_cast<double>(frames.size()));
+}
+
+}  // namespace
+
+std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack& b,
+                                          const JointFitOptions& options) {
+  const std::vector<size_t> frames = CommonFrames(a, b);
   if (frames.size() < options.min_frames) return std::nullopt;
   // Each frame: [R_a  -R_b] (c_a; c_b) = t_b - t_a.
   std::vector<double> weights(frames.size(), 1.0);
@@ -60,14 +81,7 @@ std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack&
     sum_weights += weights[k];
   }
   joint.rms = std::sqrt(sum_sq / sum_weights);
-  const Eigen::Matrix3d first = a.poses[frames[0]]->linear().transpose() * b.poses[frames[0]]->linear();
-  double angle_sq = 0.0;
-  for (const size_t t : frames) {
-    const Eigen::Matrix3d q = a.poses[t]->linear().transpose() * b.poses[t]->linear();
-    const double angle = Eigen::AngleAxisd(first.transpose() * q).angle();
-    angle_sq += angle * angle;
-  }
-  joint.rotation_rms = std::sqrt(angle_sq / static_cast<double>(frames.size()));
+  joint.rotation_rms = RotationRms(a, b, frames);
   return joint;
 }
 
@@ -178,6 +192,18 @@ std::optional<JointCentre> LocateJoint(const RigidTrack& a, const RigidTrack& b,
   const std::optional<JointCentre> joint = FitJointCentre(a, b, fit);
   if (!joint) return joint;
   return RefineJointCentre(a, b, *joint, refine);
+}
+
+Eigen::MatrixXd RelativeRotationRms(const std::vector<RigidTrack>& tracks, size_t min_frames) {
+  const auto n = static_cast<int>(tracks.size());
+  Eigen::MatrixXd rotation = Eigen::MatrixXd::Zero(n, n);
+  ForEachPairInParallel(n, [&](int i, int j) {
+    const std::vector<size_t> frames = CommonFrames(tracks[i], tracks[j]);
+    if (frames.size() >= std::max<size_t>(min_frames, 1)) {
+      rotation(i, j) = rotation(j, i) = RotationRms(tracks[i], tracks[j], frames);
+    }
+  });
+  return rotation;
 }
 
 PairwiseJoints JointWeights(const std::vector<RigidTrack>& tracks, const JointFitOptions& options) {

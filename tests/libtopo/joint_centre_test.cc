@@ -170,4 +170,23 @@ TEST(JointWeights, PairsWithoutCommonFramesRankLowest) {
   EXPECT_EQ(joints.weight(0, 2), joints.weight.minCoeff());
 }
 
+// The turning figure without the fit: the same numbers JointWeights gets from its fits, and 0
+// where a pair shares too few frames.
+TEST(RelativeRotationRms, IsTheJointFitsFigure) {
+  auto tracks = topo_test::RigidChain(4, 80, 5);
+  for (size_t t = 0; t < 75; ++t) tracks[3].poses[t].reset();  // 5 frames left
+  const Eigen::MatrixXd rotation = topo::RelativeRotationRms(tracks, 10);
+  const topo::PairwiseJoints joints = topo::JointWeights(tracks);
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      EXPECT_NEAR(rotation(i, j), joints.rotation_rms(i, j), 1e-12) << i << " " << j;
+      if (i != j && i != 3 && j != 3) {
+        EXPECT_GT(rotation(i, j), 0.05) << i << " " << j;
+      }
+    }
+  }
+  EXPECT_EQ(rotation(0, 3), 0.0);
+  EXPECT_GT(topo::RelativeRotationRms(tracks, 5)(0, 3), 0.0);
+}
+
 }  // namespace

@@ -79,6 +79,11 @@ JointCentre RefineJointCentre(const RigidTrack& a, const RigidTrack& b, const Jo
 std::optional<JointCentre> LocateJoint(const RigidTrack& a, const RigidTrack& b,
                                        const JointFitOptions& fit = {}, const JointRefineOptions& refine = {});
 
+// How far every pair turns against each other: FitJointCentre's rotation_rms without the fit
+// (radians; 0 for pairs with fewer than min_frames common frames). What tells a static recording
+// from a moving one, whichever weight the tree then takes.
+Eigen::MatrixXd RelativeRotationRms(const std::vector<RigidTrack>& tracks, size_t min_frames);
+
 // The "joint" edge weight of every pair: log(min(rotation_rms, rotation_cap) * lever / rms),
 // large when a pair turns against each other about a point that stays fixed in both. Pairs that
 // hardly turn against each other get little credit however small their residual; pairs without
