@@ -256,18 +256,19 @@ TEST(BvhTopology, GroundRootAndLockedJointsAreSetAside) {
 // The virtual-marker experiment (see 'mocaptopo virtual-markers'): floors on what the main job
 // recovers now from markers on real motion, 20 placements and noise draws each, to be raised as
 // the weights improve. Measured at 1 mm: dance 399/400 edges (19/20 exact trees), kick 396/400
-// (16/20), run 387/400 (10/20).
+// (16/20), run 387/400 (10/20); with 6 markers a segment walk 001 18/20 and the run 19/20.
 #include "virtual_markers.h"
 
 namespace {
 
-double EdgeRate(const std::filesystem::path& clip_path, double noise, int seeds, int* exact) {
+double EdgeRate(const std::filesystem::path& clip_path, double noise, int seeds, int* exact, int markers = 4) {
   const mocap::Skeleton clip = mocap::ReadBvh(clip_path.string());
   size_t right = 0, total = 0;
   *exact = 0;
   for (int seed = 1; seed <= seeds; ++seed) {
     app::VirtualMarkerOptions options;
     options.noise_mm = noise;
+    options.markers_per_segment = markers;
     const app::VirtualMarkerSet set = app::MakeVirtualMarkers(clip, options, static_cast<std::uint64_t>(seed));
     const app::MarkerTopology r = app::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
     const std::set<Edge> found = Edges(r.topology);
@@ -340,6 +341,19 @@ TEST(VirtualMarkers, RunClipAtOneMillimetre) {
   int exact = 0;
   EXPECT_GE(EdgeRate(shared / "samples/bvh/bandai/dataset-1_run_normal_001.bvh", 1.0, 20, &exact), 0.95);
   EXPECT_GE(exact, 8);
+}
+
+// What the walks lack at 1 mm is markers, not a better weight: with 6 a segment walk 001 gives
+// 18 of 20 exact trees (4 markers: 9) and the run 19 (10).
+TEST(VirtualMarkers, SixMarkersASegmentGiveTheWalkAndTheRun) {
+  REQUIRE_SHARED_DATA(shared);
+  int four = 0, six = 0;
+  EdgeRate(shared / "samples/bvh/bandai/dataset-1_walk_normal_001.bvh", 1.0, 20, &four);
+  EdgeRate(shared / "samples/bvh/bandai/dataset-1_walk_normal_001.bvh", 1.0, 20, &six, 6);
+  EXPECT_GE(six, 17);
+  EXPECT_GE(six, four + 5);
+  EdgeRate(shared / "samples/bvh/bandai/dataset-1_run_normal_001.bvh", 1.0, 20, &six, 6);
+  EXPECT_GE(six, 18);
 }
 
 }  // namespace
