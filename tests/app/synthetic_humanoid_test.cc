@@ -62,7 +62,9 @@ TEST(SyntheticHumanoid, MarkersGiveItsTree) {
   for (const double noise : {1.0, 3.0}) {
     int exact = 0;
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-      const mocap::Skeleton clip = SyntheticHumanoid(seed);
+      HumanoidOptions half;  // 5 s: as telling as the default 10 s, at half the cost
+      half.frames = 300;
+      const mocap::Skeleton clip = SyntheticHumanoid(seed, half);
       VirtualMarkerOptions options;
       options.noise_mm = noise;
       const VirtualMarkerSet set = MakeVirtualMarkers(clip, options, seed);
@@ -72,7 +74,7 @@ TEST(SyntheticHumanoid, MarkersGiveItsTree) {
       for (const auto& e : t.edges) found.insert({t.segments[e.parent], t.segments[e.child]});
       exact += found == set.truth;
     }
-    // Measured (20 seeds): 20 exact at 1 mm, 19 at 3 mm.
+    // Measured (20 seeds, 300 or 600 frames): 20 exact at 1 mm, 19 at 3 mm.
     EXPECT_GE(exact, noise < 2 ? 9 : 8) << noise << " mm";
   }
 }
