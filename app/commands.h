@@ -9,6 +9,7 @@ namespace app {
 inline constexpr int kExitOk = 0;
 // Unreadable or malformed input, a segment map that fits too few markers, unwritable output.
 inline constexpr int kExitBadInput = 1;
+inline constexpr int kExitUsage = 2;       // an unknown option, a missing or out-of-range value
 inline constexpr int kExitTooLittle = 3;   // too little data to tell a topology
 
 // Each Add*Command registers a subcommand whose callback stores its exit code in *exit_code.

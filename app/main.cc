@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e);
+    // --help and --version are "errors" that succeed; every other one is a usage error.
+    return cli.exit(e) == 0 ? app::kExitOk : app::kExitUsage;
   }
   return exit_code;
 }

@@ -78,6 +78,11 @@ int RunSkeleton(const SkeletonArgs& args) {
   mocap::LoadedRecording loaded;
   mocap::SegmentMap map;
   try {
+    // Every output checked before the work, so that a run that cannot write all fails whole.
+    for (const std::string& path : {args.output, args.json, args.dot}) {
+      if (!path.empty()) mocap::CheckWritable(path);
+    }
+    if (!args.gltf.empty()) mocap::CheckExportable(args.gltf);
     loaded = mocap::LoadRecording(args.input);
     map = args.segments.empty() ? mocap::SegmentMapPreset(args.markerset) : mocap::ReadSegmentMap(args.segments);
   } catch (const mocap::IoError& e) {

@@ -95,6 +95,15 @@ int RunSynthHumanoid(const SynthArgs& args) {
 }
 
 int RunSynth(const SynthArgs& args) {
+  try {
+    // Every output checked before any is written, so that a run that cannot write all fails whole.
+    for (const std::string& path : {args.output, args.truth, args.map, args.bvh}) {
+      if (!path.empty()) mocap::CheckWritable(path);
+    }
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
   if (args.preset.name == "humanoid") return RunSynthHumanoid(args);
   topo::SyntheticRecording rec;
   try {

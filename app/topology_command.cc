@@ -11,6 +11,7 @@
 #include "libtopo/rigid_mutual_information.h"
 #include "libtopo/spm_fit.h"
 #include "libtopo/topology.h"
+#include "mocap_io/atomic_file.h"
 #include "mocap_io/io_error.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/points2d.h"
@@ -111,6 +112,10 @@ int RunBvhTopology(const TopologyArgs& args) {
 
 int RunTopology(const TopologyArgs& args) {
   try {
+    // Both outputs checked before the work, so that a run that cannot write them all fails whole.
+    for (const std::string& path : {args.json, args.dot}) {
+      if (!path.empty()) mocap::CheckWritable(path);
+    }
     if (mocap::DetectFormat(args.input) == mocap::FileFormat::kBvh) return RunBvhTopology(args);
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());

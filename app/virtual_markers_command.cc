@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "libtopo/rigid_mutual_information.h"
 #include "marker_topology.h"
+#include "mocap_io/atomic_file.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
 #include "topology_json.h"
@@ -36,6 +37,7 @@ std::string Join(const std::vector<std::string>& items) {
 int RunVirtualMarkers(const VirtualArgs& args) {
   mocap::Skeleton clip;
   try {
+    if (!args.json.empty()) mocap::CheckWritable(args.json);  // before the long work, not after
     clip = mocap::ReadBvh(args.clip);
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());

@@ -13,6 +13,7 @@
 #include <assimp/config.h>
 #include <assimp/scene.h>
 
+#include "mocap_io/atomic_file.h"
 #include "mocap_io/io_error.h"
 
 namespace mocap {
@@ -73,6 +74,19 @@ void AppendChannels(const Eigen::Isometry3d& pose, std::vector<double>& motion) 
 const std::vector<Channel> kSixChannels{Channel::kXposition, Channel::kYposition,
                                         Channel::kZposition, Channel::kZrotation,
                                         Channel::kYrotation, Channel::kXrotation};
+
+// assimp's exporter id for the path's extension.
+std::string ExportFormat(const std::string& path) {
+  const std::string extension = std::filesystem::path(path).extension().string();
+  const std::string format = extension == ".gltf" ? "gltf2"
+                             : extension == ".glb" ? "glb2"
+                             : extension == ".dae" ? "collada"
+                                                   : "";
+  if (format.empty()) {
+    throw IoError(path, "", "unknown export format '" + extension + "' (use .gltf, .glb or .dae)");
+  }
+  return format;
+}
 
 }  // namespace
 
@@ -160,17 +174,15 @@ Skeleton ImportSkeleton(const std::string& path) {
   return skeleton;
 }
 
+void CheckExportable(const std::string& path) {
+  ExportFormat(path);
+  CheckWritable(path);
+}
+
 void ExportSkeleton(const Skeleton& skeleton, const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path target(path);
-  const std::string extension = target.extension().string();
-  const std::string format = extension == ".gltf" ? "gltf2"
-                             : extension == ".glb" ? "glb2"
-                             : extension == ".dae" ? "collada"
-                                                   : "";
-  if (format.empty()) {
-    throw IoError(path, "", "unknown export format '" + extension + "' (use .gltf, .glb or .dae)");
-  }
+  const std::string format = ExportFormat(path);
   if (skeleton.joints.empty()) throw IoError(path, "", "the skeleton has no joints");
 
   auto scene = std::make_unique<aiScene>();

@@ -8,13 +8,34 @@
 
 namespace mocap {
 
+namespace {
+
+std::filesystem::path TemporaryBeside(const std::filesystem::path& target) {
+  return target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(std::random_device{}()));
+}
+
+}  // namespace
+
+void CheckWritable(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  std::error_code ec;
+  if (target.filename().empty() || fs::is_directory(target, ec)) throw IoError(path, "", "is a directory, not a file");
+  const fs::path temporary = TemporaryBeside(target);
+  bool created = false;
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    created = static_cast<bool>(out);
+  }
+  fs::remove(temporary, ec);
+  if (!created) throw IoError(path, "", "cannot create a file in that directory");
+}
+
 void WriteFileAtomically(const std::string& path,
                          const std::function<void(std::ostream&)>& write) {
   namespace fs = std::filesystem;
   const fs::path target(path);
-  const fs::path temporary =
-      target.parent_path() /
-      ("." + target.filename().string() + ".tmp" + std::to_string(std::random_device{}()));
+  const fs::path temporary = TemporaryBeside(target);
   try {
     {
       std::ofstream out(temporary, std::ios::binary | std::ios::trunc);

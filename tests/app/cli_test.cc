@@ -135,6 +135,35 @@ TEST(Cli, UnwritableOutputFailsCleanly) {
   EXPECT_NE(run.out.find("/nonexistent-dir/x.csv"), std::string::npos) << run.out;
 }
 
+// One output that cannot be written fails the run before it writes any other.
+TEST(Cli, AnUnwritableOutputFailsTheRunWhole) {
+  testing_files::ScratchDir dir;
+  const std::string trc = dir.File("h.trc");
+  CliRun run = Cli("synth humanoid -o " + trc + " --map /nonexistent-dir/h.json");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.out.find("/nonexistent-dir/h.json"), std::string::npos) << run.out;
+  EXPECT_FALSE(std::filesystem::exists(trc));
+  ASSERT_EQ(Cli("synth humanoid --frames 120 -o " + trc + " --map " + dir.File("h.json")).exit_code, 0);
+  const std::string skeleton = "skeleton " + trc + " --segments " + dir.File("h.json") + " -o " + dir.File("out.bvh");
+  for (const std::string& bad : std::vector<std::string>{" --gltf " + dir.File("out.fbx"), " --json /nonexistent-dir/r.json",
+                                                         " --dot /nonexistent-dir/t.dot"}) {
+    run = Cli(skeleton + bad);
+    EXPECT_EQ(run.exit_code, 1) << bad;
+    EXPECT_FALSE(std::filesystem::exists(dir.File("out.bvh"))) << bad;
+  }
+  run = Cli("virtual-markers " + trc + " --json /nonexistent-dir/v.json");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.out.find("/nonexistent-dir/v.json"), std::string::npos) << run.out;  // before the clip
+}
+
+TEST(Cli, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(Cli("skeleton").exit_code, 2);                       // no input
+  EXPECT_EQ(Cli("synth bogus -o x.csv").exit_code, 2);           // no such preset
+  EXPECT_EQ(Cli("virtual-markers x.bvh --seeds 0").exit_code, 2);  // out of range
+  EXPECT_EQ(Cli("--no-such-option").exit_code, 2);
+  EXPECT_EQ(Cli("skeleton --help").exit_code, 0);
+}
+
 }  // namespace
 
 // info, on the shared samples.

@@ -133,5 +133,14 @@ TEST(Assimp, UnknownExportExtensionIsAnIoError) {
   EXPECT_THROW(ExportSkeleton(s, "/tmp/x.obj"), IoError);
 }
 
+// What ExportSkeleton would refuse, refused beforehand, and nothing written for what it takes.
+TEST(Assimp, CheckExportableRefusesWhatExportWouldAndWritesNothing) {
+  testing_files::ScratchDir dir;
+  EXPECT_THROW(CheckExportable(dir.File("x.fbx")), IoError);
+  EXPECT_THROW(CheckExportable("/nonexistent-dir/x.gltf"), IoError);
+  for (const char* name : {"x.gltf", "x.glb", "x.dae"}) EXPECT_NO_THROW(CheckExportable(dir.File(name))) << name;
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
 }  // namespace
 }  // namespace mocap

@@ -41,5 +41,16 @@ TEST(AtomicFile, UnwritableDirectoryIsAnIoErrorNamingThePath) {
   }
 }
 
+TEST(AtomicFile, CheckWritableRefusesWhatWritingWouldAndLeavesNothing) {
+  testing_files::ScratchDir dir;
+  EXPECT_THROW(CheckWritable("/nonexistent-dir/out.txt"), IoError);
+  EXPECT_THROW(CheckWritable(dir.path().string()), IoError);  // a directory
+  EXPECT_THROW(CheckWritable(dir.Write("file", "x") + "/out.txt"), IoError);  // not a directory
+  EXPECT_NO_THROW(CheckWritable(dir.File("out.txt")));
+  int files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path())) ++files;
+  EXPECT_EQ(files, 1);  // only "file"
+}
+
 }  // namespace
 }  // namespace mocap

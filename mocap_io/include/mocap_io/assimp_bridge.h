@@ -20,4 +20,8 @@ Skeleton ImportSkeleton(const std::string& path);
 // Throws IoError naming the path and the reason.
 void ExportSkeleton(const Skeleton& skeleton, const std::string& path);
 
+// Throws the IoError ExportSkeleton would for an extension it cannot export or a directory that
+// cannot take the file, without exporting anything.
+void CheckExportable(const std::string& path);
+
 }  // namespace mocap

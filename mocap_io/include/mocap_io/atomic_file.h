@@ -12,4 +12,9 @@ namespace mocap {
 // left as it was, and IoError is thrown.
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
+// Throws the IoError WriteFileAtomically would for a path whose directory cannot take a new file
+// (missing, not a directory, read-only) or that names a directory; leaves nothing behind. For a
+// run to check all its outputs before it writes the first, so that it fails whole.
+void CheckWritable(const std::string& path);
+
 }  // namespace mocap
