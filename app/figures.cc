@@ -239,6 +239,17 @@ void WritePng(const std::string& svg, const std::string& path) {
   cairo_surface_destroy(surface);
 }
 
+void CheckFiguresDirectory(const std::string& directory) {
+  namespace fs = std::filesystem;
+  fs::path existing = fs::absolute(fs::path(directory));
+  std::error_code ec;
+  while (!fs::exists(existing, ec) && existing.has_parent_path() && existing.parent_path() != existing) {
+    existing = existing.parent_path();
+  }
+  if (!fs::is_directory(existing, ec)) throw mocap::IoError(directory, "", "cannot create the directory: " + existing.string() + " is not one");
+  mocap::CheckWritable((existing / "mi.svg").string());
+}
+
 void WriteFigures(const std::string& directory, const topo::Topology& topology,
                   const std::string& weight_name, const std::vector<StickFrame>& frames) {
   std::error_code ec;

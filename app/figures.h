@@ -31,6 +31,10 @@ std::string FramesSvg(const std::vector<StickFrame>& frames);
 // Renders SVG text to a PNG file (librsvg and Cairo). Throws mocap::IoError.
 void WritePng(const std::string& svg, const std::string& path);
 
+// Throws the IoError WriteFigures would for a directory it could neither create nor write into
+// (checked on the nearest part of the path that exists); creates and writes nothing.
+void CheckFiguresDirectory(const std::string& directory);
+
 // Writes mi, tree and frames as .svg and .png into `directory` (created if needed).
 void WriteFigures(const std::string& directory, const topo::Topology& topology,
                   const std::string& weight_name, const std::vector<StickFrame>& frames);

@@ -83,6 +83,7 @@ int RunSkeleton(const SkeletonArgs& args) {
       if (!path.empty()) mocap::CheckWritable(path);
     }
     if (!args.gltf.empty()) mocap::CheckExportable(args.gltf);
+    if (!args.figures.empty()) CheckFiguresDirectory(args.figures);
     loaded = mocap::LoadRecording(args.input);
     map = args.segments.empty() ? mocap::SegmentMapPreset(args.markerset) : mocap::ReadSegmentMap(args.segments);
   } catch (const mocap::IoError& e) {

@@ -112,10 +112,11 @@ int RunBvhTopology(const TopologyArgs& args) {
 
 int RunTopology(const TopologyArgs& args) {
   try {
-    // Both outputs checked before the work, so that a run that cannot write them all fails whole.
+    // Every output checked before the work, so that a run that cannot write them all fails whole.
     for (const std::string& path : {args.json, args.dot}) {
       if (!path.empty()) mocap::CheckWritable(path);
     }
+    if (!args.figures.empty()) CheckFiguresDirectory(args.figures);
     if (mocap::DetectFormat(args.input) == mocap::FileFormat::kBvh) return RunBvhTopology(args);
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "../mocap_io/test_files.h"
+#include "mocap_io/io_error.h"
 
 namespace app {
 namespace {
@@ -139,6 +140,16 @@ TEST(Figures, PngsHaveTheSvgSizeAndAreNotBlank) {
     EXPECT_GT(inked, width * height / 200);
     cairo_surface_destroy(png);
   }
+}
+
+TEST(Figures, CheckFiguresDirectoryTakesNewDirectoriesAndRefusesFiles) {
+  testing_files::ScratchDir dir;
+  EXPECT_NO_THROW(app::CheckFiguresDirectory(dir.File("new/deeper")));
+  EXPECT_NO_THROW(app::CheckFiguresDirectory(dir.path().string()));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));  // nothing created
+  const std::string file = dir.Write("file", "x");
+  EXPECT_THROW(app::CheckFiguresDirectory(file + "/figures"), mocap::IoError);
+  EXPECT_THROW(app::CheckFiguresDirectory(file), mocap::IoError);
 }
 
 TEST(Figures, DotHasEveryNodeAndEdge) {
