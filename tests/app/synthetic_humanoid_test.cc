@@ -2,6 +2,8 @@
 #include "synthetic_humanoid.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <set>
 #include <string>
 
