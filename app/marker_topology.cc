@@ -13,6 +13,12 @@ std::vector<topo::RigidTrack> FitMarkerTracks(const mocap::MarkerRecording& reco
   return tracks;
 }
 
+std::vector<std::string> SegmentNames(const std::vector<topo::RigidTrack>& tracks) {
+  std::vector<std::string> names;
+  for (const auto& t : tracks) names.push_back(t.name);
+  return names;
+}
+
 std::optional<int> SegmentIndex(const std::vector<topo::RigidTrack>& tracks, const std::string& root) {
   for (size_t s = 0; s < tracks.size(); ++s) {
     if (tracks[s].name == root) return static_cast<int>(s);
@@ -26,9 +32,8 @@ MarkerTopology RecoverMarkerTopology(const mocap::MarkerRecording& recording,
   MarkerTopology result;
   result.tracks = FitMarkerTracks(recording, segments);
   result.joints = topo::JointWeights(result.tracks, options);
-  std::vector<std::string> names;
-  for (const auto& t : result.tracks) names.push_back(t.name);
-  result.topology = topo::TreeFromWeights(names, result.joints.weight, SegmentIndex(result.tracks, root));
+  result.topology =
+      topo::TreeFromWeights(SegmentNames(result.tracks), result.joints.weight, SegmentIndex(result.tracks, root));
   return result;
 }
 

@@ -24,6 +24,9 @@ struct MarkerTopology {
 std::vector<topo::RigidTrack> FitMarkerTracks(const mocap::MarkerRecording& recording,
                                               const mocap::ResolvedSegments& segments);
 
+// The tracks' names, in their order.
+std::vector<std::string> SegmentNames(const std::vector<topo::RigidTrack>& tracks);
+
 // The index of the segment named `root`, if one is.
 std::optional<int> SegmentIndex(const std::vector<topo::RigidTrack>& tracks, const std::string& root);
 

@@ -1,5 +1,3 @@
-#include <algorithm>
-#include <cmath>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -66,11 +64,7 @@ int RunSynthHumanoid(const SynthArgs& args) {
   markers.noise_mm = args.preset.noise_sigma;
   markers.missing = args.missing;
   markers.markers_per_segment = args.markers;
-  // The clip is in millimetres already: keep its scale.
-  double lowest = INFINITY;
-  const auto first = mocap::GlobalPoses(clip, 0);
-  for (const auto& pose : first) lowest = std::min(lowest, pose.translation().y());
-  markers.hip_height_mm = first[0].translation().y() - lowest;
+  markers.mm_per_unit = 1.0;  // the clip is in millimetres already
   const VirtualMarkerSet set = MakeVirtualMarkers(clip, markers, args.seed);
   std::vector<NamedEdge> truth;
   const std::vector<mocap::SkeletonJoint>& joints = clip.joints;

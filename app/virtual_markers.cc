@@ -14,13 +14,15 @@ VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMa
                                     std::uint64_t seed) {
   const topo::PreparedBodies bodies = topo::PrepareKnownMotion(KnownBodies(clip));
   VirtualMarkerSet set;
-  // Units: the hips' height in the first frame.
+  // Units: as given, or from the hips' height above the lowest joint in the first frame.
   double lowest = INFINITY, hips = 0.0;
   for (const auto& t : bodies.tracks) lowest = std::min(lowest, t.poses[0]->translation().y());
   for (size_t s = 0; s < bodies.tracks.size(); ++s) {
     if (bodies.file_parent[s] < 0) hips = bodies.tracks[s].poses[0]->translation().y();
   }
-  set.mm_per_unit = hips > lowest ? options.hip_height_mm / (hips - lowest) : 1.0;
+  set.mm_per_unit = options.mm_per_unit > 0 ? options.mm_per_unit
+                    : hips > lowest          ? options.hip_height_mm / (hips - lowest)
+                                             : 1.0;
 
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);

@@ -26,6 +26,7 @@ struct VirtualMarkerOptions {
   // The clip's hips stand this high above its lowest joint in the first frame: what sets the
   // clip's unknown units in millimetres.
   double hip_height_mm = 900.0;
+  double mm_per_unit = 0.0;  // > 0: the clip's scale as given, instead of from the hips' height
 };
 
 struct VirtualMarkerSet {

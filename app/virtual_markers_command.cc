@@ -58,9 +58,7 @@ int RunVirtualMarkers(const VirtualArgs& args) {
     topo::Topology t;
     if (args.weights == "mi") {
       tracks = FitMarkerTracks(set.recording, segments);
-      std::vector<std::string> names;
-      for (const auto& track : tracks) names.push_back(track.name);
-      t = topo::TreeFromWeights(names, topo::RigidMutualInformationMatrix(tracks));
+      t = topo::TreeFromWeights(SegmentNames(tracks), topo::RigidMutualInformationMatrix(tracks));
     } else {
       MarkerTopology recovered = RecoverMarkerTopology(set.recording, segments);
       tracks = std::move(recovered.tracks);

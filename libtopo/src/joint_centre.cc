@@ -149,10 +149,8 @@ struct CentreTie {
 JointCentre RefineJointCentre(const RigidTrack& a, const RigidTrack& b, const JointCentre& initial,
                               const JointRefineOptions& options) {
   if (a.pose_covariance.empty() || b.pose_covariance.empty() || options.tie <= 0) return initial;
-  std::vector<size_t> frames;
-  for (size_t t = 0; t < std::min(a.poses.size(), b.poses.size()); ++t) {
-    if (a.poses[t] && b.poses[t] && a.pose_covariance[t] && b.pose_covariance[t]) frames.push_back(t);
-  }
+  std::vector<size_t> frames = CommonFrames(a, b);
+  std::erase_if(frames, [&](size_t t) { return !a.pose_covariance[t] || !b.pose_covariance[t]; });
   // Noiseless poses: least squares is already exact, and there is nothing to whiten by.
   const double noise = a.rms + b.rms;
   if (frames.empty() || !(noise > 1e-9)) return initial;

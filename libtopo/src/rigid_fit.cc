@@ -230,5 +230,4 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   return track;
 }
 
-
 }  // namespace topo
