@@ -31,6 +31,7 @@ target_compile_options(mocaptopo_warnings INTERFACE -Wall -Wextra -Wpedantic
 
 add_subdirectory(libtopo)
 add_subdirectory(mocap_io)
+add_subdirectory(pipeline)
 add_subdirectory(app)
 
 if(MOCAPTOPO_BUILD_TESTS)

@@ -5,10 +5,10 @@ add_library(mocaptopo_app STATIC
   figures.cc
   graphviz_dot.cc
   info_command.cc
-  marker_topology.cc
-  rigid_bodies.cc
-  segment_points.cc
   skeleton_command.cc
+  session_files.cc
+  skeleton_report.cc
+  solve_options.cc
   synth_command.cc
   synthetic_humanoid.cc
   topology_command.cc
@@ -22,7 +22,7 @@ set_source_files_properties(graphviz_dot.cc PROPERTIES COMPILE_OPTIONS -Wno-mayb
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 target_link_libraries(mocaptopo_app
-  PUBLIC libtopo mocap_io CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog
+  PUBLIC mocaptopo_pipeline libtopo mocap_io CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog
   PRIVATE OpenMP::OpenMP_CXX PkgConfig::RSVG Boost::headers mocaptopo_warnings)
 
 add_executable(mocaptopo main.cc)

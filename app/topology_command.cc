@@ -17,8 +17,8 @@
 #include "mocap_io/points2d.h"
 #include "mocap_io/recording_file.h"
 #include "figures.h"
-#include "rigid_bodies.h"
-#include "segment_points.h"
+#include "pipeline/rigid_bodies.h"
+#include "pipeline/segment_points.h"
 #include "topology_json.h"
 
 namespace app {
@@ -70,7 +70,7 @@ int RunBvhTopology(const TopologyArgs& args) {
     spdlog::error("{}", e.what());
     return kExitBadInput;
   }
-  const topo::PreparedBodies bodies = topo::PrepareKnownMotion(KnownBodies(skeleton));
+  const topo::PreparedBodies bodies = topo::PrepareKnownMotion(pipeline::KnownBodies(skeleton));
   for (const std::string& note : bodies.notes) spdlog::info("{}", note);
   std::vector<std::string> names;
   for (const auto& t : bodies.tracks) names.push_back(t.name);
@@ -133,8 +133,13 @@ int RunTopology(const TopologyArgs& args) {
                points.recording.NumPoints(), points.segments.segments.size(),
                points.recording.NumFrames());
 
+  // Every segment of 2 or more points, seen in the image plane.
+  const mocap::ResolvedSegments resolved = mocap::ResolveSegments(points.segments, points.recording, 2);
+  for (const std::string& name : resolved.dropped) {
+    spdlog::warn("segment {} left out: a pose needs at least 2 of its points", name);
+  }
   std::vector<topo::PoseTrack> tracks;
-  for (const topo::SegmentPoints2d& segment : SegmentPoints(points.recording, points.segments)) {
+  for (const topo::SegmentPoints2d& segment : pipeline::SegmentPointsInPlane(points.recording, resolved, {0, 1})) {
     tracks.push_back(topo::FitPoseTrack(segment, args.fit));
     const auto& t = tracks.back();
     size_t fitted = 0;
@@ -170,7 +175,6 @@ int RunTopology(const TopologyArgs& args) {
   // The points, and each segment's centroid joined along the recovered tree.
   std::vector<StickFrame> frames;
   const mocap::MarkerRecording& rec = points.recording;
-  const mocap::ResolvedSegments resolved = mocap::ResolveSegments(points.segments, rec, 2);
   for (const size_t t : ShownFrames(rec.NumFrames())) {
     StickFrame frame{"frame " + std::to_string(t), {}, {}, {}};
     for (size_t p = 0; p < rec.NumPoints(); ++p) {

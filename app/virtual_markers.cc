@@ -6,13 +6,13 @@
 
 #include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
-#include "rigid_bodies.h"
+#include "pipeline/rigid_bodies.h"
 
 namespace app {
 
 VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMarkerOptions& options,
                                     std::uint64_t seed) {
-  const topo::PreparedBodies bodies = topo::PrepareKnownMotion(KnownBodies(clip));
+  const topo::PreparedBodies bodies = topo::PrepareKnownMotion(pipeline::KnownBodies(clip));
   VirtualMarkerSet set;
   // Units: as given, or from the hips' height above the lowest joint in the first frame.
   double lowest = INFINITY, hips = 0.0;

@@ -11,7 +11,7 @@
 
 #include "commands.h"
 #include "libtopo/rigid_mutual_information.h"
-#include "marker_topology.h"
+#include "pipeline/marker_topology.h"
 #include "mocap_io/atomic_file.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
@@ -57,10 +57,10 @@ int RunVirtualMarkers(const VirtualArgs& args) {
     std::vector<topo::RigidTrack> tracks;
     topo::Topology t;
     if (args.weights == "mi") {
-      tracks = FitMarkerTracks(set.recording, segments);
-      t = topo::TreeFromWeights(SegmentNames(tracks), topo::RigidMutualInformationMatrix(tracks));
+      tracks = pipeline::FitMarkerTracks(set.recording, segments);
+      t = topo::TreeFromWeights(pipeline::SegmentNames(tracks), topo::RigidMutualInformationMatrix(tracks));
     } else {
-      MarkerTopology recovered = RecoverMarkerTopology(set.recording, segments);
+      pipeline::MarkerTopology recovered = pipeline::RecoverMarkerTopology(set.recording, segments);
       tracks = std::move(recovered.tracks);
       t = std::move(recovered.topology);
     }

@@ -7,18 +7,26 @@
 namespace topo {
 namespace {
 
-// Poses for every frame: gaps take the nearest fitted pose before them, leading ones the first.
-std::vector<Eigen::Isometry3d> FilledPoses(const RigidTrack& track, size_t& filled) {
+// Poses for every frame: gaps take the nearest fitted pose before them in their trial, a trial's
+// leading ones its first (a trial with none at all keeps what came before). `starts`: the frames
+// where a trial begins, ascending; nothing is carried from one trial into the next.
+std::vector<Eigen::Isometry3d> FilledPoses(const RigidTrack& track, const std::vector<size_t>& starts,
+                                           size_t& filled) {
   std::vector<Eigen::Isometry3d> poses(track.poses.size(), Eigen::Isometry3d::Identity());
   std::optional<Eigen::Isometry3d> last;
-  for (const auto& p : track.poses) {
-    if (p) {
-      last = p;
-      break;
-    }
-  }
   filled = 0;
+  size_t next_start = 0;  // index into starts
   for (size_t t = 0; t < track.poses.size(); ++t) {
+    if (t == 0 || (next_start < starts.size() && starts[next_start] == t)) {
+      while (next_start < starts.size() && starts[next_start] <= t) ++next_start;
+      const size_t end = next_start < starts.size() ? starts[next_start] : track.poses.size();
+      for (size_t u = t; u < end; ++u) {
+        if (track.poses[u]) {
+          last = track.poses[u];
+          break;
+        }
+      }
+    }
     if (track.poses[t]) {
       last = track.poses[t];
     } else {
@@ -33,7 +41,7 @@ std::vector<Eigen::Isometry3d> FilledPoses(const RigidTrack& track, size_t& fill
 
 RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
                                 const std::vector<DirectedEdge>& edges, int root,
-                                const JointFitOptions& options) {
+                                const JointFitOptions& options, const std::vector<size_t>& trial_starts) {
   RecoveredSkeleton s;
   std::vector<int> index_of(tracks.size(), -1);
   const auto add = [&](int track, int parent) {
@@ -45,7 +53,7 @@ RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
     s.offset.push_back(Eigen::Vector3d::Zero());
     s.joint.emplace_back();
     size_t filled = 0;
-    s.poses.push_back(FilledPoses(tracks[track], filled));
+    s.poses.push_back(FilledPoses(tracks[track], trial_starts, filled));
     s.filled_frames.push_back(filled);
   };
   // The joints first, each on its own (a Ceres fit over all frames), in parallel.

@@ -114,13 +114,14 @@ ResolvedSegments ResolveSegments(const SegmentMap& map, const MarkerRecording& r
   ResolvedSegments resolved;
   std::set<size_t> used;
   for (const auto& segment : map.segments) {
-    ResolvedSegments::Segment s{segment.name, {}};
+    ResolvedSegments::Segment s{segment.name, {}, {}};
     for (const auto& label : segment.labels) {
       const auto found = exact.find(label);
       const auto found_bare = bare.find(BareName(label));
       if (found == exact.end() && found_bare == bare.end()) continue;
       const size_t point = found != exact.end() ? found->second : found_bare->second;
       s.points.push_back(point);
+      s.labels.push_back(label);
       used.insert(point);
     }
     if (s.points.size() >= min_points) {

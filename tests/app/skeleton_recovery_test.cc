@@ -20,8 +20,8 @@
 #include "mocap_io/bvh.h"
 #include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
-#include "marker_topology.h"
-#include "rigid_bodies.h"
+#include "pipeline/marker_topology.h"
+#include "pipeline/rigid_bodies.h"
 
 namespace {
 
@@ -49,7 +49,7 @@ struct Recovered {
 Recovered RecoverFromMarkers(const std::string& path, const std::string& markerset) {
   const mocap::LoadedRecording loaded = mocap::LoadRecording(path);
   const auto resolved = mocap::ResolveSegments(mocap::SegmentMapPreset(markerset), loaded.recording);
-  app::MarkerTopology r = app::RecoverMarkerTopology(loaded.recording, resolved);
+  pipeline::MarkerTopology r = pipeline::RecoverMarkerTopology(loaded.recording, resolved);
   return {std::move(r.tracks), std::move(r.topology)};
 }
 
@@ -121,7 +121,7 @@ TEST(SkeletonExport, BvhFollowsTheJointChainWithConstantBones) {
   std::vector<topo::DirectedEdge> edges;
   for (const auto& e : r.topology.edges) edges.push_back({e.parent, e.child});
   const topo::RecoveredSkeleton skeleton = topo::BuildSkeleton(r.tracks, edges, r.topology.root);
-  const mocap::Skeleton bvh = app::ToBvhSkeleton(skeleton, 1.0 / 30.0);
+  const mocap::Skeleton bvh = pipeline::ToBvhSkeleton(skeleton, 1.0 / 30.0);
   // Read back through our own writer and reader: the same hierarchy.
   std::ostringstream out;
   mocap::WriteBvh(out, bvh);
@@ -166,7 +166,7 @@ class BvhTopology : public ::testing::TestWithParam<const char*> {};
 // 3-D MI (the default for BVH input) or the joint weight.
 std::pair<std::set<Edge>, std::set<Edge>> RecoveredAndTrue(const std::filesystem::path& file, bool mi) {
   const mocap::Skeleton skeleton = mocap::ReadBvh(file.string());
-  const topo::PreparedBodies bodies = topo::PrepareKnownMotion(app::KnownBodies(skeleton));
+  const topo::PreparedBodies bodies = topo::PrepareKnownMotion(pipeline::KnownBodies(skeleton));
   std::vector<std::string> names;
   for (const auto& t : bodies.tracks) names.push_back(t.name);
   const Eigen::MatrixXd weights =
@@ -219,7 +219,7 @@ TEST(BvhTopology, Cmu0101RecoversMostOfItsHierarchy) {
 TEST(BvhTopology, Cmu0101HasFalsePairsThatAreExactJoints) {
   REQUIRE_SHARED_DATA(shared);
   const topo::PreparedBodies bodies =
-      topo::PrepareKnownMotion(app::KnownBodies(mocap::ReadBvh((shared / "samples/cmu/01_01.bvh").string())));
+      topo::PrepareKnownMotion(pipeline::KnownBodies(mocap::ReadBvh((shared / "samples/cmu/01_01.bvh").string())));
   auto track = [&](const std::string& name) -> const topo::RigidTrack& {
     for (const auto& t : bodies.tracks) {
       if (t.name == name) return t;
@@ -238,11 +238,11 @@ TEST(BvhTopology, Cmu0101HasFalsePairsThatAreExactJoints) {
 TEST(BvhTopology, GroundRootAndLockedJointsAreSetAside) {
   REQUIRE_SHARED_DATA(shared);
   const topo::PreparedBodies bandai = topo::PrepareKnownMotion(
-      app::KnownBodies(mocap::ReadBvh((shared / "samples/bvh/bandai/dataset-1_walk_normal_001.bvh").string())));
+      pipeline::KnownBodies(mocap::ReadBvh((shared / "samples/bvh/bandai/dataset-1_walk_normal_001.bvh").string())));
   ASSERT_EQ(bandai.tracks.size(), 21u);  // 22 joints less the ground root
   EXPECT_EQ(bandai.tracks[0].name, "Hips");
   const topo::PreparedBodies cmu =
-      topo::PrepareKnownMotion(app::KnownBodies(mocap::ReadBvh((shared / "samples/cmu/01_01.bvh").string())));
+      topo::PrepareKnownMotion(pipeline::KnownBodies(mocap::ReadBvh((shared / "samples/cmu/01_01.bvh").string())));
   std::set<std::string> names;
   for (const auto& t : cmu.tracks) names.insert(t.name);
   EXPECT_EQ(names.count("LHipJoint"), 0u);  // never moves against Hips: merged into it
@@ -270,7 +270,7 @@ double EdgeRate(const std::filesystem::path& clip_path, double noise, int seeds,
     options.noise_mm = noise;
     options.markers_per_segment = markers;
     const app::VirtualMarkerSet set = app::MakeVirtualMarkers(clip, options, static_cast<std::uint64_t>(seed));
-    const app::MarkerTopology r = app::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
+    const pipeline::MarkerTopology r = pipeline::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
     const std::set<Edge> found = Edges(r.topology);
     size_t here = 0;
     for (const Edge& e : set.truth) here += found.count(e);
@@ -292,7 +292,7 @@ TEST(VirtualMarkers, MarkersFollowTheirBonesWithTheNoiseAsked) {
   EXPECT_EQ(set.truth.size(), 20u);
   EXPECT_NEAR(set.mm_per_unit, 10.0, 1.0);  // Bandai clips are in centimetres
   // Without noise the markers are rigid on their segments: every pose fits exactly.
-  const app::MarkerTopology r = app::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
+  const pipeline::MarkerTopology r = pipeline::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
   for (const auto& t : r.tracks) EXPECT_LT(t.rms, 1e-6) << t.name;
 }
 
@@ -307,7 +307,7 @@ TEST(VirtualMarkers, JointCentreErrorsGrowWithTheNoise) {
       app::VirtualMarkerOptions options;
       options.noise_mm = noise;
       const app::VirtualMarkerSet set = app::MakeVirtualMarkers(clip, options, static_cast<std::uint64_t>(seed));
-      const app::MarkerTopology r = app::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
+      const pipeline::MarkerTopology r = pipeline::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
       const std::map<std::string, double> by_joint = app::JointCentreErrors(set, r.tracks);
       EXPECT_EQ(by_joint.size(), set.truth.size());
       for (const auto& [joint, error] : by_joint) errors.push_back(error);

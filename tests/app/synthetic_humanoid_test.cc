@@ -11,9 +11,9 @@
 
 #include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
-#include "marker_topology.h"
+#include "pipeline/marker_topology.h"
 #include "mocap_io/segment_map.h"
-#include "rigid_bodies.h"
+#include "pipeline/rigid_bodies.h"
 #include "virtual_markers.h"
 
 namespace app {
@@ -39,7 +39,7 @@ TEST(SyntheticHumanoid, HasTheMarkerSetsSegmentsAndIsDeterministic) {
 TEST(SyntheticHumanoid, ItsMotionTellsItsTree) {
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
     const mocap::Skeleton clip = SyntheticHumanoid(seed);
-    const topo::PreparedBodies bodies = topo::PrepareKnownMotion(KnownBodies(clip));
+    const topo::PreparedBodies bodies = topo::PrepareKnownMotion(pipeline::KnownBodies(clip));
     const auto& tracks = bodies.tracks;
     ASSERT_EQ(tracks.size(), 15u);
     double least_false = INFINITY;
@@ -70,7 +70,7 @@ TEST(SyntheticHumanoid, MarkersGiveItsTree) {
       VirtualMarkerOptions options;
       options.noise_mm = noise;
       const VirtualMarkerSet set = MakeVirtualMarkers(clip, options, seed);
-      const MarkerTopology recovered = RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
+      const pipeline::MarkerTopology recovered = pipeline::RecoverMarkerTopology(set.recording, mocap::ResolveSegments(set.map, set.recording));
       std::set<std::set<std::string>> found;
       const topo::Topology& t = recovered.topology;
       for (const auto& e : t.edges) found.insert({t.segments[e.parent], t.segments[e.child]});

@@ -7,10 +7,10 @@
 #include "libtopo/joint_centre.h"
 #include "libtopo/recovered_skeleton.h"
 #include "libtopo/rigid_mutual_information.h"
-#include "marker_topology.h"
+#include "pipeline/marker_topology.h"
 #include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
-#include "segment_points.h"
+#include "pipeline/segment_points.h"
 #include "shared_samples.h"
 
 namespace {
@@ -33,7 +33,7 @@ const Cmu0101* LoadCmu0101() {
 
 std::vector<topo::RigidTrack> FitAll(const Cmu0101& data) {
   std::vector<topo::RigidTrack> tracks;
-  for (const auto& segment : app::SegmentMarkers(data.recording, data.segments)) {
+  for (const auto& segment : pipeline::SegmentMarkers(data.recording, data.segments)) {
     tracks.push_back(topo::FitRigidTrack(segment));
   }
   return tracks;
@@ -69,14 +69,14 @@ BENCHMARK(BM_RigidMutualInformation)->Arg(200)->Arg(400)->Unit(benchmark::kMilli
 void BM_RecoverMarkerTopology(benchmark::State& state) {
   const Cmu0101* data = LoadCmu0101();
   if (!data) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
-  for (auto _ : state) benchmark::DoNotOptimize(app::RecoverMarkerTopology(data->recording, data->segments));
+  for (auto _ : state) benchmark::DoNotOptimize(pipeline::RecoverMarkerTopology(data->recording, data->segments));
 }
 BENCHMARK(BM_RecoverMarkerTopology)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_BuildSkeleton(benchmark::State& state) {
   const Cmu0101* data = LoadCmu0101();
   if (!data) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
-  const app::MarkerTopology recovered = app::RecoverMarkerTopology(data->recording, data->segments);
+  const pipeline::MarkerTopology recovered = pipeline::RecoverMarkerTopology(data->recording, data->segments);
   std::vector<topo::DirectedEdge> edges;
   for (const auto& e : recovered.topology.edges) edges.push_back({e.parent, e.child});
   for (auto _ : state) {

@@ -22,17 +22,20 @@ struct RecoveredSkeleton {
   std::vector<Eigen::Vector3d> offset;      // that joint in the parent's frame, from its origin
   std::vector<JointCentre> joint;           // the fit behind it (unset for the root)
   // poses[s][t]: the segment's frame in the world; frames where it had none hold the nearest
-  // fitted one.
+  // fitted one before them in their trial.
   std::vector<std::vector<Eigen::Isometry3d>> poses;
   std::vector<size_t> filled_frames;        // per segment, how many were held
 };
 
 // Requires edges that form a tree over the tracks, directed from `root`. Each joint is placed by
 // LocateJoint (least squares, then refined by the pose noise where the tracks carry it); where
-// it cannot be fitted, the child's origin is the joint.
+// it cannot be fitted, the child's origin is the joint. The tracks may hold several trials one
+// after another (`trial_starts`: the frames where each after the first begins): each joint is
+// fitted over all of them, and a gap is filled from its own trial only.
 RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
                                 const std::vector<DirectedEdge>& edges, int root,
-                                const JointFitOptions& options = {});
+                                const JointFitOptions& options = {},
+                                const std::vector<size_t>& trial_starts = {});
 
 // Where every segment's joint is in the world in frame t, down the chain from the root: the
 // root's at its pose's origin, each other one its parent's plus the parent's rotation of the

@@ -35,6 +35,7 @@ struct ResolvedSegments {
   struct Segment {
     std::string name;
     std::vector<size_t> points;  // indices into the recording's labels
+    std::vector<std::string> labels;  // the map's label each point matched, in the same order
   };
   std::vector<Segment> segments;  // those with at least min_points markers present
   std::vector<std::string> dropped;     // segments with too few of their markers in the file

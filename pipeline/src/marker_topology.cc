@@ -1,8 +1,8 @@
-#include "marker_topology.h"
+#include "pipeline/marker_topology.h"
 
-#include "segment_points.h"
+#include "pipeline/segment_points.h"
 
-namespace app {
+namespace pipeline {
 
 std::vector<topo::RigidTrack> FitMarkerTracks(const mocap::MarkerRecording& recording,
                                               const mocap::ResolvedSegments& segments) {
@@ -37,4 +37,4 @@ MarkerTopology RecoverMarkerTopology(const mocap::MarkerRecording& recording,
   return result;
 }
 
-}  // namespace app
+}  // namespace pipeline

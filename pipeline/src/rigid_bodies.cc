@@ -1,8 +1,9 @@
-#include "rigid_bodies.h"
+#include "pipeline/rigid_bodies.h"
 
+#include <algorithm>
 #include <cmath>
 
-namespace app {
+namespace pipeline {
 
 std::vector<topo::KnownBody> KnownBodies(const mocap::Skeleton& skeleton) {
   std::vector<topo::KnownBody> bodies(skeleton.joints.size());
@@ -30,7 +31,7 @@ Eigen::Vector3d ZyxDegrees(const Eigen::Matrix3d& r) {
 
 }  // namespace
 
-mocap::Skeleton ToBvhSkeleton(const topo::RecoveredSkeleton& s, double frame_time) {
+mocap::Skeleton ToBvhSkeleton(const topo::RecoveredSkeleton& s, double frame_time, size_t begin, size_t end) {
   using mocap::Channel;
   mocap::Skeleton out;
   out.frame_time = frame_time;
@@ -52,9 +53,10 @@ mocap::Skeleton ToBvhSkeleton(const topo::RecoveredSkeleton& s, double frame_tim
     if (!has_child[j]) joint.end_site = -s.origin[j];
     out.joints.push_back(std::move(joint));
   }
-  out.num_frames = s.poses.empty() ? 0 : s.poses[0].size();
+  end = std::min(end, s.poses.empty() ? 0 : s.poses[0].size());
+  out.num_frames = end > begin ? end - begin : 0;
   out.motion.reserve(out.num_frames * out.NumChannels());
-  for (size_t t = 0; t < out.num_frames; ++t) {
+  for (size_t t = begin; t < end; ++t) {
     for (size_t j = 0; j < n; ++j) {
       const Eigen::Matrix3d& r = s.poses[j][t].linear();
       if (s.parent[j] < 0) {
@@ -71,4 +73,4 @@ mocap::Skeleton ToBvhSkeleton(const topo::RecoveredSkeleton& s, double frame_tim
   return out;
 }
 
-}  // namespace app
+}  // namespace pipeline

@@ -9,13 +9,7 @@
 #include "mocap_io/marker_recording.h"
 #include "mocap_io/segment_map.h"
 
-namespace app {
-
-// Resolves the map against the recording (a segment with fewer than 2 of its markers is
-// dropped with a warning; labels in no segment are counted in the log) and takes the first two
-// coordinates of each marker.
-std::vector<topo::SegmentPoints2d> SegmentPoints(const mocap::MarkerRecording& recording,
-                                                 const mocap::SegmentMap& map);
+namespace pipeline {
 
 // Each segment's markers seen in the plane of coordinates axes.first and axes.second.
 std::vector<topo::SegmentPoints2d> SegmentPointsInPlane(const mocap::MarkerRecording& recording,
@@ -26,4 +20,4 @@ std::vector<topo::SegmentPoints2d> SegmentPointsInPlane(const mocap::MarkerRecor
 std::vector<topo::SegmentPoints3d> SegmentMarkers(const mocap::MarkerRecording& recording,
                                                   const mocap::ResolvedSegments& segments);
 
-}  // namespace app
+}  // namespace pipeline

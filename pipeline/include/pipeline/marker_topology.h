@@ -12,7 +12,7 @@
 #include "mocap_io/marker_recording.h"
 #include "mocap_io/segment_map.h"
 
-namespace app {
+namespace pipeline {
 
 struct MarkerTopology {
   std::vector<topo::RigidTrack> tracks;  // one per resolved segment, in its order
@@ -37,4 +37,4 @@ MarkerTopology RecoverMarkerTopology(const mocap::MarkerRecording& recording,
                                      const std::string& root = "Pelvis",
                                      const topo::JointFitOptions& options = {});
 
-}  // namespace app
+}  // namespace pipeline

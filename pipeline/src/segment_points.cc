@@ -1,8 +1,6 @@
-#include "segment_points.h"
+#include "pipeline/segment_points.h"
 
-#include <spdlog/spdlog.h>
-
-namespace app {
+namespace pipeline {
 namespace {
 
 // One track a segment, frame by frame, each present marker made into a point by `point`.
@@ -29,18 +27,6 @@ std::vector<Track> Tracks(const mocap::MarkerRecording& recording,
 
 }  // namespace
 
-std::vector<topo::SegmentPoints2d> SegmentPoints(const mocap::MarkerRecording& recording,
-                                                 const mocap::SegmentMap& map) {
-  const mocap::ResolvedSegments resolved = mocap::ResolveSegments(map, recording, 2);
-  for (const std::string& name : resolved.dropped) {
-    spdlog::warn("segment {} left out: a pose needs at least 2 of its markers", name);
-  }
-  if (!resolved.unknown.empty()) {
-    spdlog::info("{} labels in no segment ignored", resolved.unknown.size());
-  }
-  return SegmentPointsInPlane(recording, resolved, {0, 1});
-}
-
 std::vector<topo::SegmentPoints2d> SegmentPointsInPlane(const mocap::MarkerRecording& recording,
                                                         const mocap::ResolvedSegments& segments,
                                                         std::pair<int, int> axes) {
@@ -56,4 +42,4 @@ std::vector<topo::SegmentPoints3d> SegmentMarkers(const mocap::MarkerRecording& 
   });
 }
 
-}  // namespace app
+}  // namespace pipeline

@@ -1,0 +1,57 @@
+#include "session_files.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <map>
+
+#include "mocap_io/atomic_file.h"
+#include "mocap_io/bvh.h"
+#include "mocap_io/io_error.h"
+#include "mocap_io/recording_file.h"
+#include "topology_json.h"
+
+namespace app {
+
+pipeline::Trial ReadTrial(const std::string& path, std::vector<std::string>* warnings) {
+  mocap::LoadedRecording loaded = mocap::LoadRecording(path);
+  if (loaded.format == mocap::FileFormat::kBvh || loaded.recording.dims != 3) {
+    throw mocap::IoError(path, "", "a skeleton needs 3-D labelled markers (C3D or TRC); for a BVH use 'topology'");
+  }
+  if (warnings) *warnings = std::move(loaded.warnings);
+  return {TrialNames({path})[0], std::move(loaded.recording)};
+}
+
+std::vector<std::string> TrialNames(const std::vector<std::string>& paths) {
+  std::vector<std::string> names;
+  std::map<std::string, int> seen;  // lower-cased name -> how many so far
+  for (const std::string& path : paths) {
+    const std::string stem = std::filesystem::path(path).stem().string();
+    std::string key = stem;
+    std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return std::tolower(c); });
+    const int n = ++seen[key];
+    names.push_back(n == 1 ? stem : stem + "_" + std::to_string(n));
+  }
+  return names;
+}
+
+std::vector<std::string> WriteSessionOutputs(const std::string& directory, const pipeline::SkeletonSolution& solution,
+                                             const nlohmann::json& report) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) throw mocap::IoError(directory, "", "cannot create the folder: " + error.message());
+  std::vector<std::string> written;
+  for (size_t i = 0; i < solution.trials.size(); ++i) {
+    if (!solution.trials[i].rejected.empty()) continue;
+    const std::string path = (std::filesystem::path(directory) / (solution.trials[i].name + ".bvh")).string();
+    const mocap::Skeleton bvh = solution.TrialBvh(i);
+    mocap::WriteFileAtomically(path, [&](std::ostream& out) { mocap::WriteBvh(out, bvh); });
+    written.push_back(path);
+  }
+  const std::string json = (std::filesystem::path(directory) / "skeleton.json").string();
+  WriteJson(json, report);
+  written.push_back(json);
+  return written;
+}
+
+}  // namespace app

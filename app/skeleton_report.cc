@@ -1,0 +1,81 @@
+#include "skeleton_report.h"
+
+#include <cmath>
+
+#include "topology_json.h"
+
+namespace app {
+namespace {
+
+nlohmann::json Number(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
+
+nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+nlohmann::json TrialJson(const pipeline::SkeletonSolution& solution, size_t trial) {
+  const pipeline::TrialResult& t = solution.trials.at(trial);
+  nlohmann::json json = {{"name", t.name}, {"frames", t.frames}, {"rate", t.rate}};
+  if (!t.rejected.empty()) {
+    json["status"] = "rejected";
+    json["error"] = t.rejected;
+    return json;
+  }
+  json["status"] = "used";
+  nlohmann::json segments = nlohmann::json::object();
+  double sum_sq = 0.0, worst = 0.0;
+  size_t counted = 0;
+  for (size_t s = 0; s < solution.tracks.size(); ++s) {
+    segments[solution.tracks[s].name] = {{"fit_rms_mm", Number(t.fit_rms_mm[s])},
+                                         {"marker_rms_mm", Number(t.marker_rms_mm[s])},
+                                         {"marker_max_mm", Number(t.marker_max_mm[s])}};
+    if (std::isfinite(t.marker_rms_mm[s])) {
+      sum_sq += t.marker_rms_mm[s] * t.marker_rms_mm[s];
+      worst = std::max(worst, t.marker_max_mm[s]);
+      ++counted;
+    }
+  }
+  json["segments"] = std::move(segments);
+  // The whole trial's figure: the segments' rms combined, and the largest distance of any.
+  json["marker_rms_mm"] = counted ? Number(std::sqrt(sum_sq / static_cast<double>(counted))) : nullptr;
+  json["marker_max_mm"] = counted ? Number(worst) : nullptr;
+  return json;
+}
+
+nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution) {
+  const topo::Topology& topology = solution.topology;
+  const topo::RecoveredSkeleton& skeleton = solution.skeleton;
+  nlohmann::json report = TopologyToJson(topology);
+  report["weights"] = pipeline::ToString(solution.weights);
+  report["model"] = pipeline::ToString(solution.model);
+  const topo::JointChainSummary chain = topo::SummariseJointChain(skeleton);
+  for (size_t e = 0; e < topology.edges.size(); ++e) {
+    const int child_segment = topology.edges[e].child;
+    size_t s = 0;
+    while (skeleton.track[s] != child_segment) ++s;
+    nlohmann::json& edge = report["edges"][e];
+    edge["joint_centre_mean_mm"] = Vector(chain.mean_position[s]);
+    edge["joint_centre_in_parent_mm"] = Vector(skeleton.joint[s].in_a);
+    edge["joint_fit_rms_mm"] = skeleton.joint[s].rms;
+    edge["bone_deviation_rms_mm"] = chain.deviation_rms[s];
+    edge["confidence"] = Number(solution.margins[e]);
+  }
+  nlohmann::json segments = nlohmann::json::object();
+  for (size_t s = 0; s < solution.tracks.size(); ++s) {
+    const auto& t = solution.tracks[s];
+    if (solution.spm_tracks.empty()) {
+      segments[t.name] = {{"model", topo::ToString(t.model)}, {"fit_rms_mm", t.rms}};
+    } else {
+      // The tree came from the SPM fits; the joints and the BVH's motion from the 3-D ones.
+      segments[t.name] = {{"model", "spm"}, {"fit_rms_mm", solution.spm_tracks[s].rms},
+                          {"skeleton_model", topo::ToString(t.model)}, {"skeleton_fit_rms_mm", t.rms}};
+    }
+  }
+  report["segment_fits"] = std::move(segments);
+  nlohmann::json trials = nlohmann::json::array();
+  for (size_t i = 0; i < solution.trials.size(); ++i) trials.push_back(TrialJson(solution, i));
+  report["trials"] = std::move(trials);
+  return report;
+}
+
+}  // namespace app

@@ -1,0 +1,22 @@
+// The report `skeleton` and `batch` write beside the BVH: the tree, its evidence, each segment's
+// fit and each trial's fit to the session's skeleton.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/skeleton_solve.h"
+
+namespace app {
+
+// The topology's fields (segments, mi, root, edges) and per edge its joint centre (mean place in
+// the world and in the parent's frame, mm), fit residual, bone deviation and confidence; "weights",
+// "model", "segment_fits" (model and fit RMS per segment, over all trials) and "trials" (TrialJson
+// of each).
+nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution);
+
+// One trial: name, frames, rate, "status" ("used" or "rejected", with "error"), and per segment
+// its fit RMS and the RMS and largest distance between its markers and where the skeleton puts
+// them (mm); NaN figures as null.
+nlohmann::json TrialJson(const pipeline::SkeletonSolution& solution, size_t trial);
+
+}  // namespace app

@@ -1,0 +1,73 @@
+#include "solve_options.h"
+
+#include <stdexcept>
+
+#include "mocap_io/io_error.h"
+
+namespace app {
+
+void AddSegmentMapOptions(CLI::App* cmd, SolveArgs& args) {
+  auto* segments = cmd->add_option("--segments", args.segments,
+                                   R"(Segment map JSON: {"segments": {"SEGMENT": ["LABEL", ...]}})")
+                       ->check(CLI::ExistingFile);
+  auto* markerset = cmd->add_option("--markerset", args.markerset,
+                                    "Built-in marker set: cmu41 (CMU / Vicon 41 markers) or plugin-gait")
+                        ->check(CLI::IsMember(mocap::SegmentMapPresetNames()));
+  segments->excludes(markerset);
+}
+
+void AddSolveOptions(CLI::App* cmd, SolveArgs& args) {
+  cmd->add_option("--root", args.root, "Root segment (default Pelvis when present, else the tree's centre)");
+  cmd->add_option("--model", args.model,
+                  "Pose model for finding the tree: auto (default: a 3-D rigid pose for every "
+                  "segment of 3 or more markers, an axis without spin for those of 2; the log and "
+                  "the report say which each got), rigid (3-D rigid only; segments of fewer than "
+                  "3 markers are left out) or spm (the paper's 2-D scaled prismatic model of the "
+                  "markers projected on the --view plane; implies --weights mi). The joints and "
+                  "the BVH's motion always come from the 3-D fits.")
+      ->check(CLI::IsMember({"auto", "rigid", "spm"}))
+      ->capture_default_str();
+  cmd->add_option("--weights", args.weights,
+                  "Edge weights: joint (default with 3-D poses: the joint-centre residual of "
+                  "O'Brien et al. 2000, credited only once a pair turns 0.02 rad against each "
+                  "other) or mi (the paper's mutual information: of 3-D relative motion, its "
+                  "kernel comparing how far two motions are from sharing a fixed point, or of "
+                  "2-D SPM poses with --model spm)")
+      ->check(CLI::IsMember({"joint", "mi"}));
+  cmd->add_option("--view", args.view,
+                  "Projection plane for --model spm and the figures: xy, xz, yz, or auto "
+                  "(default: the plane of the two coordinate axes along which the markers spread "
+                  "most, which for a standing subject is the frontal or the sagittal plane)")
+      ->check(CLI::IsMember({"auto", "xy", "xz", "yz"}))
+      ->capture_default_str();
+}
+
+pipeline::SkeletonSolveOptions ToSolveOptions(const SolveArgs& args) {
+  using pipeline::EdgeWeights, pipeline::PoseModel, pipeline::View;
+  pipeline::SkeletonSolveOptions options;
+  options.model = args.model == "rigid" ? PoseModel::kRigid : args.model == "spm" ? PoseModel::kSpm : PoseModel::kAuto;
+  options.weights = args.weights == "joint" ? EdgeWeights::kJoint
+                    : args.weights == "mi"  ? EdgeWeights::kMi
+                                            : EdgeWeights::kDefault;
+  options.view = args.view == "xy"   ? View::kXy
+                 : args.view == "xz" ? View::kXz
+                 : args.view == "yz" ? View::kYz
+                                     : View::kAuto;
+  options.root = args.root;
+  return options;
+}
+
+mocap::SegmentMap ReadSegmentMapArgs(const SolveArgs& args) {
+  if (!args.segments.empty()) return mocap::ReadSegmentMap(args.segments);
+  try {
+    return mocap::SegmentMapPreset(args.markerset);
+  } catch (const std::invalid_argument& e) {
+    throw mocap::IoError("--markerset", "", e.what());
+  }
+}
+
+std::string SegmentMapSource(const SolveArgs& args) {
+  return args.segments.empty() ? "--markerset " + args.markerset : args.segments;
+}
+
+}  // namespace app

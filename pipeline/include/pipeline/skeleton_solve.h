@@ -1,0 +1,124 @@
+// The main job as one library call: a subject's labelled marker recordings (one trial, or the
+// trials of a session: one marker placement, several recordings) and a segment map in; the
+// skeleton, the evidence behind it and each trial's motion on it out. No files, no command line:
+// `skeleton`, `batch`, `virtual-markers` and the tests all call this.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "libtopo/joint_centre.h"
+#include "libtopo/pose_track.h"
+#include "libtopo/recovered_skeleton.h"
+#include "libtopo/rigid_fit.h"
+#include "libtopo/topology.h"
+#include "mocap_io/marker_recording.h"
+#include "mocap_io/segment_map.h"
+#include "mocap_io/skeleton.h"
+
+namespace pipeline {
+
+// The poses the tree is found from. The joints and the motion always come from 3-D rigid fits.
+enum class PoseModel {
+  kAuto,   // 3-D rigid for segments of 3 or more markers, an axis without spin for those of 2
+  kRigid,  // 3-D rigid only: segments of fewer than 3 markers are left out
+  kSpm,    // the paper's 2-D scaled prismatic model of the markers projected on `view`
+};
+enum class EdgeWeights {
+  kDefault,  // joint, or mi with PoseModel::kSpm
+  kJoint,    // the joint-centre residual (topo::JointWeights)
+  kMi,       // the paper's mutual information: of 3-D relative motion, or of SPM poses
+};
+// The projection plane of the SPM and of the figures: the plane of two coordinate axes, or
+// (kAuto) of the two along which the markers spread most.
+enum class View { kAuto, kXy, kXz, kYz };
+
+const char* ToString(PoseModel model);    // "auto", "rigid", "spm"
+const char* ToString(EdgeWeights weights);  // "default", "joint", "mi"
+
+struct SkeletonSolveOptions {
+  PoseModel model = PoseModel::kAuto;
+  EdgeWeights weights = EdgeWeights::kDefault;
+  // The root segment; empty: Pelvis where there is one, else the tree's centre.
+  std::string root;
+  View view = View::kAuto;
+  // A trial in which no pair of segments turns more than this against each other (rms, radians)
+  // is static: it shows no joint. T.trc, a held T-pose, turns at most 4.4 degrees; every shared
+  // motion recording turns some pair far more.
+  double min_rotation = 0.1;
+  topo::JointFitOptions joint_fit;
+  // OpenMP threads for this solve, set for the calling thread (0: leave OpenMP's setting).
+  int threads = 0;
+  // Empty when the options can be used, else what is wrong with them.
+  std::string Validate() const;
+};
+
+// One trial: a name for its outputs and its markers (millimetres, 3-D).
+struct Trial {
+  std::string name;
+  mocap::MarkerRecording recording;
+};
+
+// What became of one trial given to SolveSkeleton.
+struct TrialResult {
+  std::string name;
+  size_t frames = 0;   // the trial's own
+  double rate = 0.0;   // frames a second, as the recording states (0: unstated)
+  // Empty when the trial was used; else why it was left out (too short, static, no markers of
+  // the map), and the session is solved from the others.
+  std::string rejected;
+  size_t begin = 0;    // where its frames start in the solution's tracks (used trials only)
+  // Per segment, in the solution's track order: the rms marker residual of the segment's rigid
+  // fit over this trial's frames, and the rms and largest distance between the segment's
+  // markers and where the session's skeleton (shared bones, this trial's motion) puts them. NaN
+  // where the segment has no marker in this trial.
+  std::vector<double> fit_rms_mm, marker_rms_mm, marker_max_mm;
+};
+
+// The solve's outcome. Tracks and the skeleton hold the used trials' frames one after another.
+struct SkeletonSolution {
+  std::vector<topo::RigidTrack> tracks;     // one per segment, 3-D rigid (or axis) fits
+  std::vector<topo::PoseTrack> spm_tracks;  // with PoseModel::kSpm: the poses the tree came from
+  PoseModel model = PoseModel::kAuto;
+  EdgeWeights weights = EdgeWeights::kJoint;  // as used (never kDefault)
+  topo::Topology topology;                  // the tree; `topology.mi` holds the weight matrix
+  std::vector<double> margins;              // per tree edge: its weight's margin over the best replacement
+  topo::RecoveredSkeleton skeleton;         // joints fitted over every used trial
+  std::vector<TrialResult> trials;          // every trial given, in order
+  std::vector<std::string> dropped_segments;  // in the map, with too few markers in every trial
+  std::vector<std::string> unknown_labels;    // labels of the trials that no segment names
+  std::pair<int, int> view_axes{0, 1};        // the projection plane's coordinate axes
+
+  // The session's skeleton with trial `trial`'s motion (a used trial).
+  mocap::Skeleton TrialBvh(size_t trial) const;
+  size_t UsedTrials() const;
+};
+
+// Why a solve could not be done: the input cannot be used as given (kBadInput: options, a root
+// that names no segment, 2-D points), the map fits too few of the trials' markers (kMapDoesNotFit:
+// the message lists the labels they have), or no trial has the motion to tell a topology
+// (kTooLittleMotion: too short, static, gaps). The message says which and why.
+class SolveError : public std::runtime_error {
+ public:
+  enum class Kind { kBadInput, kMapDoesNotFit, kTooLittleMotion };
+  SolveError(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
+  Kind kind() const { return kind_; }
+
+ private:
+  Kind kind_;
+};
+
+// Fits each segment's poses in every trial (one marker model a segment for the whole session:
+// the markers stay put), pools each pair's evidence over every frame in which both are posed
+// (nothing is differenced across the boundary of two trials), takes the tree from the pooled
+// weights, fits each joint over all trials and puts every trial's motion on that one skeleton.
+// A trial that is too short or static is left out (TrialResult::rejected); throws SolveError
+// when none is left, or the options, map or root cannot be used.
+SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::SegmentMap& map,
+                               const SkeletonSolveOptions& options = {});
+
+}  // namespace pipeline

@@ -1,0 +1,374 @@
+#include "pipeline/skeleton_solve.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "libtopo/mutual_information.h"
+#include "libtopo/rigid_mutual_information.h"
+#include "libtopo/spanning_tree.h"
+#include "libtopo/spm_fit.h"
+#include "pipeline/rigid_bodies.h"
+
+namespace pipeline {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string Degrees(double radians) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", radians * 180.0 / M_PI);
+  return text;
+}
+
+// The session's markers of one segment: one slot per map label that some used trial has, the
+// used trials' frames one after another.
+struct SessionSegment {
+  std::string name;
+  std::vector<std::string> labels;
+  topo::SegmentPoints3d points;
+};
+
+// For each used trial and segment slot, the trial's point index (or none).
+using SlotPoints = std::vector<std::vector<std::vector<std::optional<size_t>>>>;  // [trial][segment][slot]
+
+// The frames of [begin, end) of a track, as a track of their own.
+topo::RigidTrack SliceTrack(const topo::RigidTrack& track, size_t begin, size_t end) {
+  topo::RigidTrack slice = track;
+  slice.poses.assign(track.poses.begin() + begin, track.poses.begin() + end);
+  if (!track.pose_covariance.empty()) {
+    slice.pose_covariance.assign(track.pose_covariance.begin() + begin, track.pose_covariance.begin() + end);
+  }
+  return slice;
+}
+
+// The most frames any two tracks are posed together in.
+size_t MostCommonFrames(const std::vector<topo::RigidTrack>& tracks) {
+  size_t most = 0;
+  for (size_t a = 0; a < tracks.size(); ++a) {
+    for (size_t b = a + 1; b < tracks.size(); ++b) {
+      size_t common = 0;
+      for (size_t t = 0; t < tracks[a].poses.size(); ++t) common += tracks[a].poses[t] && tracks[b].poses[t];
+      most = std::max(most, common);
+    }
+  }
+  return most;
+}
+
+// The two coordinate axes along which the markers spread most, or those `view` names.
+std::pair<int, int> ViewAxes(const std::vector<SessionSegment>& segments, View view) {
+  if (view == View::kXy) return {0, 1};
+  if (view == View::kXz) return {0, 2};
+  if (view == View::kYz) return {1, 2};
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
+  for (const auto& s : segments) {
+    for (const auto& frame : s.points.frames) {
+      for (const auto& p : frame) {
+        if (!p) continue;
+        lo = lo.cwiseMin(*p);
+        hi = hi.cwiseMax(*p);
+      }
+    }
+  }
+  Eigen::Index smallest = 0;
+  (hi - lo).minCoeff(&smallest);
+  return smallest == 0 ? std::pair{1, 2} : smallest == 1 ? std::pair{0, 2} : std::pair{0, 1};
+}
+
+// Rigid fits of every segment's session markers, in parallel.
+std::vector<topo::RigidTrack> FitTracks(const std::vector<SessionSegment>& segments) {
+  std::vector<topo::RigidTrack> tracks(segments.size());
+#pragma omp parallel for schedule(dynamic)
+  for (size_t s = 0; s < segments.size(); ++s) tracks[s] = topo::FitRigidTrack(segments[s].points);
+  return tracks;
+}
+
+// Each segment's rigid-fit residual, and its markers' distance from where the skeleton puts
+// them, over frames [begin, end).
+void MeasureTrial(const SkeletonSolution& solution, const std::vector<SessionSegment>& segments,
+                  TrialResult& trial) {
+  const size_t n = solution.tracks.size();
+  const size_t begin = trial.begin, end = trial.begin + trial.frames;
+  std::vector<double> fit_sq(n, 0.0), skeleton_sq(n, 0.0), skeleton_max(n, 0.0);
+  std::vector<size_t> count(n, 0);
+  const topo::RecoveredSkeleton& skeleton = solution.skeleton;
+  for (size_t t = begin; t < end; ++t) {
+    const std::vector<Eigen::Vector3d> chain = topo::JointPositions(skeleton, t);
+    for (size_t i = 0; i < skeleton.names.size(); ++i) {
+      const size_t s = static_cast<size_t>(skeleton.track[i]);
+      const topo::RigidTrack& track = solution.tracks[s];
+      if (!track.poses[t]) continue;
+      // The skeleton's frame of the segment: its rotation, its joint where the chain puts it.
+      Eigen::Isometry3d placed = skeleton.poses[i][t];
+      placed.translation() = chain[i] - placed.linear() * skeleton.origin[i];
+      const auto& seen = segments[s].points.frames[t];
+      for (size_t k = 0; k < seen.size() && k < track.model_points.size(); ++k) {
+        if (!seen[k]) continue;
+        fit_sq[s] += (*track.poses[t] * track.model_points[k] - *seen[k]).squaredNorm();
+        const double d = (placed * track.model_points[k] - *seen[k]).norm();
+        skeleton_sq[s] += d * d;
+        skeleton_max[s] = std::max(skeleton_max[s], d);
+        ++count[s];
+      }
+    }
+  }
+  trial.fit_rms_mm.assign(n, kNaN);
+  trial.marker_rms_mm.assign(n, kNaN);
+  trial.marker_max_mm.assign(n, kNaN);
+  for (size_t s = 0; s < n; ++s) {
+    if (count[s] == 0) continue;
+    trial.fit_rms_mm[s] = std::sqrt(fit_sq[s] / static_cast<double>(count[s]));
+    trial.marker_rms_mm[s] = std::sqrt(skeleton_sq[s] / static_cast<double>(count[s]));
+    trial.marker_max_mm[s] = skeleton_max[s];
+  }
+}
+
+std::string RejectionReasons(const SkeletonSolution& solution) {
+  std::string reasons;
+  for (const auto& t : solution.trials) reasons += "; " + t.name + ": " + t.rejected;
+  return reasons;
+}
+
+}  // namespace
+
+const char* ToString(PoseModel model) {
+  switch (model) {
+    case PoseModel::kAuto: return "auto";
+    case PoseModel::kRigid: return "rigid";
+    case PoseModel::kSpm: return "spm";
+  }
+  return "?";
+}
+
+const char* ToString(EdgeWeights weights) {
+  switch (weights) {
+    case EdgeWeights::kDefault: return "default";
+    case EdgeWeights::kJoint: return "joint";
+    case EdgeWeights::kMi: return "mi";
+  }
+  return "?";
+}
+
+std::string SkeletonSolveOptions::Validate() const {
+  if (model == PoseModel::kSpm && weights == EdgeWeights::kJoint) {
+    return "the joint weight needs 3-D poses: use the rigid or auto model, or mi weights";
+  }
+  if (!(min_rotation >= 0.0)) return "min_rotation must be 0 or more";
+  if (joint_fit.min_frames < 2) return "joint_fit.min_frames must be 2 or more";
+  if (threads < 0) return "threads must be 0 or more";
+  return {};
+}
+
+size_t SkeletonSolution::UsedTrials() const {
+  return static_cast<size_t>(std::count_if(trials.begin(), trials.end(), [](const auto& t) { return t.rejected.empty(); }));
+}
+
+mocap::Skeleton SkeletonSolution::TrialBvh(size_t trial) const {
+  const TrialResult& t = trials.at(trial);
+  const double frame_time = t.rate > 0 ? 1.0 / t.rate : 1.0 / 30.0;
+  return ToBvhSkeleton(skeleton, frame_time, t.begin, t.begin + t.frames);
+}
+
+SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::SegmentMap& map,
+                               const SkeletonSolveOptions& options) {
+  using Kind = SolveError::Kind;
+  if (const std::string fault = options.Validate(); !fault.empty()) throw SolveError(Kind::kBadInput, fault);
+  if (trials.empty()) throw SolveError(Kind::kBadInput, "no trial to solve");
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  SkeletonSolution solution;
+  solution.model = options.model;
+  solution.weights = options.weights != EdgeWeights::kDefault ? options.weights
+                     : options.model == PoseModel::kSpm      ? EdgeWeights::kMi
+                                                             : EdgeWeights::kJoint;
+  const size_t min_frames = options.joint_fit.min_frames;
+  // A rigid 3-D pose needs 3 markers; the axis model (auto) and the SPM get by with 2.
+  const size_t min_markers = options.model == PoseModel::kRigid ? 3 : 2;
+
+  // Each trial's markers matched to the map, by label: a segment's slots are the labels some
+  // trial has, so that one marker is one slot in every trial whatever the files' column order.
+  std::vector<mocap::ResolvedSegments> resolved;
+  std::set<std::string> unknown_seen;
+  for (const Trial& trial : trials) {
+    if (trial.recording.dims != 3) {
+      throw SolveError(Kind::kBadInput, trial.name + ": a skeleton needs 3-D labelled markers (C3D or TRC)");
+    }
+    TrialResult result;
+    result.name = trial.name;
+    result.frames = trial.recording.NumFrames();
+    result.rate = trial.recording.rate;
+    resolved.push_back(mocap::ResolveSegments(map, trial.recording, 1));
+    for (const std::string& label : resolved.back().unknown) {
+      if (unknown_seen.insert(label).second) solution.unknown_labels.push_back(label);
+    }
+    if (resolved.back().segments.empty()) {
+      result.rejected = "none of its labels is in the segment map";
+    } else if (result.frames < min_frames) {
+      result.rejected = std::to_string(result.frames) + " frames is too little motion to tell the topology";
+    }
+    solution.trials.push_back(std::move(result));
+  }
+  std::vector<SessionSegment> segments;
+  for (const auto& entry : map.segments) {
+    SessionSegment segment{entry.name, {}, {entry.name, {}}};
+    for (const std::string& label : entry.labels) {
+      for (size_t i = 0; i < trials.size(); ++i) {
+        const auto& found = resolved[i].segments;
+        const bool has = std::any_of(found.begin(), found.end(), [&](const auto& s) {
+          return s.name == entry.name && std::find(s.labels.begin(), s.labels.end(), label) != s.labels.end();
+        });
+        if (has) {
+          segment.labels.push_back(label);
+          break;
+        }
+      }
+    }
+    if (segment.labels.size() >= min_markers) {
+      segments.push_back(std::move(segment));
+    } else {
+      solution.dropped_segments.push_back(entry.name);
+    }
+  }
+  if (segments.size() < 2) {
+    std::string sample;
+    for (size_t i = 0; i < solution.unknown_labels.size() && i < 8; ++i) {
+      sample += (i ? ", " : "") + solution.unknown_labels[i];
+    }
+    if (solution.unknown_labels.size() > 8) sample += ", ...";
+    const std::string what = trials.size() == 1 ? trials[0].name : "the session's trials";
+    throw SolveError(Kind::kMapDoesNotFit,
+                     what + ": a skeleton needs at least 2 segments with " + std::to_string(min_markers) +
+                         " of their markers, found " + std::to_string(segments.size()) +
+                         "; the segment map names markers the file does not have" +
+                         (sample.empty() ? "" : " (its labels: " + sample + ")"));
+  }
+
+  if (solution.UsedTrials() == 0) {
+    if (trials.size() == 1) throw SolveError(Kind::kTooLittleMotion, trials[0].name + ": " + solution.trials[0].rejected);
+    throw SolveError(Kind::kTooLittleMotion, "no trial of the session can be used" + RejectionReasons(solution));
+  }
+
+  // The used trials' frames one after another, each marker in its segment's slot.
+  const auto gather = [&]() {
+    size_t total = 0;
+    for (auto& s : segments) s.points.frames.clear();
+    for (size_t i = 0; i < trials.size(); ++i) {
+      TrialResult& result = solution.trials[i];
+      if (!result.rejected.empty()) continue;
+      result.begin = total;
+      total += result.frames;
+      const mocap::MarkerRecording& rec = trials[i].recording;
+      for (auto& segment : segments) {
+        std::vector<std::optional<size_t>> slot_point(segment.labels.size());
+        for (const auto& found : resolved[i].segments) {
+          if (found.name != segment.name) continue;
+          for (size_t k = 0; k < found.labels.size(); ++k) {
+            const auto slot = std::find(segment.labels.begin(), segment.labels.end(), found.labels[k]);
+            if (slot != segment.labels.end()) slot_point[slot - segment.labels.begin()] = found.points[k];
+          }
+        }
+        for (size_t t = 0; t < rec.NumFrames(); ++t) {
+          std::vector<std::optional<Eigen::Vector3d>> frame(segment.labels.size());
+          for (size_t k = 0; k < slot_point.size(); ++k) {
+            if (slot_point[k] && rec.Present(t, *slot_point[k])) {
+              const size_t p = *slot_point[k];
+              frame[k] = Eigen::Vector3d(rec.At(t, p, 0), rec.At(t, p, 1), rec.At(t, p, 2));
+            }
+          }
+          segment.points.frames.push_back(std::move(frame));
+        }
+      }
+    }
+  };
+  gather();
+  solution.tracks = FitTracks(segments);
+
+  // Each trial on its own: one whose gaps leave no pair posed together, or in which nothing
+  // turns, shows no joint; the session is solved from the others.
+  bool left_out = false;
+  for (TrialResult& result : solution.trials) {
+    if (!result.rejected.empty()) continue;
+    std::vector<topo::RigidTrack> slice;
+    for (const auto& track : solution.tracks) slice.push_back(SliceTrack(track, result.begin, result.begin + result.frames));
+    const size_t common = MostCommonFrames(slice);
+    if (common < min_frames) {
+      result.rejected = "too little motion to tell the topology: no two segments are posed together in more than " +
+                        std::to_string(common) + " of its " + std::to_string(result.frames) + " frames, and " +
+                        std::to_string(min_frames) +
+                        " are needed (a segment is posed in a frame where 3 of its markers are present, or 2 for "
+                        "its axis alone)";
+    } else if (const double turning = topo::RelativeRotationRms(slice, min_frames).maxCoeff();
+               turning < options.min_rotation) {
+      result.rejected = "too little motion to tell the topology: no two segments turn against each other by more "
+                        "than " + Degrees(turning) + " degrees rms (a static or too short recording; at least " +
+                        Degrees(options.min_rotation) + " is needed)";
+    }
+    left_out |= !result.rejected.empty();
+  }
+  if (solution.UsedTrials() == 0) {
+    if (trials.size() == 1) throw SolveError(Kind::kTooLittleMotion, trials[0].name + ": " + solution.trials[0].rejected);
+    throw SolveError(Kind::kTooLittleMotion, "no trial of the session can be used" + RejectionReasons(solution));
+  }
+  // A trial left out takes no part in the marker models either.
+  if (left_out) {
+    gather();
+    solution.tracks = FitTracks(segments);
+  }
+
+  std::vector<std::string> names;
+  for (const auto& s : segments) names.push_back(s.name);
+  const std::string root_name = options.root.empty() ? "Pelvis" : options.root;
+  std::optional<int> root;
+  for (size_t s = 0; s < names.size(); ++s) {
+    if (names[s] == root_name) root = static_cast<int>(s);
+  }
+  if (!options.root.empty() && !root) throw SolveError(Kind::kBadInput, "root " + options.root + ": no such segment");
+
+  // The tree: from the joint weights, or from the MI of 3-D or of SPM poses.
+  Eigen::MatrixXd weights;
+  if (options.model == PoseModel::kSpm) {
+    solution.view_axes = ViewAxes(segments, options.view);
+    const auto [u, v] = solution.view_axes;
+    solution.spm_tracks.resize(segments.size());
+#pragma omp parallel for schedule(dynamic)
+    for (size_t s = 0; s < segments.size(); ++s) {
+      topo::SegmentPoints2d plane{segments[s].name, {}};
+      for (const auto& frame : segments[s].points.frames) {
+        auto& projected = plane.frames.emplace_back();
+        for (const auto& p : frame) {
+          projected.push_back(p ? std::optional<Eigen::Vector2d>(Eigen::Vector2d((*p)[u], (*p)[v])) : std::nullopt);
+        }
+      }
+      solution.spm_tracks[s] = topo::FitPoseTrack(plane, {2.0 * 5.0, 50});
+    }
+    weights = topo::MutualInformationMatrix(solution.spm_tracks);
+  } else {
+    solution.view_axes = ViewAxes(segments, options.view);
+    weights = solution.weights == EdgeWeights::kMi ? topo::RigidMutualInformationMatrix(solution.tracks)
+                                                   : topo::JointWeights(solution.tracks, options.joint_fit).weight;
+  }
+  solution.topology = topo::TreeFromWeights(names, weights, root);
+  std::vector<topo::UndirectedEdge> tree;
+  std::vector<topo::DirectedEdge> directed;
+  for (const auto& e : solution.topology.edges) {
+    tree.emplace_back(std::min(e.parent, e.child), std::max(e.parent, e.child));
+    directed.push_back({e.parent, e.child});
+  }
+  solution.margins = topo::EdgeMargins(solution.topology.mi, tree);
+  std::vector<size_t> starts;
+  for (const auto& t : solution.trials) {
+    if (t.rejected.empty()) starts.push_back(t.begin);
+  }
+  solution.skeleton =
+      topo::BuildSkeleton(solution.tracks, directed, solution.topology.root, options.joint_fit, starts);
+  for (TrialResult& t : solution.trials) {
+    if (t.rejected.empty()) MeasureTrial(solution, segments, t);
+  }
+  return solution;
+}
+
+}  // namespace pipeline
