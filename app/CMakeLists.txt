@@ -11,6 +11,7 @@ add_library(mocaptopo_app STATIC
   solve_options.cc
   synth_command.cc
   synthetic_humanoid.cc
+  synthetic_session.cc
   topology_command.cc
   topology_json.cc
   virtual_markers.cc

@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -11,6 +12,7 @@
 #include "mocap_io/segment_map.h"
 #include "mocap_io/trc.h"
 #include "synthetic_humanoid.h"
+#include "synthetic_session.h"
 #include "topology_json.h"
 #include "virtual_markers.h"
 
@@ -88,7 +90,55 @@ int RunSynthHumanoid(const SynthArgs& args) {
   return kExitOk;
 }
 
+// A session: a folder with its trials (TRC), their segment map, the true tree and each trial's clip.
+int RunSynthSession(const SynthArgs& args) {
+  SessionOptions options;
+  if (args.preset.frames > 0) options.frames = static_cast<size_t>(args.preset.frames);
+  options.markers.noise_mm = args.preset.noise_sigma;
+  options.markers.missing = args.missing;
+  options.markers.markers_per_segment = args.markers;
+  const SyntheticSession session = MakeSyntheticSession(args.seed, options);
+  const std::filesystem::path dir = args.output;
+  try {
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) throw mocap::IoError(args.output, "", "cannot create the folder: " + error.message());
+    for (const SyntheticTrial& trial : session.trials) {
+      const std::string trc = (dir / (trial.name + ".trc")).string();
+      mocap::WriteFileAtomically(trc, [&](std::ostream& out) { mocap::WriteTrc(out, trial.markers.recording, trc); });
+      mocap::WriteFileAtomically((dir / (trial.name + ".clip.bvh")).string(),
+                                 [&](std::ostream& out) { mocap::WriteBvh(out, trial.clip); });
+    }
+    mocap::WriteFileAtomically((dir / "segments.json").string(),
+                               [&](std::ostream& out) { mocap::WriteSegmentMap(out, session.map); });
+    WriteJson((dir / "truth.json").string(), EdgesToJson(session.truth));
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  spdlog::info("synth session: {} trials ({}), {} segments, noise {} mm, {} % missing -> {}", session.trials.size(),
+               [&] {
+                 std::string names;
+                 for (const auto& t : session.trials) names += (names.empty() ? "" : ", ") + t.name;
+                 return names;
+               }(),
+               session.map.segments.size(), options.markers.noise_mm, 100 * options.markers.missing, args.output);
+  return kExitOk;
+}
+
 int RunSynth(const SynthArgs& args) {
+  if (args.preset.name == "session") {
+    if (!args.truth.empty() || !args.map.empty() || !args.bvh.empty()) {
+      spdlog::error("synth session writes its map, truth and clips into the -o folder: --truth, --map and --bvh "
+                    "are for the other presets");
+      return kExitUsage;
+    }
+    if (std::filesystem::exists(args.output) && !std::filesystem::is_directory(args.output)) {
+      spdlog::error("{}: synth session writes a folder, and this is a file", args.output);
+      return kExitBadInput;
+    }
+    return RunSynthSession(args);
+  }
   try {
     // Every output checked before any is written, so that a run that cannot write all fails whole.
     for (const std::string& path : {args.output, args.truth, args.map, args.bvh}) {
@@ -138,16 +188,20 @@ void AddSynthCommand(CLI::App& cli, int* exit_code) {
       "'topology' reads. humanoid is a 3-D marker recording for 'skeleton': a 15-segment adult "
       "body (the marker sets' segment names) turning every joint on smooth random trajectories, 4 "
       "markers a segment (--markers) 3-6 cm beside its bone, written as TRC in millimetres, 600 frames at "
-      "60 Hz; --map writes its segment map.");
+      "60 Hz; --map writes its segment map. session is a made-up subject's capture session for "
+      "'skeleton' with several inputs and 'batch': one placement of the humanoid's markers and four "
+      "trials, rom (every joint, 120 frames), reach and wave (standing: pelvis and legs still) and "
+      "steps (arms hanging still), written into the -o folder as <trial>.trc with segments.json, "
+      "truth.json and each trial's clip as <trial>.clip.bvh.");
   cmd->add_option("PRESET", args->preset.name,
                   "chain3 (S1-S2 rotational, S2-S3 prismatic, 100 frames), torso5 (humanoid "
-                  "torso, 5 segments, 150 frames), random (--segments N, 300 frames) or humanoid "
-                  "(3-D markers, TRC)")
+                  "torso, 5 segments, 150 frames), random (--segments N, 300 frames), humanoid "
+                  "(3-D markers, TRC) or session (a folder of TRC trials; --frames for each)")
       ->required()
-      ->check(CLI::IsMember({"chain3", "torso5", "random", "humanoid"}));
+      ->check(CLI::IsMember({"chain3", "torso5", "random", "humanoid", "session"}));
   cmd->add_option("--seed", args->seed, "Random seed: the same seed gives the same file")
       ->capture_default_str();
-  cmd->add_option("-o,--output", args->output, "File to write: points2d CSV, or TRC for humanoid")->required();
+  cmd->add_option("-o,--output", args->output, "File to write: points2d CSV, TRC for humanoid, a folder for session")->required();
   cmd->add_option("--truth", args->truth,
                   R"(Also write the true tree as {"edges": [{"parent": a, "child": b}, ...]})");
   cmd->add_option("--segments", args->preset.num_segments, "Segments of a random body")
@@ -161,10 +215,10 @@ void AddSynthCommand(CLI::App& cli, int* exit_code) {
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--map", args->map, "humanoid: also write its segment map (JSON, for skeleton --segments)");
   cmd->add_option("--bvh", args->bvh, "humanoid: also write the clip the markers were put on (BVH)");
-  cmd->add_option("--missing", args->missing, "humanoid: fraction of marker samples dropped at random")
+  cmd->add_option("--missing", args->missing, "humanoid, session: fraction of marker samples dropped at random")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.9));
-  cmd->add_option("--markers", args->markers, "humanoid: markers a segment")->capture_default_str()->check(CLI::Range(3, 32));
+  cmd->add_option("--markers", args->markers, "humanoid, session: markers a segment")->capture_default_str()->check(CLI::Range(3, 32));
   cmd->callback([args, exit_code] { *exit_code = RunSynth(*args); });
 }
 

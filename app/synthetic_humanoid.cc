@@ -1,5 +1,6 @@
 #include "synthetic_humanoid.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
@@ -94,15 +95,23 @@ mocap::Skeleton SyntheticHumanoid(std::uint64_t seed, const HumanoidOptions& opt
     w.p2 = phase(rng);
     return w;
   };
+  const auto still = [&](const std::string& bare) {
+    return std::find(options.still.begin(), options.still.end(), bare) != options.still.end();
+  };
   std::vector<Wave> waves;
-  // The pelvis wanders up to 400 mm over the floor and bobs 30 mm.
-  waves.push_back(wave(0.0, 400.0));
-  waves.push_back(wave(950.0, 30.0));
-  waves.push_back(wave(0.0, 400.0));
+  // The pelvis wanders up to 400 mm over the floor and bobs 30 mm. Every wave is drawn, still or
+  // not, so that the moving joints' motion is the same whichever are held.
+  const double roams = still("Pelvis") ? 0.0 : 1.0;
+  waves.push_back(wave(0.0, 400.0 * roams));
+  waves.push_back(wave(950.0, 30.0 * roams));
+  waves.push_back(wave(0.0, 400.0 * roams));
   for (const auto& [spec, side] : specs) {
     // Mirroring in X flips the sense of the Z and Y turns.
     const std::array<double, 3> sense{side, side, 1.0};
-    for (int axis = 0; axis < 3; ++axis) waves.push_back(wave(sense[axis] * spec.rest[axis], spec.amplitude[axis]));
+    const double moves = still(spec.name) ? 0.0 : 1.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      waves.push_back(wave(sense[axis] * spec.rest[axis], moves * spec.amplitude[axis]));
+    }
   }
   clip.motion.resize(clip.num_frames * clip.NumChannels());
   for (size_t t = 0; t < clip.num_frames; ++t) {

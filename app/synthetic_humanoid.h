@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "mocap_io/skeleton.h"
 
@@ -11,6 +13,9 @@ namespace app {
 struct HumanoidOptions {
   size_t frames = 600;
   double rate = 60.0;  // frames a second
+  // Joints held at their rest angles, by bare name ("Pelvis", "Thorax", "Head", "UpperArm",
+  // "Forearm", "Hand", "Thigh", "Shank", "Foot": both sides); a still Pelvis also stays in place.
+  std::vector<std::string> still;
 };
 
 // The 15 segments of the built-in marker sets (Pelvis, Thorax, Head, UpperArm/Forearm/Hand and

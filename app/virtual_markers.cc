@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
@@ -74,6 +75,60 @@ VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMa
     }
   }
   return set;
+}
+
+std::vector<VirtualMarkerSet> MakeVirtualSession(const std::vector<mocap::Skeleton>& clips,
+                                                 const VirtualMarkerOptions& options, std::uint64_t seed) {
+  if (clips.empty()) return {};
+  mocap::Skeleton whole = clips.front();
+  for (size_t c = 1; c < clips.size(); ++c) {
+    const mocap::Skeleton& clip = clips[c];
+    bool same = clip.joints.size() == whole.joints.size() && clip.NumChannels() == whole.NumChannels();
+    for (size_t j = 0; same && j < clip.joints.size(); ++j) {
+      same = clip.joints[j].name == whole.joints[j].name && clip.joints[j].parent == whole.joints[j].parent;
+    }
+    if (!same) throw std::invalid_argument("a session's clips must share one hierarchy");
+    whole.motion.insert(whole.motion.end(), clip.motion.begin(), clip.motion.end());
+    whole.num_frames += clip.num_frames;
+  }
+  const VirtualMarkerSet all = MakeVirtualMarkers(whole, options, seed);
+  std::vector<VirtualMarkerSet> trials;
+  size_t begin = 0;
+  const size_t row = all.recording.NumPoints() * 3;
+  for (const mocap::Skeleton& clip : clips) {
+    VirtualMarkerSet trial;
+    trial.map = all.map;
+    trial.truth = all.truth;
+    trial.mm_per_unit = all.mm_per_unit;
+    trial.recording = all.recording;
+    trial.recording.rate = clip.frame_time > 0 ? 1.0 / clip.frame_time : 0.0;
+    trial.recording.samples.assign(all.recording.samples.begin() + static_cast<std::ptrdiff_t>(begin * row),
+                                   all.recording.samples.begin() + static_cast<std::ptrdiff_t>((begin + clip.num_frames) * row));
+    for (const auto& [child, joint] : all.true_joints) {
+      trial.true_joints[child] = {joint.parent, std::vector<Eigen::Vector3d>(joint.place.begin() + begin,
+                                                                             joint.place.begin() + begin + clip.num_frames)};
+    }
+    begin += clip.num_frames;
+    trials.push_back(std::move(trial));
+  }
+  return trials;
+}
+
+mocap::Skeleton HoldJoints(const mocap::Skeleton& clip, const std::vector<std::string>& joints) {
+  mocap::Skeleton held = clip;
+  size_t column = 0;
+  std::vector<size_t> columns;
+  for (const auto& joint : clip.joints) {
+    const bool hold = std::find(joints.begin(), joints.end(), joint.name) != joints.end();
+    for (size_t c = 0; c < joint.channels.size(); ++c, ++column) {
+      if (hold) columns.push_back(column);
+    }
+  }
+  const size_t width = clip.NumChannels();
+  for (size_t t = 1; t < clip.num_frames; ++t) {
+    for (const size_t c : columns) held.motion[t * width + c] = clip.motion[c];
+  }
+  return held;
 }
 
 std::map<std::string, double> JointCentreErrors(const VirtualMarkerSet& set,

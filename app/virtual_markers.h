@@ -47,6 +47,17 @@ struct VirtualMarkerSet {
 VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMarkerOptions& options,
                                     std::uint64_t seed);
 
+// A session of trials on one body: the clips (one subject, the same hierarchy and offsets) are
+// taken as one recording for the segments (a joint is merged only where it is locked in every
+// clip) and the marker placement, then split again: one set a clip, the same markers on each,
+// the noise of each drawn apart. Throws std::invalid_argument for clips of different hierarchies.
+std::vector<VirtualMarkerSet> MakeVirtualSession(const std::vector<mocap::Skeleton>& clips,
+                                                 const VirtualMarkerOptions& options, std::uint64_t seed);
+
+// The clip with the named joints held at their first frame's channels (a root's position too):
+// a standing variant of a clip holds the hips and legs, an arms-hanging one the arms.
+mocap::Skeleton HoldJoints(const mocap::Skeleton& clip, const std::vector<std::string>& joints);
+
 // How far the joint centres fitted from the markers (LocateJoint on the segments' rigid tracks,
 // as skeleton places them) are from the true joints: for each true edge, by its child segment's
 // name, the rms over the frames both segments were posed of the distance between the fitted
