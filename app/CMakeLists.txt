@@ -1,6 +1,8 @@
 # The mocaptopo command line: parses options, wires mocap_io to libtopo, owns logging.
 # The subcommands are a library of their own so that tests can call the conversions they use.
 add_library(mocaptopo_app STATIC
+  batch.cc
+  batch_command.cc
   eval_command.cc
   figures.cc
   graphviz_dot.cc
@@ -18,13 +20,16 @@ add_library(mocaptopo_app STATIC
   virtual_markers_command.cc
 )
 target_include_directories(mocaptopo_app PUBLIC .)
+# The version a batch's resume keys carry: a new version solves every session again.
+target_compile_definitions(mocaptopo_app PRIVATE MOCAPTOPO_VERSION="${PROJECT_VERSION}")
 # GCC 12 reports Boost's own edge iterator as maybe uninitialised inside write_graphviz.
 set_source_files_properties(graphviz_dot.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 target_link_libraries(mocaptopo_app
   PUBLIC mocaptopo_pipeline libtopo mocap_io CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog
-  PRIVATE OpenMP::OpenMP_CXX PkgConfig::RSVG Boost::headers mocaptopo_warnings)
+  PRIVATE OpenMP::OpenMP_CXX PkgConfig::RSVG PkgConfig::XXHASH Boost::headers mocaptopo_warnings)
 
 add_executable(mocaptopo main.cc)
 target_link_libraries(mocaptopo PRIVATE mocaptopo_app mocaptopo_warnings)

@@ -11,6 +11,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 1;
 inline constexpr int kExitUsage = 2;       // an unknown option, a missing or out-of-range value
 inline constexpr int kExitTooLittle = 3;   // too little data to tell a topology
+inline constexpr int kExitSomeFailed = 4;  // batch: some trials or sessions failed, the rest are done
 
 // Each Add*Command registers a subcommand whose callback stores its exit code in *exit_code.
 void AddSynthCommand(CLI::App& cli, int* exit_code);
@@ -19,5 +20,6 @@ void AddEvalCommand(CLI::App& cli, int* exit_code);
 void AddInfoCommand(CLI::App& cli, int* exit_code);
 void AddSkeletonCommand(CLI::App& cli, int* exit_code);
 void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code);
+void AddBatchCommand(CLI::App& cli, int* exit_code);
 
 }  // namespace app

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   int exit_code = app::kExitOk;
   app::AddInfoCommand(cli, &exit_code);
   app::AddSkeletonCommand(cli, &exit_code);
+  app::AddBatchCommand(cli, &exit_code);
   app::AddSynthCommand(cli, &exit_code);
   app::AddVirtualMarkersCommand(cli, &exit_code);
   app::AddTopologyCommand(cli, &exit_code);

@@ -19,17 +19,20 @@ pipeline::Trial ReadTrial(const std::string& path, std::vector<std::string>* war
     throw mocap::IoError(path, "", "a skeleton needs 3-D labelled markers (C3D or TRC); for a BVH use 'topology'");
   }
   if (warnings) *warnings = std::move(loaded.warnings);
-  return {TrialNames({path})[0], std::move(loaded.recording)};
+  return {std::filesystem::path(path).stem().string(), std::move(loaded.recording)};
 }
 
-std::vector<std::string> TrialNames(const std::vector<std::string>& paths) {
+std::vector<std::string> TrialNames(const std::vector<std::string>& paths, const std::vector<std::string>& reserved) {
+  const auto lower = [](std::string text) {
+    std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+    return text;
+  };
   std::vector<std::string> names;
   std::map<std::string, int> seen;  // lower-cased name -> how many so far
+  for (const std::string& name : reserved) seen[lower(name)] = 1;
   for (const std::string& path : paths) {
     const std::string stem = std::filesystem::path(path).stem().string();
-    std::string key = stem;
-    std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return std::tolower(c); });
-    const int n = ++seen[key];
+    const int n = ++seen[lower(stem)];
     names.push_back(n == 1 ? stem : stem + "_" + std::to_string(n));
   }
   return names;

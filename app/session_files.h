@@ -16,8 +16,10 @@ namespace app {
 pipeline::Trial ReadTrial(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
 // Output names for the trials at `paths`: each file's name without its extension, made unique
-// with "_2", "_3", ... where two would clash (case aside, as on case-insensitive disks).
-std::vector<std::string> TrialNames(const std::vector<std::string>& paths);
+// with "_2", "_3", ... where two would clash (case aside, as on case-insensitive disks) or where
+// one is `reserved` (the names of a session's own files).
+std::vector<std::string> TrialNames(const std::vector<std::string>& paths,
+                                    const std::vector<std::string>& reserved = {"skeleton"});
 
 // Writes `report` as skeleton.json and each used trial's motion on the session's skeleton as
 // <trial>.bvh into `directory` (created if needed), each file atomically. Returns the paths

@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libceres-dev libboost-graph-dev libassimp-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   clang libclang-rt-14-dev
-  librsvg2-dev libcairo2-dev libtinyxml2-dev
+  librsvg2-dev libcairo2-dev libtinyxml2-dev libxxhash-dev
 )
 
 missing=()

@@ -1,0 +1,510 @@
+#include "batch.h"
+
+#include <xxhash.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "mocap_io/atomic_file.h"
+#include "mocap_io/bvh.h"
+#include "mocap_io/io_error.h"
+#include "mocap_io/segment_map.h"
+#include "session_files.h"
+#include "skeleton_report.h"
+#include "topology_json.h"
+
+#ifndef MOCAPTOPO_VERSION
+#define MOCAPTOPO_VERSION "unknown"
+#endif
+
+namespace app {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// What a session's folder in the output holds besides its trials' files: names no trial may take.
+const std::vector<std::string> kSessionFiles = {"skeleton", "batch"};
+constexpr const char* kStateFile = "batch.json";  // written last: the session's outputs are whole
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+bool IsTrialFile(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".c3d" || ext == ".trc";
+}
+
+// XXH3 of a file's bytes, as 16 hex digits. Throws mocap::IoError.
+std::string HashFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw mocap::IoError(path, "", "cannot open the file");
+  XXH3_state_t* state = XXH3_createState();
+  XXH3_64bits_reset(state);
+  std::vector<char> buffer(1 << 20);
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    XXH3_64bits_update(state, buffer.data(), static_cast<size_t>(in.gcount()));
+  }
+  const bool failed = in.bad();
+  const XXH64_hash_t hash = XXH3_64bits_digest(state);
+  XXH3_freeState(state);
+  if (failed) throw mocap::IoError(path, "", "cannot read the file");
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
+
+std::string HashText(const std::string& text) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(XXH3_64bits(text.data(), text.size())));
+  return hex;
+}
+
+// What a session's result depends on besides its files: the program and the options.
+std::string OptionsText(const BatchOptions& o) {
+  const pipeline::SkeletonSolveOptions& s = o.solve;
+  std::ostringstream text;
+  text << "mocaptopo " << MOCAPTOPO_VERSION << "; per_trial " << o.per_trial << "; model " << pipeline::ToString(s.model)
+       << "; weights " << pipeline::ToString(s.weights) << "; root " << s.root << "; view " << static_cast<int>(s.view)
+       << "; min_rotation " << s.min_rotation << "; min_frames " << s.joint_fit.min_frames << "; rotation_cap "
+       << s.joint_fit.rotation_cap << "; huber " << s.joint_fit.huber_scale;
+  return text.str();
+}
+
+// Removes what an interrupted write left: WriteFileAtomically's temporaries (".NAME.tmpN").
+void RemoveTemporaries(const fs::path& output) {
+  static const std::regex temporary(R"(\..+\.tmp[0-9]+)");
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (auto it = fs::recursive_directory_iterator(output, fs::directory_options::skip_permission_denied, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->is_regular_file(ec) && std::regex_match(it->path().filename().string(), temporary)) stale.push_back(it->path());
+  }
+  for (const auto& p : stale) fs::remove(p, ec);
+}
+
+struct SessionOutcome {
+  SessionRow row;
+  std::vector<TrialRow> trials;
+};
+
+// The session's state file, if it says the session was solved with `key` and its outputs are
+// all there.
+std::optional<SessionOutcome> Reusable(const fs::path& folder, const std::string& key) {
+  std::ifstream in(folder / kStateFile);
+  if (!in) return std::nullopt;
+  nlohmann::json state;
+  try {
+    state = nlohmann::json::parse(in);
+    if (state.value("key", "") != key) return std::nullopt;
+    for (const auto& name : state.at("outputs")) {
+      if (!fs::is_regular_file(folder / name.get<std::string>())) return std::nullopt;
+    }
+    SessionOutcome outcome;
+    const auto& s = state.at("session");
+    outcome.row = {s.at("session"), "reused", "", s.at("trials"), s.at("trials_failed"), 0.0, {}};
+    for (const auto& e : s.at("tree")) outcome.row.tree.emplace_back(e.at(0), e.at(1));
+    for (const auto& t : state.at("trials")) {
+      TrialRow row{t.at("session"), t.at("trial"), t.at("status"), t.at("error"), t.at("frames"), 0.0,
+                   t.at("marker_rms_mm").is_null() ? kNaN : t.at("marker_rms_mm").get<double>()};
+      if (row.status == "ok") row.status = "reused";
+      outcome.trials.push_back(std::move(row));
+    }
+    return outcome;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;  // a state file of another version, or damaged: solve again
+  }
+}
+
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json TreeJson(const std::vector<std::pair<std::string, std::string>>& tree) {
+  nlohmann::json edges = nlohmann::json::array();
+  for (const auto& [parent, child] : tree) edges.push_back({parent, child});
+  return edges;
+}
+
+nlohmann::json TrialRowJson(const TrialRow& t) {
+  return {{"session", t.session}, {"trial", t.trial},   {"status", t.status},
+          {"error", t.error},     {"frames", t.frames}, {"seconds", t.seconds},
+          {"marker_rms_mm", Number(t.marker_rms_mm)}};
+}
+
+nlohmann::json SessionRowJson(const SessionRow& s) {
+  return {{"session", s.session}, {"status", s.status}, {"error", s.error}, {"trials", s.trials},
+          {"trials_failed", s.trials_failed}, {"seconds", s.seconds}, {"tree", TreeJson(s.tree)}};
+}
+
+std::vector<std::pair<std::string, std::string>> NamedTree(const topo::Topology& topology) {
+  std::vector<std::pair<std::string, std::string>> tree;
+  for (const auto& e : topology.edges) tree.emplace_back(topology.segments[e.parent], topology.segments[e.child]);
+  return tree;
+}
+
+class SessionRunner {
+ public:
+  SessionRunner(const BatchOptions& options, const SessionPlan& plan, int threads)
+      : options_(options), plan_(plan), threads_(threads),
+        out_(fs::path(options.output) / plan.folder) {}
+
+  SessionOutcome Run() {
+    const auto started = Clock::now();
+    SessionOutcome outcome;
+    outcome.row.session = plan_.folder;
+    outcome.row.trials = plan_.trials.size();
+    const std::vector<std::string> names = TrialNames(plan_.trials, kSessionFiles);
+    // The key: the program and options, the map, and every trial's name and content.
+    std::string key_text = OptionsText(options_);
+    std::vector<std::string> read_errors(plan_.trials.size());
+    try {
+      key_text += "; map " + (!plan_.map_file.empty()   ? HashFile(plan_.map_file)
+                              : !options_.segments.empty() ? HashFile(options_.segments)
+                                                           : "preset " + options_.markerset);
+    } catch (const mocap::IoError& e) {
+      return Failed(std::move(outcome), names, e.what(), started);
+    }
+    for (size_t i = 0; i < plan_.trials.size(); ++i) {
+      try {
+        key_text += "; " + names[i] + " " + HashFile(plan_.trials[i]);
+      } catch (const mocap::IoError& e) {
+        read_errors[i] = e.what();
+        key_text += "; " + names[i] + " unreadable";
+      }
+    }
+    const std::string key = HashText(key_text);
+    if (!options_.force) {
+      if (auto reused = Reusable(out_, key)) return std::move(*reused);
+    }
+    Log("session " + plan_.folder + ": " + std::to_string(plan_.trials.size()) + " trials");
+    mocap::SegmentMap map;
+    try {
+      if (!plan_.map_file.empty()) {
+        map = mocap::ReadSegmentMap(plan_.map_file);
+        Log("segment map " + plan_.map_file);
+      } else if (!options_.segments.empty()) {
+        map = mocap::ReadSegmentMap(options_.segments);
+      } else if (!options_.markerset.empty()) {
+        map = mocap::SegmentMapPreset(options_.markerset);
+      } else {
+        return Failed(std::move(outcome), names,
+                      "no segment map: no segments.json in the session's folder or above it, and no --segments "
+                      "or --markerset",
+                      started);
+      }
+    } catch (const std::exception& e) {
+      return Failed(std::move(outcome), names, e.what(), started);
+    }
+    // The trials: each read alone; one that cannot be read fails alone.
+    std::vector<pipeline::Trial> trials;
+    std::vector<size_t> trial_plan;  // trials[k] is plan_.trials[trial_plan[k]]
+    outcome.trials.resize(plan_.trials.size());
+    for (size_t i = 0; i < plan_.trials.size(); ++i) {
+      const auto read_started = Clock::now();
+      TrialRow& row = outcome.trials[i];
+      row = {plan_.folder, names[i], "failed", read_errors[i], 0, 0.0, kNaN};
+      if (!read_errors[i].empty()) continue;
+      try {
+        std::vector<std::string> warnings;
+        trials.push_back(ReadTrial(plan_.trials[i], &warnings));
+        trials.back().name = names[i];
+        trial_plan.push_back(i);
+        row.frames = trials.back().recording.NumFrames();
+        for (const auto& w : warnings) Log("warning: " + plan_.trials[i] + ": " + w);
+        // What the reader noticed explains a trial left out later (a truncated file is short).
+        if (!warnings.empty()) notes_[names[i]] = warnings.front();
+      } catch (const mocap::IoError& e) {
+        row.error = e.what();
+      }
+      row.seconds = Since(read_started);
+    }
+    for (const TrialRow& row : outcome.trials) {
+      if (!row.error.empty()) Log("trial " + row.trial + " failed: " + row.error);
+    }
+    if (trials.empty()) return Failed(std::move(outcome), names, "no trial of the session could be read", started);
+    pipeline::SkeletonSolveOptions solve = options_.solve;
+    solve.threads = threads_;
+    std::vector<std::string> outputs;
+    try {
+      fs::create_directories(out_);
+      if (options_.per_trial) {
+        SolveEachTrial(trials, trial_plan, map, solve, outcome, outputs);
+      } else {
+        SolveSession(trials, trial_plan, map, solve, outcome, outputs);
+      }
+    } catch (const mocap::IoError& e) {
+      return Failed(std::move(outcome), names, e.what(), started);
+    } catch (const fs::filesystem_error& e) {
+      return Failed(std::move(outcome), names, e.what(), started);
+    }
+    for (const TrialRow& row : outcome.trials) outcome.row.trials_failed += row.status == "failed";
+    if (outcome.row.status.empty()) outcome.row.status = "ok";
+    outcome.row.seconds = Since(started);
+    if (outcome.row.status == "ok") {
+      // The log, then the state file last: with it the session's outputs are whole.
+      const std::string log = (out_ / "batch.log").string();
+      mocap::WriteFileAtomically(log, [&](std::ostream& out) { out << log_; });
+      outputs.push_back("batch.log");
+      nlohmann::json trials_json = nlohmann::json::array();
+      for (const auto& t : outcome.trials) trials_json.push_back(TrialRowJson(t));
+      WriteJson((out_ / kStateFile).string(), {{"key", key},
+                                               {"outputs", outputs},
+                                               {"session", SessionRowJson(outcome.row)},
+                                               {"trials", trials_json}});
+    }
+    return outcome;
+  }
+
+ private:
+  void Log(const std::string& line) { log_ += line + "\n"; }
+
+  SessionOutcome Failed(SessionOutcome outcome, const std::vector<std::string>& names, const std::string& error,
+                        Clock::time_point started) {
+    outcome.row.status = "failed";
+    outcome.row.error = error;
+    outcome.row.seconds = Since(started);
+    outcome.trials.resize(plan_.trials.size());
+    for (size_t i = 0; i < plan_.trials.size(); ++i) {
+      TrialRow& row = outcome.trials[i];
+      row.session = plan_.folder;
+      row.trial = names[i];
+      if (row.status != "ok") {
+        row.status = "failed";
+        if (row.error.empty()) row.error = "session failed: " + error;
+      }
+    }
+    outcome.row.trials_failed = plan_.trials.size();
+    return outcome;
+  }
+
+  // The trial rows of one solution's trials, and its outputs written.
+  void Record(const pipeline::SkeletonSolution& solution, const std::vector<size_t>& trial_plan, double solve_seconds,
+              SessionOutcome& outcome, std::vector<std::string>& outputs, bool session_files) {
+    size_t total_frames = 0;
+    for (const auto& t : solution.trials) total_frames += t.frames;
+    for (size_t k = 0; k < solution.trials.size(); ++k) {
+      const pipeline::TrialResult& t = solution.trials[k];
+      TrialRow& row = outcome.trials[trial_plan[k]];
+      row.seconds += total_frames ? solve_seconds * static_cast<double>(t.frames) / static_cast<double>(total_frames) : 0.0;
+      if (!t.rejected.empty()) {
+        row.error = t.rejected;
+        if (notes_.count(t.name)) row.error += " (reading it: " + notes_[t.name] + ")";
+        Log("trial " + t.name + " left out: " + t.rejected);
+        continue;
+      }
+      const nlohmann::json figures = TrialJson(solution, k);
+      row.status = "ok";
+      row.marker_rms_mm = figures["marker_rms_mm"].is_null() ? kNaN : figures["marker_rms_mm"].get<double>();
+      const mocap::Skeleton bvh = solution.TrialBvh(k);
+      mocap::WriteFileAtomically((out_ / (t.name + ".bvh")).string(), [&](std::ostream& out) { mocap::WriteBvh(out, bvh); });
+      outputs.push_back(t.name + ".bvh");
+      WriteJson((out_ / (t.name + ".json")).string(), session_files ? figures : SkeletonReport(solution));
+      outputs.push_back(t.name + ".json");
+    }
+    if (session_files) {
+      WriteJson((out_ / "skeleton.json").string(), SkeletonReport(solution));
+      outputs.push_back("skeleton.json");
+    }
+  }
+
+  void SolveSession(const std::vector<pipeline::Trial>& trials, const std::vector<size_t>& trial_plan,
+                    const mocap::SegmentMap& map, const pipeline::SkeletonSolveOptions& solve, SessionOutcome& outcome,
+                    std::vector<std::string>& outputs) {
+    const auto started = Clock::now();
+    try {
+      const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(trials, map, solve);
+      const double seconds = Since(started);
+      outcome.row.tree = NamedTree(solution.topology);
+      Log("tree from " + std::to_string(solution.UsedTrials()) + " trials: " + TreeText(outcome.row.tree));
+      Record(solution, trial_plan, seconds, outcome, outputs, true);
+    } catch (const pipeline::SolveError& e) {
+      outcome.row.status = "failed";
+      outcome.row.error = e.what();
+      for (const size_t i : trial_plan) outcome.trials[i].error = e.what();
+      Log(std::string("session failed: ") + e.what());
+    }
+  }
+
+  void SolveEachTrial(const std::vector<pipeline::Trial>& trials, const std::vector<size_t>& trial_plan,
+                      const mocap::SegmentMap& map, const pipeline::SkeletonSolveOptions& solve,
+                      SessionOutcome& outcome, std::vector<std::string>& outputs) {
+    for (size_t k = 0; k < trials.size(); ++k) {
+      const auto started = Clock::now();
+      try {
+        const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton({trials[k]}, map, solve);
+        Log("trial " + trials[k].name + ": " + TreeText(NamedTree(solution.topology)));
+        Record(solution, {trial_plan[k]}, Since(started), outcome, outputs, false);
+      } catch (const pipeline::SolveError& e) {
+        outcome.trials[trial_plan[k]].error = e.what();
+        Log("trial " + trials[k].name + " failed: " + e.what());
+      }
+    }
+  }
+
+  static std::string TreeText(const std::vector<std::pair<std::string, std::string>>& tree) {
+    std::string text;
+    for (const auto& [parent, child] : tree) text += (text.empty() ? "" : ", ") + parent + "-" + child;
+    return text;
+  }
+
+  const BatchOptions& options_;
+  const SessionPlan& plan_;
+  int threads_;
+  fs::path out_;
+  std::string log_;
+  std::map<std::string, std::string> notes_;  // trial -> the reader's first warning
+};
+
+}  // namespace
+
+int BatchResult::ExitCode() const {
+  const bool all_good = std::all_of(sessions.begin(), sessions.end(), [](const auto& s) {
+    return s.status == "ok" || s.status == "reused";
+  }) && std::all_of(trials.begin(), trials.end(), [](const auto& t) { return t.status != "failed"; });
+  return all_good ? 0 : 4;
+}
+
+std::vector<SessionPlan> FindSessions(const std::string& root, const std::string& skip) {
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) throw mocap::IoError(root, "", "not a folder that can be read");
+  const fs::path base = fs::canonical(root, ec);
+  const fs::path skipped = skip.empty() ? fs::path() : fs::weakly_canonical(skip, ec);
+  std::map<fs::path, std::vector<std::string>> by_folder;
+  std::map<fs::path, std::uintmax_t> bytes;
+  fs::recursive_directory_iterator it(base, fs::directory_options::skip_permission_denied, ec);
+  if (ec) throw mocap::IoError(root, "", "cannot read the folder: " + ec.message());
+  for (; it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (ec) throw mocap::IoError(root, "", "cannot read the folder: " + ec.message());
+    if (!skipped.empty() && it->is_directory(ec) && it->path() == skipped) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    if (!it->is_regular_file(ec) || !IsTrialFile(it->path())) continue;
+    by_folder[it->path().parent_path()].push_back(it->path().string());
+    bytes[it->path().parent_path()] += it->file_size(ec);
+  }
+  std::vector<SessionPlan> sessions;
+  for (auto& [folder, files] : by_folder) {
+    SessionPlan plan;
+    const fs::path relative = folder.lexically_relative(base);
+    plan.folder = relative.empty() ? "." : relative.generic_string();
+    std::sort(files.begin(), files.end());
+    plan.trials = std::move(files);
+    plan.bytes = bytes[folder];
+    // The nearest segments.json, from the session's folder up to the root.
+    for (fs::path up = folder;; up = up.parent_path()) {
+      if (fs::is_regular_file(up / "segments.json", ec)) {
+        plan.map_file = (up / "segments.json").string();
+        break;
+      }
+      if (up == base || !up.has_parent_path() || up.parent_path() == up) break;
+    }
+    sessions.push_back(std::move(plan));
+  }
+  return sessions;
+}
+
+BatchResult RunBatch(const BatchOptions& options, const std::function<void(const BatchProgress&)>& progress) {
+  // The output must be a folder we can write before anything runs.
+  std::error_code ec;
+  fs::create_directories(options.output, ec);
+  if (ec || !fs::is_directory(options.output)) {
+    throw mocap::IoError(options.output, "", "cannot create the output folder" + (ec ? ": " + ec.message() : ""));
+  }
+  mocap::CheckWritable((fs::path(options.output) / "summary.json").string());
+  const std::vector<SessionPlan> plans = FindSessions(options.root, options.output);
+  RemoveTemporaries(options.output);
+
+  const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int workers = std::max(1, std::min<int>(jobs, static_cast<int>(plans.size())));
+  const int threads_each = std::max(1, jobs / workers);
+
+  BatchResult result;
+  std::vector<SessionOutcome> outcomes(plans.size());
+  std::vector<bool> ran(plans.size(), false);
+  BatchProgress status;
+  status.sessions_total = plans.size();
+  for (const auto& p : plans) {
+    status.trials_total += p.trials.size();
+    status.bytes_total += p.bytes;
+  }
+  std::mutex mutex;
+  std::atomic<size_t> next{0};
+  std::atomic<bool> stop{false};
+  // Longest first, so that the last sessions to finish are short ones.
+  std::vector<size_t> order(plans.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return plans[a].bytes > plans[b].bytes; });
+  const auto work = [&] {
+    while (!stop) {
+      const size_t k = next++;
+      if (k >= order.size()) break;
+      const size_t i = order[k];
+      SessionOutcome outcome = SessionRunner(options, plans[i], threads_each).Run();
+      std::lock_guard<std::mutex> lock(mutex);
+      const bool failed = outcome.row.status == "failed" || outcome.row.trials_failed > 0;
+      outcomes[i] = std::move(outcome);
+      ran[i] = true;
+      ++status.sessions_done;
+      status.trials_done += plans[i].trials.size();
+      status.bytes_done += plans[i].bytes;
+      status.failures += failed;
+      status.last = &outcomes[i].row;
+      if (failed && options.fail_fast) stop = true;
+      if (progress) progress(status);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+
+  for (size_t i = 0; i < plans.size(); ++i) {
+    if (!ran[i]) {
+      result.sessions.push_back({plans[i].folder, "skipped", "not run: --fail-fast stopped the batch",
+                                 plans[i].trials.size(), 0, 0.0, {}});
+      continue;
+    }
+    result.sessions.push_back(outcomes[i].row);
+    for (auto& t : outcomes[i].trials) result.trials.push_back(std::move(t));
+  }
+  nlohmann::json sessions = nlohmann::json::array(), trials = nlohmann::json::array();
+  for (const auto& s : result.sessions) sessions.push_back(SessionRowJson(s));
+  for (const auto& t : result.trials) trials.push_back(TrialRowJson(t));
+  WriteJson((fs::path(options.output) / "summary.json").string(), {{"sessions", sessions}, {"trials", trials}});
+  const std::string csv = TrialRowsCsv(result.trials);
+  mocap::WriteFileAtomically((fs::path(options.output) / "summary.csv").string(), [&](std::ostream& out) { out << csv; });
+  return result;
+}
+
+std::string TrialRowsCsv(const std::vector<TrialRow>& rows) {
+  const auto field = [](const std::string& text) {
+    if (text.find_first_of(",\"\n") == std::string::npos) return text;
+    std::string quoted = "\"";
+    for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return quoted + "\"";
+  };
+  std::ostringstream csv;
+  csv << "session,trial,status,error,frames,seconds,marker_rms_mm\n";
+  for (const auto& r : rows) {
+    csv << field(r.session) << ',' << field(r.trial) << ',' << r.status << ',' << field(r.error) << ',' << r.frames
+        << ',' << r.seconds << ',';
+    if (std::isfinite(r.marker_rms_mm)) csv << r.marker_rms_mm;
+    csv << '\n';
+  }
+  return csv.str();
+}
+
+}  // namespace app

@@ -1,0 +1,81 @@
+// Batch processing of an archive of capture sessions: every C3D and TRC file under a folder, one
+// session a folder, each solved as one skeleton (pipeline::SolveSkeleton) with every trial's
+// motion on it; resumable, crash-safe, parallel. `mocaptopo batch` is a thin caller of RunBatch.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "pipeline/skeleton_solve.h"
+
+namespace app {
+
+struct BatchOptions {
+  std::string root;    // the archive
+  std::string output;  // mirrors root
+  // The map of sessions that have no segments.json in their folder or above it inside root: a
+  // map file, or a built-in marker set; neither: such a session fails alone.
+  std::string segments, markerset;
+  pipeline::SkeletonSolveOptions solve;  // `threads` is set by the batch from `jobs`
+  int jobs = 0;            // threads in all, sessions and the threads inside them (0: the cores)
+  bool per_trial = false;  // solve each trial alone instead of the session
+  bool force = false;      // redo sessions that could be reused
+  bool fail_fast = false;  // stop taking sessions after the first failure
+};
+
+struct TrialRow {
+  std::string session, trial;
+  std::string status;  // "ok", "reused" or "failed"
+  std::string error;
+  size_t frames = 0;
+  double seconds = 0.0;  // reading it, and its share (by frames) of its session's solve
+  double marker_rms_mm = std::numeric_limits<double>::quiet_NaN();  // where known
+};
+
+struct SessionRow {
+  std::string session;  // its folder relative to root ("." for root itself)
+  std::string status;   // "ok", "reused", "failed", or "skipped" (not run: --fail-fast)
+  std::string error;
+  size_t trials = 0, trials_failed = 0;
+  double seconds = 0.0;
+  std::vector<std::pair<std::string, std::string>> tree;  // (parent, child)
+};
+
+struct BatchProgress {
+  size_t sessions_done = 0, sessions_total = 0, trials_done = 0, trials_total = 0, failures = 0;
+  std::uintmax_t bytes_done = 0, bytes_total = 0;  // of the trial files: what the ETA follows
+  const SessionRow* last = nullptr;                 // the session just finished
+};
+
+struct BatchResult {
+  std::vector<SessionRow> sessions;  // sorted by folder
+  std::vector<TrialRow> trials;      // in the sessions' order
+  // 0 when every session and trial is ok or reused, 4 when some failed or were skipped.
+  int ExitCode() const;
+};
+
+// A session found under the root: its folder (relative), its trial files (sorted), the map file
+// that applies to it (empty: none found).
+struct SessionPlan {
+  std::string folder;
+  std::vector<std::string> trials;
+  std::string map_file;
+  std::uintmax_t bytes = 0;
+};
+
+// Every session under `root`: folders holding .c3d or .trc files (any case), at any depth, sorted
+// by path; folders under `skip` (the output, when it lies inside the root) are not searched.
+// Throws mocap::IoError when root cannot be read.
+std::vector<SessionPlan> FindSessions(const std::string& root, const std::string& skip = {});
+
+// Runs the batch; `progress` is called (from the calling thread's workers, one at a time) after
+// each session. Throws mocap::IoError when nothing can run: root unreadable, output unwritable.
+BatchResult RunBatch(const BatchOptions& options, const std::function<void(const BatchProgress&)>& progress = {});
+
+// The trial rows as CSV: session,trial,status,error,frames,seconds,marker_rms_mm.
+std::string TrialRowsCsv(const std::vector<TrialRow>& rows);
+
+}  // namespace app

@@ -1,0 +1,117 @@
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "batch.h"
+#include "commands.h"
+#include "mocap_io/io_error.h"
+#include "solve_options.h"
+
+namespace app {
+namespace {
+
+struct BatchArgs {
+  BatchOptions batch;
+  SolveArgs solve;
+};
+
+std::string Clock(double seconds) {
+  const long s = static_cast<long>(seconds + 0.5);
+  char text[32];
+  std::snprintf(text, sizeof text, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  return text;
+}
+
+int RunBatchCommand(BatchArgs& args) {
+  BatchOptions& options = args.batch;
+  options.segments = args.solve.segments;
+  options.markerset = args.solve.markerset;
+  options.solve = ToSolveOptions(args.solve);
+  if (const std::string fault = options.solve.Validate(); !fault.empty()) {
+    spdlog::error("{}", fault);
+    return kExitUsage;
+  }
+  const auto started = std::chrono::steady_clock::now();
+  // A live line on a terminal; a log line a session otherwise; nothing with -q.
+  const bool live = isatty(STDERR_FILENO) && spdlog::should_log(spdlog::level::info);
+  const auto progress = [&](const BatchProgress& p) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double eta = p.bytes_done > 0 ? elapsed * static_cast<double>(p.bytes_total - p.bytes_done) /
+                                              static_cast<double>(p.bytes_done)
+                                        : 0.0;
+    const SessionRow& s = *p.last;
+    if (live) {
+      std::fprintf(stderr, "\r\033[Ksessions %zu/%zu, trials %zu/%zu, %zu failed, %s elapsed, ETA %s",
+                   p.sessions_done, p.sessions_total, p.trials_done, p.trials_total, p.failures,
+                   Clock(elapsed).c_str(), Clock(eta).c_str());
+      if (p.sessions_done == p.sessions_total) std::fprintf(stderr, "\n");
+      if (s.status == "failed") std::fprintf(stderr, "\r\033[Ksession %s failed: %s\n", s.session.c_str(), s.error.c_str());
+    } else if (s.status == "failed") {
+      spdlog::error("[{}/{}] session {} failed: {}", p.sessions_done, p.sessions_total, s.session, s.error);
+    } else {
+      spdlog::info("[{}/{}] session {}: {} ({} trials, {} failed) in {:.1f} s; ETA {}", p.sessions_done,
+                   p.sessions_total, s.session, s.status, s.trials, s.trials_failed, s.seconds, Clock(eta));
+    }
+  };
+  BatchResult result;
+  try {
+    result = RunBatch(options, progress);
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  size_t ok = 0, reused = 0, failed = 0;
+  for (const auto& t : result.trials) {
+    ok += t.status == "ok";
+    reused += t.status == "reused";
+    failed += t.status == "failed";
+  }
+  for (const auto& t : result.trials) {
+    if (t.status == "failed") spdlog::error("{}/{}: {}", t.session, t.trial, t.error);
+  }
+  std::cout << result.sessions.size() << " sessions, " << result.trials.size() << " trials: " << ok << " solved, "
+            << reused << " reused, " << failed << " failed -> " << options.output << "/summary.json\n";
+  return result.ExitCode();
+}
+
+}  // namespace
+
+void AddBatchCommand(CLI::App& cli, int* exit_code) {
+  auto args = std::make_shared<BatchArgs>();
+  CLI::App* cmd = cli.add_subcommand(
+      "batch",
+      "Solve every capture session of an archive. Every .c3d and .trc file under ROOT (any depth, "
+      "extensions in any case) is a trial; the trials in one folder are a session (one marker "
+      "placement), solved as one skeleton as 'skeleton' solves several inputs. A session's segment "
+      "map is segments.json in its folder or the nearest folder above it inside ROOT, else "
+      "--segments / --markerset. OUT mirrors ROOT: OUT/<session>/skeleton.json, <trial>.bvh (the "
+      "session's skeleton with that trial's motion), <trial>.json (its fit figures) and batch.log; "
+      "OUT/summary.json and summary.csv list every trial with its status: ok (solved now), reused "
+      "(unchanged since a run that solved it: same files, map, options and program version, "
+      "outputs present) or failed (with the error; a trial that cannot be read or is too short or "
+      "static fails alone and its session is solved from the rest). Every file is written "
+      "atomically, so a run killed at any point and run again ends with the same outputs. Exit "
+      "codes: 0 all ok or reused, 4 some trials or sessions failed (the rest are done), 1 nothing "
+      "could run (ROOT unreadable, OUT unwritable), 2 a usage error.");
+  cmd->add_option("ROOT", args->batch.root, "The archive: a folder of session folders")->required();
+  cmd->add_option("-o,--output", args->batch.output, "Folder for the outputs (created if needed)")->required();
+  AddSegmentMapOptions(cmd, args->solve);
+  cmd->add_option("-j,--jobs", args->batch.jobs,
+                  "Threads in all (default: the cores): sessions run side by side and share them, so -j 1 is one "
+                  "thread")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--per-trial", args->batch.per_trial,
+                "Solve each trial alone (as 'skeleton' with one input) instead of each session, for comparison");
+  cmd->add_flag("--force", args->batch.force, "Solve every session again, even those that could be reused");
+  cmd->add_flag("--fail-fast", args->batch.fail_fast,
+                "Stop at the first failure: sessions not yet started are listed as skipped");
+  AddSolveOptions(cmd, args->solve);
+  cmd->callback([args, exit_code] { *exit_code = RunBatchCommand(*args); });
+}
+
+}  // namespace app
