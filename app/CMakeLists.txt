@@ -8,6 +8,7 @@ add_library(mocaptopo_app STATIC
   graphviz_dot.cc
   info_command.cc
   skeleton_command.cc
+  session_experiment.cc
   session_files.cc
   skeleton_report.cc
   solve_options.cc

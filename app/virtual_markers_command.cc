@@ -1,4 +1,7 @@
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -16,14 +19,18 @@
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
 #include "topology_json.h"
+#include "session_experiment.h"
 #include "virtual_markers.h"
 
 namespace app {
 namespace {
 
 struct VirtualArgs {
+  std::vector<std::string> clips;
   std::string clip, json;
+  bool alone = false;
   int seeds = 20;
+  int first_seed = 1;
   std::string weights = "joint";
   VirtualMarkerOptions options;
 };
@@ -32,6 +39,171 @@ std::string Join(const std::vector<std::string>& items) {
   std::string joined;
   for (const auto& item : items) joined += (joined.empty() ? "" : ", ") + item;
   return joined;
+}
+
+// One trial of a session: CLIP[:standing|:arms-still][@FIRST-LAST] (frames counted from 0).
+struct TrialSpec {
+  std::string path, variant, name;
+  size_t first = 0, last = 0;  // last 0: to the end
+};
+
+TrialSpec ParseTrialSpec(const std::string& text) {
+  TrialSpec spec;
+  spec.path = text;
+  if (const size_t at = spec.path.rfind('@'); at != std::string::npos && spec.path.find('/', at) == std::string::npos) {
+    const std::string range = spec.path.substr(at + 1);
+    spec.path.resize(at);
+    const size_t dash = range.find('-');
+    if (dash == std::string::npos) throw std::invalid_argument(text + ": a range is @FIRST-LAST");
+    spec.first = std::stoul(range.substr(0, dash));
+    spec.last = std::stoul(range.substr(dash + 1));
+    if (spec.last <= spec.first) throw std::invalid_argument(text + ": the range's LAST must follow its FIRST");
+  }
+  for (const char* variant : {"standing", "arms-still"}) {
+    const std::string suffix = std::string(":") + variant;
+    if (spec.path.size() > suffix.size() && spec.path.ends_with(suffix)) {
+      spec.variant = variant;
+      spec.path.resize(spec.path.size() - suffix.size());
+    }
+  }
+  spec.name = std::filesystem::path(spec.path).stem().string() + (spec.variant.empty() ? "" : "-" + spec.variant) +
+              (spec.last ? "-" + std::to_string(spec.first) : "");
+  return spec;
+}
+
+mocap::Skeleton TrialClip(const TrialSpec& spec) {
+  mocap::Skeleton clip = mocap::ReadBvh(spec.path);
+  if (spec.last) {
+    const size_t last = std::min(spec.last, clip.num_frames);
+    if (spec.first >= last) throw mocap::IoError(spec.path, "", "the range starts past the clip's end");
+    const size_t width = clip.NumChannels();
+    clip.motion = std::vector<double>(clip.motion.begin() + static_cast<std::ptrdiff_t>(spec.first * width),
+                                      clip.motion.begin() + static_cast<std::ptrdiff_t>(last * width));
+    clip.num_frames = last - spec.first;
+  }
+  if (spec.variant == "standing") clip = HoldJoints(clip, LegJoints(clip));
+  if (spec.variant == "arms-still") clip = HoldJoints(clip, ArmJoints(clip));
+  return clip;
+}
+
+double Percentile(std::vector<double> values, double q) {
+  if (values.empty()) return NAN;
+  std::sort(values.begin(), values.end());
+  return values[std::min(values.size() - 1, static_cast<size_t>(q * static_cast<double>(values.size())))];
+}
+
+// Several clips: each seed is one session of them, one marker placement on all.
+int RunVirtualSession(const VirtualArgs& args) {
+  std::vector<TrialSpec> specs;
+  std::vector<mocap::Skeleton> clips;
+  try {
+    if (!args.json.empty()) mocap::CheckWritable(args.json);
+    for (const std::string& text : args.clips) {
+      specs.push_back(ParseTrialSpec(text));
+      clips.push_back(TrialClip(specs.back()));
+    }
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitUsage;
+  }
+  std::vector<std::string> names;
+  for (const auto& s : specs) names.push_back(s.name);
+  pipeline::SkeletonSolveOptions options;
+  options.weights = args.weights == "mi" ? pipeline::EdgeWeights::kMi : pipeline::EdgeWeights::kJoint;
+  int exact = 0, alone_exact = 0, alone_total = 0;
+  size_t edges_right = 0, edges_total = 0;
+  std::map<std::string, int> missed_count;
+  std::map<std::string, std::vector<double>> joint_errors, hinge_axial;
+  nlohmann::json per_seed = nlohmann::json::array();
+  for (int seed = 1; seed <= args.seeds; ++seed) {
+    std::vector<VirtualMarkerSet> sets;
+    try {
+      sets = MakeVirtualSession(clips, args.options, static_cast<std::uint64_t>(args.first_seed + seed - 1));
+    } catch (const std::invalid_argument& e) {
+      spdlog::error("{}", e.what());
+      return kExitBadInput;
+    }
+    SessionScore score;
+    try {
+      score = ScoreSession(sets, names, options, args.alone);
+    } catch (const pipeline::SolveError& e) {
+      spdlog::error("seed {}: {}", seed, e.what());
+      return kExitTooLittle;
+    }
+    exact += score.session.Exact();
+    edges_right += score.session.right;
+    edges_total += score.session.total;
+    for (const auto& e : score.session.missed) ++missed_count[e];
+    nlohmann::json alone = nlohmann::json::array();
+    for (const TreeScore& t : score.alone) {
+      alone_exact += t.Exact();
+      ++alone_total;
+      alone.push_back(t.right);
+    }
+    for (const auto& [joint, errors] : score.joint_error_mm) {
+      joint_errors[joint].insert(joint_errors[joint].end(), errors.begin(), errors.end());
+    }
+    for (const auto& [joint, errors] : score.hinge_axial_mm) {
+      hinge_axial[joint].insert(hinge_axial[joint].end(), errors.begin(), errors.end());
+    }
+    spdlog::info("session {}: {} of {} edges{}{}", args.first_seed + seed - 1, score.session.right, score.session.total,
+                 score.session.missed.empty() ? "" : "; missed " + Join(score.session.missed),
+                 score.session.took.empty() ? "" : "; took " + Join(score.session.took));
+    per_seed.push_back({{"seed", args.first_seed + seed - 1}, {"edges_right", score.session.right},
+                        {"missed", score.session.missed}, {"took", score.session.took}, {"alone_edges_right", alone}});
+  }
+  std::vector<double> all_errors;
+  nlohmann::json per_joint = nlohmann::json::object();
+  for (const auto& [joint, errors] : joint_errors) {
+    all_errors.insert(all_errors.end(), errors.begin(), errors.end());
+    per_joint[joint] = {{"median", Percentile(errors, 0.5)}, {"p90", Percentile(errors, 0.9)}};
+    if (hinge_axial.count(joint)) {
+      per_joint[joint]["axial_median"] = Percentile(hinge_axial[joint], 0.5);
+      per_joint[joint]["axial_p90"] = Percentile(hinge_axial[joint], 0.9);
+    }
+  }
+  std::cout << "session of " << Join(names) << ": " << args.options.markers_per_segment << " markers a segment, noise "
+            << args.options.noise_mm << " mm, " << args.options.missing * 100 << " % missing: exact tree " << exact
+            << " / " << args.seeds << ", edges " << edges_right << " / " << edges_total << "\n";
+  if (args.alone) std::cout << "trials alone: exact " << alone_exact << " / " << alone_total << "\n";
+  if (!missed_count.empty()) {
+    std::cout << "missed:";
+    for (const auto& [edge, n] : missed_count) std::cout << " " << edge << " (" << n << ")";
+    std::cout << "\n";
+  }
+  std::cout << std::fixed << std::setprecision(1) << "joints of the trials' BVH against the clips' (rms over each trial, mm): median "
+            << Percentile(all_errors, 0.5) << ", 90th percentile " << Percentile(all_errors, 0.9) << "\n";
+  for (const auto& [joint, errors] : joint_errors) {
+    std::cout << "  " << joint << ": median " << Percentile(errors, 0.5) << ", p90 " << Percentile(errors, 0.9);
+    if (hinge_axial.count(joint)) {
+      std::cout << " (along the hinge axis: median " << Percentile(hinge_axial[joint], 0.5) << ", p90 "
+                << Percentile(hinge_axial[joint], 0.9) << ")";
+    }
+    std::cout << "\n";
+  }
+  if (!args.json.empty()) {
+    const nlohmann::json report = {{"trials", names},       {"weights", args.weights},
+                                   {"markers_per_segment", args.options.markers_per_segment},
+                                   {"noise_mm", args.options.noise_mm}, {"missing", args.options.missing},
+                                   {"sessions", args.seeds}, {"first_seed", args.first_seed},
+                                   {"exact_trees", exact},  {"edges_right", edges_right},
+                                   {"edges_total", edges_total}, {"missed", missed_count},
+                                   {"alone_exact", alone_exact}, {"alone_total", alone_total},
+                                   {"joint_error_mm", {{"median", Percentile(all_errors, 0.5)},
+                                                       {"p90", Percentile(all_errors, 0.9)},
+                                                       {"per_joint", per_joint}}},
+                                   {"per_seed", per_seed}};
+    try {
+      WriteJson(args.json, report);
+    } catch (const mocap::IoError& e) {
+      spdlog::error("{}", e.what());
+      return kExitBadInput;
+    }
+  }
+  return kExitOk;
 }
 
 int RunVirtualMarkers(const VirtualArgs& args) {
@@ -51,7 +223,8 @@ int RunVirtualMarkers(const VirtualArgs& args) {
   nlohmann::json per_seed = nlohmann::json::array();
   const auto name = [](const std::set<std::string>& edge) { return *edge.begin() + "-" + *edge.rbegin(); };
   for (int seed = 1; seed <= args.seeds; ++seed) {
-    const VirtualMarkerSet set = MakeVirtualMarkers(clip, args.options, static_cast<std::uint64_t>(seed));
+    const VirtualMarkerSet set =
+        MakeVirtualMarkers(clip, args.options, static_cast<std::uint64_t>(args.first_seed + seed - 1));
     if (seed == 1) spdlog::info("{}: {:.4g} mm a unit (its hips taken to stand 0.9 m high)", args.clip, set.mm_per_unit);
     const mocap::ResolvedSegments segments = mocap::ResolveSegments(set.map, set.recording);
     std::vector<topo::RigidTrack> tracks;
@@ -141,7 +314,15 @@ void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code) {
       "the tree as 'skeleton' does, and count how often it is the clip's own (ground root left "
       "out, locked joints merged), and how far the joint centres fitted as 'skeleton' fits them are "
       "from the clip's own joints. Units are set by taking the hips to stand 0.9 m high.");
-  cmd->add_option("CLIP", args->clip, "BVH clip")->required()->check(CLI::ExistingFile);
+  cmd->add_option("CLIP", args->clips,
+                  "BVH clip; several (one subject, one hierarchy) are the trials of a session, each seed one "
+                  "marker placement on all of them, solved as 'skeleton' solves a session. A trial may be "
+                  "CLIP:standing (hips and legs held still), CLIP:arms-still, and CLIP@FIRST-LAST (those frames)")
+      ->required();
+  cmd->add_flag("--alone", args->alone, "Sessions: also solve each trial alone and count its exact trees");
+  cmd->add_option("--first-seed", args->first_seed, "The first seed (held-out seeds: measure on others than you tuned on)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
   cmd->add_option("--seeds", args->seeds, "Marker placements and noise draws (seeds 1..N)")
       ->capture_default_str()->check(CLI::Range(1, 10000));
   cmd->add_option("--weights", args->weights, "Edge weights, as skeleton's: joint or mi (3-D)")
@@ -155,7 +336,11 @@ void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code) {
   cmd->add_option("--json", args->json,
                   "Also write the counts as JSON: exact_trees, edges_right / edges_total, missed (true "
                   "edge -> seeds that missed it), per_seed (missed and took), joint_centre_error_mm");
-  cmd->callback([args, exit_code] { *exit_code = RunVirtualMarkers(*args); });
+  cmd->callback([args, exit_code] {
+    const bool session = args->clips.size() > 1 || args->clips[0].find_first_of(":@") != std::string::npos;
+    args->clip = args->clips[0];
+    *exit_code = session ? RunVirtualSession(*args) : RunVirtualMarkers(*args);
+  });
 }
 
 }  // namespace app

@@ -1,0 +1,183 @@
+// The session solve (pipeline::SolveSkeleton with several trials) on the synthetic session: one
+// marker placement, trials that each leave some joint still.
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mocap_io/bvh.h"
+#include "pipeline/skeleton_solve.h"
+#include "session_experiment.h"
+#include "synthetic_session.h"
+
+namespace app {
+namespace {
+
+std::vector<pipeline::Trial> Trials(const SyntheticSession& session) {
+  std::vector<pipeline::Trial> trials;
+  for (const auto& t : session.trials) trials.push_back({t.name, t.markers.recording});
+  return trials;
+}
+
+const NamedEdgeSet& Truth(const SyntheticSession& session) { return session.trials.front().markers.truth; }
+
+// Seeds 1-10: the standing trials alone join the legs wrongly (their feet and thighs do not move
+// against each other) and the arms-hanging one the arms; the session, pooling them, is exact.
+TEST(SessionSolve, TheSessionFindsTheTreeItsTrialsMissAlone) {
+  int session_exact = 0, standing_missed = 0, standing_total = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const SyntheticSession session = MakeSyntheticSession(seed);
+    const std::vector<pipeline::Trial> trials = Trials(session);
+    const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(trials, session.map);
+    session_exact += ScoreTree(solution.topology, Truth(session)).Exact();
+    for (const auto& trial : trials) {
+      if (trial.name != "reach" && trial.name != "wave") continue;
+      const auto alone = pipeline::SolveSkeleton({trial}, session.map);
+      standing_missed += !ScoreTree(alone.topology, Truth(session)).Exact();
+      ++standing_total;
+    }
+  }
+  EXPECT_EQ(session_exact, 10);
+  EXPECT_GE(standing_missed, standing_total * 8 / 10) << "of " << standing_total;
+}
+
+// Every trial's BVH has the session's hierarchy, the trial's own frames, and forward kinematics
+// that put each joint where the session's skeleton does (within 1 mm in every frame).
+TEST(SessionSolve, EachTrialsBvhIsTheSessionsSkeletonWithItsMotion) {
+  const SyntheticSession session = MakeSyntheticSession(3);
+  const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(Trials(session), session.map);
+  ASSERT_EQ(solution.UsedTrials(), session.trials.size());
+  std::vector<Eigen::Vector3d> first_offsets;
+  for (size_t k = 0; k < session.trials.size(); ++k) {
+    std::ostringstream text;
+    mocap::WriteBvh(text, solution.TrialBvh(k));
+    const mocap::Skeleton bvh = mocap::ParseBvh(text.str(), session.trials[k].name + ".bvh");
+    ASSERT_EQ(bvh.num_frames, session.trials[k].markers.recording.NumFrames());
+    const topo::RecoveredSkeleton& skeleton = solution.skeleton;
+    ASSERT_EQ(bvh.joints.size(), skeleton.names.size());
+    // The writer puts the joints depth first: match them by name.
+    std::vector<size_t> in_skeleton(bvh.joints.size());
+    for (size_t j = 0; j < bvh.joints.size(); ++j) {
+      in_skeleton[j] = static_cast<size_t>(std::find(skeleton.names.begin(), skeleton.names.end(), bvh.joints[j].name) -
+                                           skeleton.names.begin());
+      ASSERT_LT(in_skeleton[j], skeleton.names.size()) << bvh.joints[j].name;
+      const int parent = skeleton.parent[in_skeleton[j]];
+      EXPECT_EQ(bvh.joints[j].parent < 0 ? "" : bvh.joints[bvh.joints[j].parent].name,
+                parent < 0 ? "" : skeleton.names[parent]);
+      if (k == 0) {
+        first_offsets.push_back(bvh.joints[j].offset);
+      } else {
+        EXPECT_LT((bvh.joints[j].offset - first_offsets[j]).norm(), 1e-9) << "bones are shared";
+      }
+    }
+    double worst = 0.0;
+    for (size_t t = 0; t < bvh.num_frames; ++t) {
+      const std::vector<Eigen::Isometry3d> global = mocap::GlobalPoses(bvh, t);
+      const std::vector<Eigen::Vector3d> chain = topo::JointPositions(skeleton, solution.trials[k].begin + t);
+      for (size_t j = 0; j < global.size(); ++j) {
+        worst = std::max(worst, (global[j].translation() - chain[in_skeleton[j]]).norm());
+      }
+    }
+    EXPECT_LT(worst, 1.0) << session.trials[k].name;
+  }
+}
+
+// The trials' files may list their markers in any order: a marker is matched by its label.
+TEST(SessionSolve, MarkersAreMatchedByLabelNotColumn) {
+  const SyntheticSession session = MakeSyntheticSession(2);
+  std::vector<pipeline::Trial> trials = Trials(session);
+  const pipeline::SkeletonSolution before = pipeline::SolveSkeleton(trials, session.map);
+  // Reverse the columns of one trial.
+  mocap::MarkerRecording& rec = trials[1].recording;
+  mocap::MarkerRecording reversed = rec;
+  std::reverse(reversed.labels.begin(), reversed.labels.end());
+  const size_t n = rec.NumPoints();
+  for (size_t t = 0; t < rec.NumFrames(); ++t) {
+    for (size_t p = 0; p < n; ++p) {
+      for (int a = 0; a < 3; ++a) reversed.At(t, n - 1 - p, a) = rec.At(t, p, a);
+    }
+  }
+  rec = std::move(reversed);
+  const pipeline::SkeletonSolution after = pipeline::SolveSkeleton(trials, session.map);
+  ASSERT_EQ(after.topology.edges.size(), before.topology.edges.size());
+  for (size_t e = 0; e < after.topology.edges.size(); ++e) {
+    EXPECT_EQ(after.topology.edges[e].parent, before.topology.edges[e].parent);
+    EXPECT_EQ(after.topology.edges[e].child, before.topology.edges[e].child);
+    EXPECT_NEAR(after.topology.edges[e].weight, before.topology.edges[e].weight, 1e-9);
+  }
+}
+
+// A static trial shows no joint: it is left out, saying why, and the session is solved from the
+// others; a session of static trials alone is too little motion.
+TEST(SessionSolve, AStaticTrialIsLeftOutAndTheRestSolved) {
+  const SyntheticSession session = MakeSyntheticSession(4);
+  std::vector<pipeline::Trial> trials = Trials(session);
+  pipeline::Trial still = trials[0];
+  still.name = "still";
+  for (size_t t = 1; t < still.recording.NumFrames(); ++t) {
+    for (size_t p = 0; p < still.recording.NumPoints(); ++p) {
+      for (int a = 0; a < 3; ++a) still.recording.At(t, p, a) = still.recording.At(0, p, a);
+    }
+  }
+  trials.push_back(still);
+  const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(trials, session.map);
+  ASSERT_EQ(solution.trials.size(), trials.size());
+  EXPECT_NE(solution.trials.back().rejected.find("too little motion"), std::string::npos) << solution.trials.back().rejected;
+  EXPECT_EQ(solution.UsedTrials(), trials.size() - 1);
+  EXPECT_TRUE(ScoreTree(solution.topology, Truth(session)).Exact());
+  size_t used_frames = 0;
+  for (const auto& t : session.trials) used_frames += t.markers.recording.NumFrames();
+  EXPECT_EQ(solution.tracks.front().poses.size(), used_frames) << "the static trial's frames take no part";
+  try {
+    pipeline::SolveSkeleton({still, still}, session.map);
+    FAIL() << "a session of static trials was solved";
+  } catch (const pipeline::SolveError& e) {
+    EXPECT_EQ(e.kind(), pipeline::SolveError::Kind::kTooLittleMotion);
+  }
+}
+
+// Each trial's fit figures: the rigid fit's residual near the marker noise, and the markers
+// within a few centimetres of where the session's skeleton puts them.
+TEST(SessionSolve, TrialsReportHowTheSkeletonFitsTheirMarkers) {
+  const SyntheticSession session = MakeSyntheticSession(5);
+  const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(Trials(session), session.map);
+  for (const pipeline::TrialResult& t : solution.trials) {
+    ASSERT_EQ(t.fit_rms_mm.size(), solution.tracks.size());
+    for (size_t s = 0; s < solution.tracks.size(); ++s) {
+      EXPECT_GT(t.fit_rms_mm[s], 0.5) << t.name;  // 1 mm noise on 4 markers, less the pose's share
+      EXPECT_LT(t.fit_rms_mm[s], 2.0) << t.name;
+      EXPECT_GE(t.marker_rms_mm[s], t.fit_rms_mm[s] * 0.5) << t.name;
+      EXPECT_LT(t.marker_rms_mm[s], 30.0) << t.name << " " << solution.tracks[s].name;
+      EXPECT_GE(t.marker_max_mm[s], t.marker_rms_mm[s]) << t.name;
+    }
+  }
+}
+
+// A gap at a trial's start is filled from that trial, never from the one before it.
+TEST(SessionSolve, GapsAreFilledWithinTheirTrial) {
+  topo::RigidTrack a{"A", topo::RigidModel::kRigid, {}, {}, 0.0, {}}, b = a;
+  b.name = "B";
+  for (int t = 0; t < 40; ++t) {
+    Eigen::Isometry3d pa = Eigen::Isometry3d::Identity(), pb = Eigen::Isometry3d::Identity();
+    pa.translation() = Eigen::Vector3d(t, 0, 0);
+    pb.linear() = Eigen::AngleAxisd(0.02 * t, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    pb.translation() = pa.translation() + Eigen::Vector3d(0, 100, 0) - pb.linear() * Eigen::Vector3d(0, 0, 0);
+    a.poses.push_back(pa);
+    b.poses.push_back(t == 20 || t == 21 ? std::nullopt : std::optional<Eigen::Isometry3d>(pb));
+  }
+  const topo::RecoveredSkeleton one = topo::BuildSkeleton({a, b}, {{0, 1}}, 0);
+  const topo::RecoveredSkeleton two = topo::BuildSkeleton({a, b}, {{0, 1}}, 0, {}, {0, 20});
+  // One trial: frame 20 holds frame 19's pose; two trials (the second from frame 20): frame 22's.
+  EXPECT_TRUE(one.poses[1][20].isApprox(*b.poses[19]));
+  EXPECT_TRUE(two.poses[1][20].isApprox(*b.poses[22]));
+  EXPECT_TRUE(two.poses[1][21].isApprox(*b.poses[22]));
+  EXPECT_TRUE(two.poses[1][19].isApprox(*b.poses[19]));
+}
+
+}  // namespace
+}  // namespace app
