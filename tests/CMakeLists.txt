@@ -46,6 +46,6 @@ mocaptopo_test(app_tests app/figures_test.cc app/session_solve_test.cc app/skele
   app/synthetic_humanoid_test.cc)
 target_link_libraries(app_tests PRIVATE mocaptopo_app PkgConfig::FIGURE_CHECKS)
 
-mocaptopo_test(cli_tests app/cli_test.cc)
+mocaptopo_test(cli_tests app/batch_test.cc app/cli_test.cc)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests mocaptopo)

@@ -169,6 +169,15 @@ TrcFile ParseTrc(const std::string& text, const std::string& name) {
   }
   const size_t frames = rows.size();
   const auto declared_frames = header_number("NumFrames");
+  // Fewer rows than the header declares: the file was cut short (a copy or a write that did not
+  // finish), and a recording read from what is left would pass for a shorter one.
+  // (A count past any file's, like the fuzzer's 1e300, is a damaged header instead: it warns.)
+  if (declared_frames && *declared_frames > static_cast<double>(frames) && *declared_frames < 1e9) {
+    throw fail(row_lines.empty() ? 6 : row_lines.back() + 1,
+               "the file ends after " + std::to_string(frames) + " of the " +
+                   std::to_string(static_cast<long long>(*declared_frames)) +
+                   " frames NumFrames declares: it is truncated");
+  }
   if (declared_frames && *declared_frames != static_cast<double>(frames)) {
     file.warnings.push_back("NumFrames says " + std::to_string(*declared_frames) +
                             ", the file holds " + std::to_string(frames) + " rows");

@@ -328,6 +328,10 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
   }
   if (!options.root.empty() && !root) throw SolveError(Kind::kBadInput, "root " + options.root + ": no such segment");
 
+  std::vector<size_t> starts;
+  for (const auto& t : solution.trials) {
+    if (t.rejected.empty()) starts.push_back(t.begin);
+  }
   // The tree: from the joint weights, or from the MI of 3-D or of SPM poses.
   Eigen::MatrixXd weights;
   if (options.model == PoseModel::kSpm) {
@@ -359,10 +363,6 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
     directed.push_back({e.parent, e.child});
   }
   solution.margins = topo::EdgeMargins(solution.topology.mi, tree);
-  std::vector<size_t> starts;
-  for (const auto& t : solution.trials) {
-    if (t.rejected.empty()) starts.push_back(t.begin);
-  }
   solution.skeleton =
       topo::BuildSkeleton(solution.tracks, directed, solution.topology.root, options.joint_fit, starts);
   for (TrialResult& t : solution.trials) {

@@ -112,7 +112,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadTrc{"PathFileType\t4\nUnits\nmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\tx\t3\n",
                "line 6", "not a number"},
         BadTrc{"PathFileType\t4\nUnits\nmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\nx\t0\t1\t2\t3\n",
-               "line 6", "frame number"}));
+               "line 6", "frame number"},
+        // Cut short: 2 of the 3 frames the header declares.
+        BadTrc{"PathFileType\t4\nNumFrames\tUnits\n3\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n"
+               "1\t0\t1\t2\t3\n2\t0.1\t1\t2\t3\n",
+               "line 8", "ends after 2 of the 3 frames"}));
 
 TEST(Trc, AbsurdHeaderCountsOnlyWarn) {
   const TrcFile trc = ParseTrc(

@@ -1,0 +1,292 @@
+// `mocaptopo batch` run as a user runs it: an archive of synthetic sessions, bad files among
+// them, a run killed midway, a run with nothing changed.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../mocap_io/test_files.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code;
+  std::string out;
+};
+
+CliRun Cli(const std::string& args) {
+  const std::string command = std::string(MOCAPTOPO_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(testing_files::ReadAll(path.string())); }
+
+// An archive of `sessions` synthetic sessions (short trials), as subject folders.
+void MakeArchive(const fs::path& root, int sessions, int frames = 150) {
+  for (int s = 1; s <= sessions; ++s) {
+    const fs::path folder = root / ("subject" + std::to_string(s)) / "session1";
+    const CliRun run = Cli("-q synth session --seed " + std::to_string(s) + " --frames " + std::to_string(frames) +
+                           " -o " + folder.string());
+    ASSERT_EQ(run.exit_code, 0) << run.out;
+  }
+}
+
+// Every file under a folder, relative, with its bytes; the files that hold timings left out.
+std::map<std::string, std::string> Files(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name = entry.path().filename().string();
+    const std::string relative = entry.path().lexically_relative(root).generic_string();
+    const bool timed = name == "summary.json" || name == "summary.csv" || name == "batch.json" || name == "batch.log";
+    files[relative] = timed ? "" : testing_files::ReadAll(entry.path().string());
+  }
+  return files;
+}
+
+std::map<std::string, std::string> Statuses(const nlohmann::json& summary) {
+  std::map<std::string, std::string> statuses;
+  for (const auto& t : summary["trials"]) statuses[t["session"].get<std::string>() + "/" + t["trial"].get<std::string>()] = t["status"];
+  return statuses;
+}
+
+TEST(Batch, SolvesEverySessionAndWritesTheSummary) {
+  testing_files::ScratchDir dir;
+  MakeArchive(dir.path() / "archive", 2);
+  const fs::path out = dir.path() / "out";
+  const CliRun run = Cli("batch " + (dir.path() / "archive").string() + " -o " + out.string() + " -j 2");
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const nlohmann::json summary = ReadJson(out / "summary.json");
+  ASSERT_EQ(summary["sessions"].size(), 2u);
+  ASSERT_EQ(summary["trials"].size(), 8u);
+  for (const auto& t : summary["trials"]) {
+    EXPECT_EQ(t["status"], "ok") << t;
+    EXPECT_GT(t["frames"].get<int>(), 0);
+    EXPECT_LT(t["marker_rms_mm"].get<double>(), 30.0);
+    const fs::path session = out / t["session"].get<std::string>();
+    EXPECT_TRUE(fs::is_regular_file(session / (t["trial"].get<std::string>() + ".bvh")));
+    EXPECT_TRUE(fs::is_regular_file(session / (t["trial"].get<std::string>() + ".json")));
+  }
+  for (const auto& s : summary["sessions"]) {
+    EXPECT_EQ(s["status"], "ok");
+    EXPECT_EQ(s["tree"].size(), 14u);
+    const nlohmann::json report = ReadJson(out / s["session"].get<std::string>() / "skeleton.json");
+    EXPECT_EQ(report["trials"].size(), 4u);
+    EXPECT_TRUE(fs::is_regular_file(out / s["session"].get<std::string>() / "batch.log"));
+  }
+  // The CSV has the same rows.
+  std::ifstream csv(out / "summary.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "session,trial,status,error,frames,seconds,marker_rms_mm");
+  int rows = 0;
+  while (std::getline(csv, line)) rows += !line.empty();
+  EXPECT_EQ(rows, 8);
+}
+
+// A truncated TRC and a file that is no C3D among good trials: both fail with their errors, the
+// rest are done and their session is solved without them; exit 4.
+TEST(Batch, BadTrialsFailAloneAndTheSessionIsSolvedWithoutThem) {
+  testing_files::ScratchDir dir;
+  const fs::path archive = dir.path() / "archive";
+  MakeArchive(archive, 2);
+  const fs::path session = archive / "subject1" / "session1";
+  const std::string whole = testing_files::ReadAll((session / "wave.trc").string());
+  std::ofstream(session / "truncated.trc") << whole.substr(0, whole.size() / 3);
+  std::ofstream(session / "notes.C3D") << "this is a text file, not a C3D\n";
+  const fs::path out = dir.path() / "out";
+  const CliRun run = Cli("batch " + archive.string() + " -o " + out.string());
+  EXPECT_EQ(run.exit_code, 4) << run.out;
+  const nlohmann::json summary = ReadJson(out / "summary.json");
+  const auto statuses = Statuses(summary);
+  EXPECT_EQ(statuses.at("subject1/session1/truncated"), "failed");
+  for (const auto& t : summary["trials"]) {
+    if (t["trial"] == "truncated") {
+      EXPECT_NE(t["error"].get<std::string>().find("truncated"), std::string::npos) << t;
+    }
+  }
+  EXPECT_EQ(statuses.at("subject1/session1/notes"), "failed");
+  for (const auto& t : summary["trials"]) {
+    if (t["status"] == "failed") {
+      EXPECT_FALSE(t["error"].get<std::string>().empty());
+      continue;
+    }
+    EXPECT_EQ(t["status"], "ok") << t;
+  }
+  EXPECT_EQ(statuses.size(), 10u);
+  EXPECT_NE(run.out.find("notes.C3D"), std::string::npos) << run.out;
+  const nlohmann::json report = ReadJson(out / "subject1/session1/skeleton.json");
+  std::set<std::string> used;
+  for (const auto& t : report["trials"]) used.insert(t["name"]);
+  EXPECT_EQ(used.count("notes"), 0u);
+  EXPECT_TRUE(fs::is_regular_file(out / "subject1/session1/wave.bvh"));
+  EXPECT_FALSE(fs::exists(out / "subject1/session1/truncated.bvh"));
+  EXPECT_FALSE(fs::exists(out / "subject1/session1/notes.bvh"));
+}
+
+TEST(Batch, ASecondRunReusesAndAChangedTrialRedoesOnlyItsSession) {
+  testing_files::ScratchDir dir;
+  const fs::path archive = dir.path() / "archive", out = dir.path() / "out";
+  MakeArchive(archive, 2);
+  ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + out.string()).exit_code, 0);
+  const auto first = Files(out);
+  const CliRun again = Cli("-q batch " + archive.string() + " -o " + out.string());
+  ASSERT_EQ(again.exit_code, 0) << again.out;
+  for (const auto& [trial, status] : Statuses(ReadJson(out / "summary.json"))) EXPECT_EQ(status, "reused") << trial;
+  EXPECT_EQ(Files(out), first);
+  // A trial's file changes: its session is solved again, the other reused.
+  const fs::path changed = archive / "subject2" / "session1" / "rom.trc";
+  std::ofstream(changed, std::ios::app) << "\n";  // the same frames, another file
+  ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + out.string()).exit_code, 0);
+  for (const auto& [trial, status] : Statuses(ReadJson(out / "summary.json"))) {
+    EXPECT_EQ(status, trial.rfind("subject2/", 0) == 0 ? "ok" : "reused") << trial;
+  }
+  // Other options, or --force, solve everything again.
+  ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + out.string() + " --weights mi").exit_code, 0);
+  for (const auto& [trial, status] : Statuses(ReadJson(out / "summary.json"))) EXPECT_EQ(status, "ok") << trial;
+  ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + out.string() + " --weights mi --force").exit_code, 0);
+  for (const auto& [trial, status] : Statuses(ReadJson(out / "summary.json"))) EXPECT_EQ(status, "ok") << trial;
+}
+
+// SIGKILL in the middle of a run: the rerun ends with the files an uninterrupted run writes, the
+// sessions finished before the kill reused, and no temporary file left anywhere.
+TEST(Batch, AKilledRunResumesToTheSameOutputs) {
+  testing_files::ScratchDir dir;
+  const fs::path archive = dir.path() / "archive", out = dir.path() / "out", reference = dir.path() / "reference";
+  MakeArchive(archive, 4, 300);
+  ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + reference.string() + " -j 1").exit_code, 0);
+
+  const std::string cli = MOCAPTOPO_CLI, root = archive.string(), output = out.string();
+  std::vector<const char*> argv = {cli.c_str(), "-q", "batch", root.c_str(), "-o", output.c_str(), "-j", "1", nullptr};
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, cli.c_str(), nullptr, nullptr, const_cast<char* const*>(argv.data()), environ), 0);
+  // Kill it once a session is whole and before the last is: a session's batch.json is its last file.
+  const auto finished = [&] {
+    int n = 0;
+    if (!fs::exists(out)) return 0;
+    for (const auto& e : fs::recursive_directory_iterator(out)) n += e.path().filename() == "batch.json";
+    return n;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (finished() < 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the batch ended before it could be killed";
+  const int done_before = finished();
+  ASSERT_GE(done_before, 1);
+  ASSERT_LT(done_before, 4) << "killed too late to test a resume";
+
+  const CliRun resumed = Cli("-q batch " + archive.string() + " -o " + out.string() + " -j 1");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
+  EXPECT_EQ(Files(out), Files(reference));
+  int reused = 0;
+  const nlohmann::json summary = ReadJson(out / "summary.json");
+  for (const auto& s : summary["sessions"]) reused += s["status"] == "reused";
+  EXPECT_EQ(reused, done_before);
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+}
+
+// Where a session's map comes from, and what happens without one; --per-trial and --fail-fast.
+TEST(Batch, MapsOptionsAndExitCodes) {
+  testing_files::ScratchDir dir;
+  const fs::path archive = dir.path() / "archive";
+  MakeArchive(archive, 2);
+  // subject1's map moves up one folder (still found); subject2 has none.
+  fs::rename(archive / "subject1/session1/segments.json", archive / "subject1/segments.json");
+  fs::rename(archive / "subject2/session1/segments.json", dir.path() / "map.json");
+  const fs::path out = dir.path() / "out";
+  const CliRun run = Cli("batch " + archive.string() + " -o " + out.string());
+  EXPECT_EQ(run.exit_code, 4) << run.out;
+  const nlohmann::json summary = ReadJson(out / "summary.json");
+  for (const auto& s : summary["sessions"]) {
+    if (s["session"] == "subject1/session1") {
+      EXPECT_EQ(s["status"], "ok");
+    } else {
+      EXPECT_EQ(s["status"], "failed");
+      EXPECT_NE(s["error"].get<std::string>().find("no segment map"), std::string::npos) << s;
+    }
+  }
+  // With --segments the second is solved too; --per-trial solves each trial alone.
+  EXPECT_EQ(Cli("-q batch " + archive.string() + " -o " + out.string() + " --segments " + (dir.path() / "map.json").string())
+                .exit_code,
+            0);
+  const fs::path per_trial = dir.path() / "per-trial";
+  ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + per_trial.string() + " --per-trial --segments " +
+                (dir.path() / "map.json").string())
+                .exit_code,
+            0);
+  EXPECT_FALSE(fs::exists(per_trial / "subject1/session1/skeleton.json"));
+  const nlohmann::json alone = ReadJson(per_trial / "subject1/session1/reach.json");
+  EXPECT_EQ(alone["trials"].size(), 1u);
+  // --fail-fast: the first failure stops the batch; what did not start is skipped.
+  const CliRun fast = Cli("batch " + archive.string() + " -o " + (dir.path() / "fast").string() + " -j 1 --fail-fast");
+  EXPECT_EQ(fast.exit_code, 4) << fast.out;
+  // Nothing to run: a root that is not there, an output that cannot be made.
+  EXPECT_EQ(Cli("batch " + (dir.path() / "nowhere").string() + " -o " + out.string()).exit_code, 1);
+  std::ofstream(dir.path() / "a-file") << "x";
+  EXPECT_EQ(Cli("batch " + archive.string() + " -o " + (dir.path() / "a-file" / "out").string()).exit_code, 1);
+  EXPECT_EQ(Cli("batch " + archive.string()).exit_code, 2);
+  EXPECT_NE(Cli("batch --help").out.find("Exit codes"), std::string::npos);
+}
+
+// skeleton with several inputs: the session's folder of outputs.
+TEST(CliSkeletonSession, SeveralInputsAreOneSession) {
+  testing_files::ScratchDir dir;
+  const fs::path session = dir.path() / "s";
+  ASSERT_EQ(Cli("-q synth session --seed 6 --frames 200 -o " + session.string()).exit_code, 0);
+  const fs::path out = dir.path() / "out";
+  std::string inputs;
+  for (const char* t : {"rom", "reach", "wave", "steps"}) inputs += " " + (session / (std::string(t) + ".trc")).string();
+  const CliRun run = Cli("-q skeleton" + inputs + " --segments " + (session / "segments.json").string() + " -o " + out.string());
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const nlohmann::json report = ReadJson(out / "skeleton.json");
+  ASSERT_EQ(report["trials"].size(), 4u);
+  for (const auto& t : report["trials"]) {
+    EXPECT_EQ(t["status"], "used");
+    EXPECT_TRUE(fs::is_regular_file(out / (t["name"].get<std::string>() + ".bvh")));
+    EXPECT_LT(t["marker_rms_mm"].get<double>(), 30.0);
+    EXPECT_EQ(t["segments"].size(), 15u);
+  }
+  const CliRun eval = Cli("eval " + (out / "skeleton.json").string() + " " + (session / "truth.json").string());
+  EXPECT_NE(eval.out.find("14 / 14"), std::string::npos) << eval.out;
+  // A session cannot go to one BVH file, nor have a glTF.
+  std::ofstream(dir.path() / "file.bvh") << "x";
+  EXPECT_EQ(Cli("-q skeleton" + inputs + " --segments " + (session / "segments.json").string() + " -o " +
+                (dir.path() / "file.bvh").string())
+                .exit_code,
+            1);
+  EXPECT_EQ(Cli("-q skeleton" + inputs + " --segments " + (session / "segments.json").string() + " -o " +
+                (dir.path() / "o2").string() + " --gltf " + (dir.path() / "x.glb").string())
+                .exit_code,
+            2);
+}
+
+}  // namespace
