@@ -9,6 +9,7 @@ add_library(libtopo
   src/rigid_fit.cc
   src/rigid_mutual_information.cc
   src/scaled_twist.cc
+  src/skeleton_motion.cc
   src/spanning_tree.cc
   src/spm.cc
   src/spm_fit.cc

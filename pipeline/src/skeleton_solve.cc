@@ -11,6 +11,7 @@
 
 #include "libtopo/mutual_information.h"
 #include "libtopo/rigid_mutual_information.h"
+#include "libtopo/skeleton_motion.h"
 #include "libtopo/spanning_tree.h"
 #include "libtopo/spm_fit.h"
 #include "pipeline/rigid_bodies.h"
@@ -365,6 +366,11 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
   solution.margins = topo::EdgeMargins(solution.topology.mi, tree);
   solution.skeleton =
       topo::BuildSkeleton(solution.tracks, directed, solution.topology.root, options.joint_fit, starts);
+  if (options.fit_motion) {
+    std::vector<topo::SegmentPoints3d> markers;
+    for (const auto& s : segments) markers.push_back(s.points);
+    topo::FitSkeletonMotion(solution.skeleton, solution.tracks, markers);
+  }
   for (TrialResult& t : solution.trials) {
     if (t.rejected.empty()) MeasureTrial(solution, segments, t);
   }

@@ -181,3 +181,46 @@ TEST(SessionSolve, GapsAreFilledWithinTheirTrial) {
 
 }  // namespace
 }  // namespace app
+
+namespace app {
+namespace {
+
+// The motion fitted to all markers at once puts them nearer where they were seen than each
+// segment's own fit chained from the root, and the BVH's joints nearer the clip's own.
+TEST(SessionSolve, MotionFittedToAllMarkersBeatsTheChainedFits) {
+  int closer_markers = 0, closer_joints = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const SyntheticSession session = MakeSyntheticSession(seed);
+    std::vector<VirtualMarkerSet> sets;
+    std::vector<std::string> names;
+    for (const auto& t : session.trials) {
+      sets.push_back(t.markers);
+      names.push_back(t.name);
+    }
+    pipeline::SkeletonSolveOptions chained;
+    chained.fit_motion = false;
+    const auto marker_rms = [&](const pipeline::SkeletonSolveOptions& options) {
+      const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(Trials(session), session.map, options);
+      double sum = 0.0;
+      for (const auto& t : solution.trials) {
+        for (const double rms : t.marker_rms_mm) sum += rms;
+      }
+      return sum;
+    };
+    closer_markers += marker_rms({}) < 0.5 * marker_rms(chained);
+    const auto median_joint_error = [&](const pipeline::SkeletonSolveOptions& options) {
+      std::vector<double> all;
+      for (const auto& [joint, errors] : ScoreSession(sets, names, options, false).joint_error_mm) {
+        all.insert(all.end(), errors.begin(), errors.end());
+      }
+      std::sort(all.begin(), all.end());
+      return all[all.size() / 2];
+    };
+    closer_joints += median_joint_error({}) < median_joint_error(chained);
+  }
+  EXPECT_EQ(closer_markers, 4);
+  EXPECT_EQ(closer_joints, 4);
+}
+
+}  // namespace
+}  // namespace app

@@ -51,6 +51,9 @@ struct SkeletonSolveOptions {
   // motion recording turns some pair far more.
   double min_rotation = 0.1;
   topo::JointFitOptions joint_fit;
+  // Each frame's motion fitted to all the markers at once (topo::FitSkeletonMotion), rather than
+  // each segment turned by its own fit and placed by the chain of joints above it.
+  bool fit_motion = true;
   // OpenMP threads for this solve, set for the calling thread (0: leave OpenMP's setting).
   int threads = 0;
   // Empty when the options can be used, else what is wrong with them.

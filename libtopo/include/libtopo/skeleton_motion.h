@@ -1,0 +1,29 @@
+// The motion of a recovered skeleton fitted to the markers themselves (inverse kinematics): the
+// bones fixed, each frame's root position and segment rotations chosen together so that the
+// skeleton carries every segment's markers as close to where they were seen as it can.
+#pragma once
+
+#include <vector>
+
+#include "libtopo/recovered_skeleton.h"
+#include "libtopo/rigid_fit.h"
+
+namespace topo {
+
+struct SkeletonMotionOptions {
+  int iterations = 4;      // Gauss-Newton steps a frame, from the segments' own rotations
+  double huber = 10.0;     // a marker this far (length units) from its place loses its pull
+};
+
+// Each segment's own rigid fit turns it right but places it by the chain of joints above it, so
+// every joint's residual adds up towards the limbs' ends. Here each frame's root position and
+// rotations minimise sum_k rho(|x_k - y_k|) over all markers at once, x_k the marker's model
+// point carried by the skeleton (its segment's rotation about its joint, the joints chained from
+// the root with the constant bones), y_k where it was seen; a rotation about joint a moves every
+// point x below a by w x (x - p_a), which gives the Jacobian. Replaces skeleton.poses in every
+// frame; a frame's segments without any marker below them keep their rotation. `markers[s]` are
+// track s's markers over the same frames as the tracks (the skeleton's `track` indexes both).
+void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack>& tracks,
+                       const std::vector<SegmentPoints3d>& markers, const SkeletonMotionOptions& options = {});
+
+}  // namespace topo
