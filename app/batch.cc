@@ -466,6 +466,7 @@ BatchResult RunBatch(const BatchOptions& options, const std::function<void(const
       if (progress) progress(status);
     }
   };
+  if (progress) progress(status);  // what there is to do, before any of it
   std::vector<std::thread> pool;
   for (int w = 1; w < workers; ++w) pool.emplace_back(work);
   work();

@@ -47,7 +47,7 @@ struct SessionRow {
 struct BatchProgress {
   size_t sessions_done = 0, sessions_total = 0, trials_done = 0, trials_total = 0, failures = 0;
   std::uintmax_t bytes_done = 0, bytes_total = 0;  // of the trial files: what the ETA follows
-  const SessionRow* last = nullptr;                 // the session just finished
+  const SessionRow* last = nullptr;  // the session just finished; none in the first call
 };
 
 struct BatchResult {
@@ -71,8 +71,8 @@ struct SessionPlan {
 // Throws mocap::IoError when root cannot be read.
 std::vector<SessionPlan> FindSessions(const std::string& root, const std::string& skip = {});
 
-// Runs the batch; `progress` is called (from the calling thread's workers, one at a time) after
-// each session. Throws mocap::IoError when nothing can run: root unreadable, output unwritable.
+// Runs the batch; `progress` is called once the sessions are found and then after each session
+// (from the workers, one call at a time). Throws mocap::IoError when nothing can run: root unreadable, output unwritable.
 BatchResult RunBatch(const BatchOptions& options, const std::function<void(const BatchProgress&)>& progress = {});
 
 // The trial rows as CSV: session,trial,status,error,frames,seconds,marker_rms_mm.

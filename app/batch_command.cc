@@ -44,6 +44,14 @@ int RunBatchCommand(BatchArgs& args) {
     const double eta = p.bytes_done > 0 ? elapsed * static_cast<double>(p.bytes_total - p.bytes_done) /
                                               static_cast<double>(p.bytes_done)
                                         : 0.0;
+    if (!p.last) {
+      if (live) {
+        std::fprintf(stderr, "sessions 0/%zu, trials 0/%zu", p.sessions_total, p.trials_total);
+      } else {
+        spdlog::info("{}: {} sessions, {} trials", options.root, p.sessions_total, p.trials_total);
+      }
+      return;
+    }
     const SessionRow& s = *p.last;
     if (live) {
       std::fprintf(stderr, "\r\033[Ksessions %zu/%zu, trials %zu/%zu, %zu failed, %s elapsed, ETA %s",
