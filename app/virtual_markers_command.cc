@@ -41,6 +41,17 @@ std::string Join(const std::vector<std::string>& items) {
   return joined;
 }
 
+// Writes the --json report; the exit code.
+int WriteReport(const std::string& path, const nlohmann::json& report) {
+  try {
+    WriteJson(path, report);
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
 // One trial of a session: CLIP[:standing|:arms-still][@FIRST-LAST] (frames counted from 0).
 struct TrialSpec {
   std::string path, variant, name;
@@ -196,12 +207,7 @@ int RunVirtualSession(const VirtualArgs& args) {
                                                        {"p90", Percentile(all_errors, 0.9)},
                                                        {"per_joint", per_joint}}},
                                    {"per_seed", per_seed}};
-    try {
-      WriteJson(args.json, report);
-    } catch (const mocap::IoError& e) {
-      spdlog::error("{}", e.what());
-      return kExitBadInput;
-    }
+    return WriteReport(args.json, report);
   }
   return kExitOk;
 }
@@ -292,15 +298,7 @@ int RunVirtualMarkers(const VirtualArgs& args) {
     report["joint_centre_error_mm"] = {{"median", joint_errors[joint_errors.size() / 2]},
                                        {"p90", joint_errors[joint_errors.size() * 9 / 10]}};
   }
-  if (!args.json.empty()) {
-    try {
-      WriteJson(args.json, report);
-    } catch (const mocap::IoError& e) {
-      spdlog::error("{}", e.what());
-      return kExitBadInput;
-    }
-  }
-  return kExitOk;
+  return args.json.empty() ? kExitOk : WriteReport(args.json, report);
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../mocap_io/test_files.h"
+#include "cli_run.h"
 
 extern char** environ;
 
@@ -27,20 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code;
-  std::string out;
-};
-
-CliRun Cli(const std::string& args) {
-  const std::string command = std::string(MOCAPTOPO_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using testing_cli::Cli;
+using testing_cli::CliRun;
 
 nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(testing_files::ReadAll(path.string())); }
 

@@ -1,5 +1,6 @@
-// The topology of labelled markers on rigid segments: the core of 'skeleton', shared with the
-// tests and the virtual-marker experiments.
+// The topology of one recording's labelled markers by the joint weights alone (no skeleton):
+// the steps SolveSkeleton takes first, for the tests, benchmarks and one-clip virtual-marker
+// experiments that measure the tree by itself.
 #pragma once
 
 #include <optional>
