@@ -69,13 +69,25 @@ TreeScore ScoreTree(const topo::Topology& topology, const NamedEdgeSet& truth) {
   return score;
 }
 
+TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedEdgeSet& truth) {
+  const topo::Topology& topology = solution.topology;
+  TreeScore score = ScoreTree(topology, truth);
+  for (size_t e = 0; e < topology.edges.size(); ++e) {
+    const bool right = truth.count({topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child]});
+    const bool flagged = !solution.alternatives[e].empty() || solution.undetermined[e];
+    score.silent += !right && !flagged;
+    score.flagged_right += right && flagged;
+  }
+  return score;
+}
+
 SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::vector<std::string>& names,
                           const pipeline::SkeletonSolveOptions& options, bool alone) {
   std::vector<pipeline::Trial> trials;
   for (size_t k = 0; k < sets.size(); ++k) trials.push_back({names[k], sets[k].recording});
   SessionScore score;
   const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(trials, sets.front().map, options);
-  score.session = ScoreTree(solution.topology, sets.front().truth);
+  score.session = ScoreSolution(solution, sets.front().truth);
   const topo::RecoveredSkeleton& s = solution.skeleton;
   for (size_t k = 0; k < sets.size(); ++k) {
     const pipeline::TrialResult& trial = solution.trials[k];
@@ -107,8 +119,7 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
   if (alone) {
     for (const pipeline::Trial& trial : trials) {
       try {
-        score.alone.push_back(ScoreTree(pipeline::SolveSkeleton({trial}, sets.front().map, options).topology,
-                                        sets.front().truth));
+        score.alone.push_back(ScoreSolution(pipeline::SolveSkeleton({trial}, sets.front().map, options), sets.front().truth));
       } catch (const pipeline::SolveError&) {
         score.alone.push_back({0, sets.front().truth.size(), {"(no tree: too little motion)"}, {}});
       }

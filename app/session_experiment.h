@@ -26,9 +26,14 @@ using NamedEdgeSet = std::set<std::set<std::string>>;
 struct TreeScore {
   size_t right = 0, total = 0;
   std::vector<std::string> missed, took;  // "a-b"
+  // Of the tree's edges: wrong ones with neither alternatives nor the undetermined flag (silent
+  // errors), and right ones that carry either (flagged).
+  size_t silent = 0, flagged_right = 0;
   bool Exact() const { return right == total && took.empty(); }
 };
 TreeScore ScoreTree(const topo::Topology& topology, const NamedEdgeSet& truth);
+// The same, and how the solution's flags (alternatives, undetermined) fall on right and wrong edges.
+TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedEdgeSet& truth);
 
 struct SessionScore {
   TreeScore session;              // the session's tree

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -66,6 +67,26 @@ void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
   }
   for (const auto& t : solution.trials) {
     if (!t.rejected.empty()) spdlog::warn("trial {} left out: {}", t.name, t.rejected);
+  }
+  // Once an edge the data do not decide, naming what could replace it.
+  const topo::Topology& topology = solution.topology;
+  for (size_t e = 0; e < topology.edges.size(); ++e) {
+    spdlog::debug("edge {} -> {}: turns {:.4f} rad rms, noise alone {:.4f}", topology.segments[topology.edges[e].parent],
+                  topology.segments[topology.edges[e].child], solution.turning[e], solution.noise_turning[e]);
+    if (solution.undetermined[e]) {
+      spdlog::warn("edge {} -> {} is undetermined: the pair turns {:.1f} degrees rms against each other, no more than "
+                   "the poses' noise would turn it; the recording does not show a joint there",
+                   topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child],
+                   solution.turning[e] * 180.0 / M_PI);
+    }
+    if (solution.alternatives[e].empty()) continue;
+    std::string names;
+    for (const auto& alt : solution.alternatives[e]) {
+      names += (names.empty() ? "" : ", ") + topology.segments[alt.a] + "-" + topology.segments[alt.b] + " (" +
+               std::to_string(static_cast<int>(std::lround(100 * alt.share))) + " %)";
+    }
+    spdlog::warn("edge {} -> {} is not decided by the data: in resampled frames these weigh as much: {}",
+                 topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child], names);
   }
 }
 

@@ -9,10 +9,15 @@
 namespace app {
 
 // The topology's fields (segments, mi, root, edges) and per edge its joint centre (mean place in
-// the world and in the parent's frame, mm), fit residual, bone deviation and confidence; "weights",
+// the world and in the parent's frame, mm), fit residual, bone deviation, confidence and
+// alternatives (AlternativesJson); "weights",
 // "model", "segment_fits" (model and fit RMS per segment, over all trials) and "trials" (TrialJson
 // of each).
 nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution);
+
+// Tree edge e's alternatives: [{"parent", "child", "weight", "share"}], each replacement
+// directed as it would hang in the tree; "share" is the bootstrap replicas it outweighs e in.
+nlohmann::json AlternativesJson(const pipeline::SkeletonSolution& solution, size_t e);
 
 // One trial: name, frames, rate, "status" ("used" or "rejected", with "error"), and per segment
 // its fit RMS and the RMS and largest distance between its markers and where the skeleton puts

@@ -125,6 +125,7 @@ int RunVirtualSession(const VirtualArgs& args) {
   pipeline::SkeletonSolveOptions options;
   options.weights = args.weights == "mi" ? pipeline::EdgeWeights::kMi : pipeline::EdgeWeights::kJoint;
   int exact = 0, alone_exact = 0, alone_total = 0;
+  size_t silent = 0, flagged_right = 0, alone_silent = 0, alone_flagged_right = 0, alone_edges = 0, alone_right = 0;
   size_t edges_right = 0, edges_total = 0;
   std::map<std::string, int> missed_count;
   std::map<std::string, std::vector<double>> joint_errors, hinge_axial;
@@ -149,7 +150,13 @@ int RunVirtualSession(const VirtualArgs& args) {
     edges_total += score.session.total;
     for (const auto& e : score.session.missed) ++missed_count[e];
     nlohmann::json alone = nlohmann::json::array();
+    silent += score.session.silent;
+    flagged_right += score.session.flagged_right;
     for (const TreeScore& t : score.alone) {
+      alone_silent += t.silent;
+      alone_flagged_right += t.flagged_right;
+      alone_edges += t.total;
+      alone_right += t.right;
       alone_exact += t.Exact();
       ++alone_total;
       alone.push_back(t.right);
@@ -179,7 +186,13 @@ int RunVirtualSession(const VirtualArgs& args) {
   std::cout << "session of " << Join(names) << ": " << args.options.markers_per_segment << " markers a segment, noise "
             << args.options.noise_mm << " mm, " << args.options.missing * 100 << " % missing: exact tree " << exact
             << " / " << args.seeds << ", edges " << edges_right << " / " << edges_total << "\n";
-  if (args.alone) std::cout << "trials alone: exact " << alone_exact << " / " << alone_total << "\n";
+  std::cout << "session trees: silent errors (wrong edges without alternatives, not undetermined) " << silent
+            << " of " << edges_total << " edges; right edges flagged " << flagged_right << " of " << edges_right << "\n";
+  if (args.alone) {
+    std::cout << "trials alone: exact " << alone_exact << " / " << alone_total << ", edges " << alone_right << " / "
+              << alone_edges << "; silent errors " << alone_silent << " of " << alone_edges << " edges, right edges flagged "
+              << alone_flagged_right << " of " << alone_right << "\n";
+  }
   if (!missed_count.empty()) {
     std::cout << "missed:";
     for (const auto& [edge, n] : missed_count) std::cout << " " << edge << " (" << n << ")";
@@ -203,6 +216,9 @@ int RunVirtualSession(const VirtualArgs& args) {
                                    {"exact_trees", exact},  {"edges_right", edges_right},
                                    {"edges_total", edges_total}, {"missed", missed_count},
                                    {"alone_exact", alone_exact}, {"alone_total", alone_total},
+                                   {"silent_errors", silent}, {"right_flagged", flagged_right},
+                                   {"alone_edges_total", alone_edges}, {"alone_edges_right", alone_right},
+                                   {"alone_silent_errors", alone_silent}, {"alone_right_flagged", alone_flagged_right},
                                    {"joint_error_mm", {{"median", Percentile(all_errors, 0.5)},
                                                        {"p90", Percentile(all_errors, 0.9)},
                                                        {"per_joint", per_joint}}},

@@ -2,6 +2,7 @@
 add_library(libtopo
   src/motion_entropy.cc
   src/joint_centre.cc
+  src/edge_alternatives.cc
   src/known_motion.cc
   src/mutual_information.cc
   src/recovered_skeleton.cc

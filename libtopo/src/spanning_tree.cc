@@ -99,23 +99,32 @@ std::vector<DirectedEdge> RootTree(int num_nodes, const std::vector<UndirectedEd
   return directed;
 }
 
-std::vector<double> EdgeMargins(const Eigen::MatrixXd& weights, const std::vector<UndirectedEdge>& tree) {
-  const auto n = static_cast<int>(weights.rows());
-  std::vector<double> margins;
+std::vector<std::vector<UndirectedEdge>> ReplacementEdges(int num_nodes, const std::vector<UndirectedEdge>& tree) {
+  std::vector<std::vector<UndirectedEdge>> replacements;
   for (size_t e = 0; e < tree.size(); ++e) {
     // The side of the cut that holds tree[e].first, without the edge itself.
     std::vector<UndirectedEdge> rest = tree;
     rest.erase(rest.begin() + static_cast<long>(e));
-    const std::vector<int> depth = Depths(Adjacency(n, rest), tree[e].first);
-    double best = -std::numeric_limits<double>::infinity();
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        const bool across = depth[i] >= 0 && depth[j] < 0;
-        if (across && !(std::min(i, j) == tree[e].first && std::max(i, j) == tree[e].second)) {
-          best = std::max(best, weights(i, j));
+    const std::vector<int> depth = Depths(Adjacency(num_nodes, rest), tree[e].first);
+    std::vector<UndirectedEdge>& across = replacements.emplace_back();
+    for (int i = 0; i < num_nodes; ++i) {
+      for (int j = i + 1; j < num_nodes; ++j) {
+        const bool crosses = (depth[i] >= 0) != (depth[j] >= 0);
+        if (crosses && !(i == std::min(tree[e].first, tree[e].second) && j == std::max(tree[e].first, tree[e].second))) {
+          across.emplace_back(i, j);
         }
       }
     }
+  }
+  return replacements;
+}
+
+std::vector<double> EdgeMargins(const Eigen::MatrixXd& weights, const std::vector<UndirectedEdge>& tree) {
+  const std::vector<std::vector<UndirectedEdge>> replacements = ReplacementEdges(static_cast<int>(weights.rows()), tree);
+  std::vector<double> margins;
+  for (size_t e = 0; e < tree.size(); ++e) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (const auto& [i, j] : replacements[e]) best = std::max(best, weights(i, j));
     margins.push_back(weights(tree[e].first, tree[e].second) - best);
   }
   return margins;

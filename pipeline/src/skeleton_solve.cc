@@ -162,6 +162,9 @@ std::string SkeletonSolveOptions::Validate() const {
   if (!(min_rotation >= 0.0)) return "min_rotation must be 0 or more";
   if (joint_fit.min_frames < 2) return "joint_fit.min_frames must be 2 or more";
   if (threads < 0) return "threads must be 0 or more";
+  if (!(alternative_share > 0.0 && alternative_share <= 1.0)) return "alternative_share must be in (0, 1]";
+  if (!(undetermined_sigmas >= 0.0)) return "undetermined_sigmas must be 0 or more";
+  if (bootstrap.replicas < 0 || bootstrap.block < 1) return "bootstrap needs replicas >= 0 and blocks of a frame or more";
   return {};
 }
 
@@ -364,6 +367,30 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
     directed.push_back({e.parent, e.child});
   }
   solution.margins = topo::EdgeMargins(solution.topology.mi, tree);
+  // How far each tree pair turns, against how far noise alone would turn it: the relative
+  // rotation away from the first frame carries both frames' pose noise, E|dθ|² = 2 (tr P_a + tr P_b).
+  const Eigen::MatrixXd turning = topo::RelativeRotationRms(solution.tracks, min_frames);
+  std::vector<double> rotation_noise(solution.tracks.size(), 0.0);
+  for (size_t s = 0; s < solution.tracks.size(); ++s) {
+    size_t n = 0;
+    for (const auto& c : solution.tracks[s].pose_covariance) {
+      if (!c) continue;
+      rotation_noise[s] += c->rotation.trace();
+      ++n;
+    }
+    if (n > 0) rotation_noise[s] /= static_cast<double>(n);
+  }
+  for (const auto& [i, j] : tree) {
+    solution.turning.push_back(turning(i, j));
+    solution.noise_turning.push_back(std::sqrt(2.0 * (rotation_noise[i] + rotation_noise[j])));
+    solution.undetermined.push_back(solution.turning.back() < options.undetermined_sigmas * solution.noise_turning.back());
+  }
+  solution.alternatives.assign(tree.size(), {});
+  if (solution.weights == EdgeWeights::kJoint && options.model != PoseModel::kSpm && options.bootstrap.replicas > 0) {
+    solution.alternatives = topo::EdgeAlternatives(
+        solution.topology.mi, tree, topo::BootstrapJointWeights(solution.tracks, options.joint_fit, starts, options.bootstrap),
+        options.alternative_share);
+  }
   solution.skeleton =
       topo::BuildSkeleton(solution.tracks, directed, solution.topology.root, options.joint_fit, starts);
   if (options.fit_motion) {

@@ -18,6 +18,10 @@ std::vector<UndirectedEdge> MaximumSpanningTree(const Eigen::MatrixXd& weights);
 // The tree's centre: the node whose height, as root, is least (the lowest index among ties).
 int TreeCentre(int num_nodes, const std::vector<UndirectedEdge>& edges);
 
+// For each tree edge, the edges that could replace it and keep a tree: those across the cut its
+// removal makes (i < j in each).
+std::vector<std::vector<UndirectedEdge>> ReplacementEdges(int num_nodes, const std::vector<UndirectedEdge>& tree);
+
 // For each tree edge, its weight's margin over the best edge that could replace it (the
 // heaviest non-tree edge across the cut the edge's removal makes); +infinity where none can.
 std::vector<double> EdgeMargins(const Eigen::MatrixXd& weights, const std::vector<UndirectedEdge>& tree);

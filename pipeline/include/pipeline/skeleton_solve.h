@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "libtopo/edge_alternatives.h"
 #include "libtopo/joint_centre.h"
 #include "libtopo/pose_track.h"
 #include "libtopo/recovered_skeleton.h"
@@ -51,6 +52,14 @@ struct SkeletonSolveOptions {
   // motion recording turns some pair far more.
   double min_rotation = 0.1;
   topo::JointFitOptions joint_fit;
+  // What the data cannot decide, with the joint weights: each tree edge's alternatives are the
+  // replacements that outweigh it in at least `alternative_share` of the bootstrap replicas of
+  // the weights (replicas 0: none are looked for).
+  topo::BootstrapOptions bootstrap;
+  double alternative_share = 0.1;
+  // A tree edge whose pair turns (rms) less than this many times the turning the poses' predicted
+  // noise alone gives is undetermined: the data do not show a joint there at all.
+  double undetermined_sigmas = 3.0;
   // Each frame's motion fitted to all the markers at once (topo::FitSkeletonMotion), rather than
   // each segment turned by its own fit and placed by the chain of joints above it.
   bool fit_motion = true;
@@ -90,6 +99,12 @@ struct SkeletonSolution {
   EdgeWeights weights = EdgeWeights::kJoint;  // as used (never kDefault)
   topo::Topology topology;                  // the tree; `topology.mi` holds the weight matrix
   std::vector<double> margins;              // per tree edge: its weight's margin over the best replacement
+  // Per tree edge (in topology.edges' order): the replacements the data cannot tell from it; how
+  // far the pair turns against each other (rms, radians) and how far noise alone would turn it;
+  // whether that leaves the edge undetermined.
+  std::vector<std::vector<topo::EdgeAlternative>> alternatives;
+  std::vector<double> turning, noise_turning;
+  std::vector<bool> undetermined;
   topo::RecoveredSkeleton skeleton;         // joints fitted over every used trial
   std::vector<TrialResult> trials;          // every trial given, in order
   std::vector<std::string> dropped_segments;  // in the map, with too few markers in every trial

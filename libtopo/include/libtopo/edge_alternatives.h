@@ -1,0 +1,43 @@
+// Which edges of a recovered tree the data decide: the joint weights' spread under a block
+// bootstrap of the frames, and for each tree edge the replacements the spread cannot tell from it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "libtopo/joint_centre.h"
+#include "libtopo/spanning_tree.h"
+
+namespace topo {
+
+struct BootstrapOptions {
+  int replicas = 20;
+  // Frames a block: motion is smooth, so frames near each other are not independent draws; a
+  // block never crosses the start of a trial.
+  size_t block = 15;
+  std::uint64_t seed = 1;
+};
+
+// JointWeights of `replicas` resamplings of the frames: each draws blocks of consecutive frames
+// at random, with replacement, until it has as many frames as the tracks. Deterministic for a seed.
+std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>& tracks,
+                                                   const JointFitOptions& fit = {},
+                                                   const std::vector<size_t>& trial_starts = {},
+                                                   const BootstrapOptions& options = {});
+
+struct EdgeAlternative {
+  int a = 0, b = 0;     // the replacing edge
+  double weight = 0.0;  // its weight in the data
+  double share = 0.0;   // of the replicas, those in which it weighs at least as much as the edge
+};
+
+// For each tree edge, its replacements (ReplacementEdges) that outweigh it in at least
+// `min_share` of the replicas, most often first: edges the data cannot tell from it.
+std::vector<std::vector<EdgeAlternative>> EdgeAlternatives(const Eigen::MatrixXd& weights,
+                                                           const std::vector<UndirectedEdge>& tree,
+                                                           const std::vector<Eigen::MatrixXd>& replicas,
+                                                           double min_share = 0.1);
+
+}  // namespace topo

@@ -1,0 +1,68 @@
+#include "libtopo/edge_alternatives.h"
+
+#include <algorithm>
+#include <random>
+
+namespace topo {
+
+std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>& tracks, const JointFitOptions& fit,
+                                                   const std::vector<size_t>& trial_starts,
+                                                   const BootstrapOptions& options) {
+  if (tracks.empty()) return {};
+  const size_t frames = tracks.front().poses.size();
+  // Where a block may start: anywhere it fits inside its trial (a trial shorter than a block is
+  // one block).
+  std::vector<std::pair<size_t, size_t>> trials;  // [begin, end)
+  std::vector<size_t> starts = trial_starts.empty() ? std::vector<size_t>{0} : trial_starts;
+  for (size_t k = 0; k < starts.size(); ++k) trials.emplace_back(starts[k], k + 1 < starts.size() ? starts[k + 1] : frames);
+  std::vector<std::pair<size_t, size_t>> blocks;
+  for (const auto& [begin, end] : trials) {
+    if (end <= begin) continue;
+    const size_t length = std::min(options.block, end - begin);
+    for (size_t b = begin; b + length <= end; ++b) blocks.emplace_back(b, b + length);
+  }
+  std::mt19937_64 rng(options.seed);
+  std::uniform_int_distribution<size_t> pick(0, blocks.size() - 1);
+  std::vector<Eigen::MatrixXd> replicas;
+  for (int r = 0; r < options.replicas; ++r) {
+    std::vector<size_t> sample;
+    while (sample.size() < frames) {
+      const auto [begin, end] = blocks[pick(rng)];
+      for (size_t t = begin; t < end && sample.size() < frames; ++t) sample.push_back(t);
+    }
+    std::vector<RigidTrack> resampled(tracks.size());
+    for (size_t s = 0; s < tracks.size(); ++s) {
+      RigidTrack& track = resampled[s];
+      track.name = tracks[s].name;
+      track.model = tracks[s].model;
+      track.rms = tracks[s].rms;
+      track.poses.reserve(frames);
+      for (const size_t t : sample) track.poses.push_back(tracks[s].poses[t]);
+    }
+    replicas.push_back(JointWeights(resampled, fit).weight);
+  }
+  return replicas;
+}
+
+std::vector<std::vector<EdgeAlternative>> EdgeAlternatives(const Eigen::MatrixXd& weights,
+                                                           const std::vector<UndirectedEdge>& tree,
+                                                           const std::vector<Eigen::MatrixXd>& replicas,
+                                                           double min_share) {
+  const std::vector<std::vector<UndirectedEdge>> replacements = ReplacementEdges(static_cast<int>(weights.rows()), tree);
+  std::vector<std::vector<EdgeAlternative>> alternatives(tree.size());
+  if (replicas.empty()) return alternatives;
+  for (size_t e = 0; e < tree.size(); ++e) {
+    const auto [i, j] = tree[e];
+    for (const auto& [a, b] : replacements[e]) {
+      int outweighs = 0;
+      for (const Eigen::MatrixXd& w : replicas) outweighs += w(a, b) >= w(i, j);
+      const double share = static_cast<double>(outweighs) / static_cast<double>(replicas.size());
+      if (share >= min_share) alternatives[e].push_back({a, b, weights(a, b), share});
+    }
+    std::stable_sort(alternatives[e].begin(), alternatives[e].end(),
+                     [](const auto& x, const auto& y) { return x.share > y.share; });
+  }
+  return alternatives;
+}
+
+}  // namespace topo
