@@ -77,6 +77,8 @@ TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedE
     const bool flagged = !solution.alternatives[e].empty() || solution.undetermined[e];
     score.silent += !right && !flagged;
     score.flagged_right += right && flagged;
+    const double share = solution.alternatives[e].empty() ? 0.0 : solution.alternatives[e].front().share;
+    score.evidence.push_back({right, solution.turning[e] / solution.noise_turning[e], share});
   }
   return score;
 }
@@ -121,7 +123,10 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
       try {
         score.alone.push_back(ScoreSolution(pipeline::SolveSkeleton({trial}, sets.front().map, options), sets.front().truth));
       } catch (const pipeline::SolveError&) {
-        score.alone.push_back({0, sets.front().truth.size(), {"(no tree: too little motion)"}, {}});
+        TreeScore none;
+        none.total = sets.front().truth.size();
+        none.missed = {"(no tree: too little motion)"};
+        score.alone.push_back(std::move(none));
       }
     }
   }

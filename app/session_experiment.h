@@ -29,6 +29,13 @@ struct TreeScore {
   // Of the tree's edges: wrong ones with neither alternatives nor the undetermined flag (silent
   // errors), and right ones that carry either (flagged).
   size_t silent = 0, flagged_right = 0;
+  // Each tree edge's evidence: right or wrong, its turning over the noise's, its likeliest
+  // alternative's bootstrap share (0: none): what the flags' thresholds are chosen from.
+  struct Evidence {
+    bool right;
+    double turning_over_noise, best_share;
+  };
+  std::vector<Evidence> evidence;
   bool Exact() const { return right == total && took.empty(); }
 };
 TreeScore ScoreTree(const topo::Topology& topology, const NamedEdgeSet& truth);

@@ -149,10 +149,15 @@ int RunVirtualSession(const VirtualArgs& args) {
     edges_right += score.session.right;
     edges_total += score.session.total;
     for (const auto& e : score.session.missed) ++missed_count[e];
-    nlohmann::json alone = nlohmann::json::array();
+    nlohmann::json alone = nlohmann::json::array(), evidence = nlohmann::json::array();
+    const auto add_evidence = [&](const TreeScore& t, bool alone_trial) {
+      for (const auto& e : t.evidence) evidence.push_back({alone_trial, e.right, e.turning_over_noise, e.best_share});
+    };
+    add_evidence(score.session, false);
     silent += score.session.silent;
     flagged_right += score.session.flagged_right;
     for (const TreeScore& t : score.alone) {
+      add_evidence(t, true);
       alone_silent += t.silent;
       alone_flagged_right += t.flagged_right;
       alone_edges += t.total;
@@ -171,7 +176,9 @@ int RunVirtualSession(const VirtualArgs& args) {
                  score.session.missed.empty() ? "" : "; missed " + Join(score.session.missed),
                  score.session.took.empty() ? "" : "; took " + Join(score.session.took));
     per_seed.push_back({{"seed", args.first_seed + seed - 1}, {"edges_right", score.session.right},
-                        {"missed", score.session.missed}, {"took", score.session.took}, {"alone_edges_right", alone}});
+                        {"missed", score.session.missed}, {"took", score.session.took}, {"alone_edges_right", alone},
+                        // [alone, right, turning / noise, best alternative's share] a tree edge
+                        {"edge_evidence", evidence}});
   }
   std::vector<double> all_errors;
   nlohmann::json per_joint = nlohmann::json::object();

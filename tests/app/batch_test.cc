@@ -266,6 +266,20 @@ TEST(CliSkeletonSession, SeveralInputsAreOneSession) {
   }
   const CliRun eval = Cli("eval " + (out / "skeleton.json").string() + " " + (session / "truth.json").string());
   EXPECT_NE(eval.out.find("14 / 14"), std::string::npos) << eval.out;
+  for (const auto& e : report["edges"]) {
+    EXPECT_TRUE(e["alternatives"].is_array()) << e;
+    EXPECT_TRUE(e["undetermined"].is_boolean()) << e;
+  }
+  // A standing trial alone: its still legs' edges are flagged, in the log and the report.
+  const CliRun standing = Cli("skeleton " + (session / "reach.trc").string() + " --segments " +
+                              (session / "segments.json").string() + " -o " + (dir.path() / "reach.bvh").string() +
+                              " --json " + (dir.path() / "reach.json").string());
+  ASSERT_EQ(standing.exit_code, 0) << standing.out;
+  EXPECT_NE(standing.out.find("is undetermined"), std::string::npos) << standing.out;
+  int undetermined = 0;
+  const nlohmann::json alone = ReadJson(dir.path() / "reach.json");
+  for (const auto& e : alone["edges"]) undetermined += e["undetermined"].get<bool>();
+  EXPECT_GE(undetermined, 3);
   // A session cannot go to one BVH file, nor have a glTF.
   std::ofstream(dir.path() / "file.bvh") << "x";
   EXPECT_EQ(Cli("-q skeleton" + inputs + " --segments " + (session / "segments.json").string() + " -o " +

@@ -224,3 +224,51 @@ TEST(SessionSolve, MotionFittedToAllMarkersBeatsTheChainedFits) {
 
 }  // namespace
 }  // namespace app
+
+namespace app {
+namespace {
+
+// What a recording cannot decide is said: in a standing trial the still legs' wrong edges carry
+// alternatives or are undetermined; the tree of a body that moves every joint carries no flag.
+TEST(TreeEvidence, StillFeetAreNeverJoinedWithoutAFlag) {
+  const auto still = [](const std::string& name) {
+    return name == "Pelvis" || name.rfind("Thigh", 0) == 0 || name.rfind("Shank", 0) == 0 || name.rfind("Foot", 0) == 0;
+  };
+  size_t wrong = 0, silent = 0;
+  std::string unflagged;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const SyntheticSession session = MakeSyntheticSession(seed);
+    for (const auto& trial : Trials(session)) {
+      if (trial.name != "reach" && trial.name != "wave") continue;
+      const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton({trial}, session.map);
+      const topo::Topology& t = solution.topology;
+      for (size_t e = 0; e < t.edges.size(); ++e) {
+        const std::string a = t.segments[t.edges[e].parent], b = t.segments[t.edges[e].child];
+        if (!still(a) || !still(b) || Truth(session).count({a, b})) continue;
+        ++wrong;
+        if (solution.alternatives[e].empty() && !solution.undetermined[e]) {
+          ++silent;
+          unflagged += " " + a + "-" + b;
+        }
+      }
+    }
+  }
+  EXPECT_GT(wrong, 20u);  // the standing trials do join the still legs wrongly
+  EXPECT_EQ(silent, 0u) << unflagged;
+}
+
+TEST(TreeEvidence, AClearTreeHasNoAlternatives) {
+  size_t flagged = 0, edges = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const SyntheticSession session = MakeSyntheticSession(seed);
+    const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(Trials(session), session.map);
+    const TreeScore score = ScoreSolution(solution, Truth(session));
+    ASSERT_TRUE(score.Exact()) << "seed " << seed;
+    flagged += score.flagged_right;
+    edges += score.right;
+  }
+  EXPECT_LE(flagged, edges / 20) << "of " << edges;
+}
+
+}  // namespace
+}  // namespace app

@@ -58,8 +58,12 @@ struct SkeletonSolveOptions {
   topo::BootstrapOptions bootstrap;
   double alternative_share = 0.1;
   // A tree edge whose pair turns (rms) less than this many times the turning the poses' predicted
-  // noise alone gives is undetermined: the data do not show a joint there at all.
-  double undetermined_sigmas = 3.0;
+  // noise alone gives is undetermined: the data do not show a joint there at all. Measured on the
+  // virtual-marker sessions' trials alone (seeds 1-10, 4 markers, 1 and 3 mm): 2 leaves 0.9-1.0 %
+  // of the edges wrong and unflagged, and flags 37 % (1 mm) to 60 % (3 mm) of the right ones; 1.5
+  // leaves 1.2-1.4 % silent, 3 flags 47-75 %. Bootstrap alternatives alone catch a third of the
+  // wrong edges: they see the weights' spread, not the bias between pairs' noise floors.
+  double undetermined_sigmas = 2.0;
   // Each frame's motion fitted to all the markers at once (topo::FitSkeletonMotion), rather than
   // each segment turned by its own fit and placed by the chain of joints above it.
   bool fit_motion = true;
