@@ -178,23 +178,14 @@ mocap::Skeleton SkeletonSolution::TrialBvh(size_t trial) const {
   return ToBvhSkeleton(skeleton, frame_time, t.begin, t.begin + t.frames);
 }
 
-SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::SegmentMap& map,
-                               const SkeletonSolveOptions& options) {
-  using Kind = SolveError::Kind;
-  if (const std::string fault = options.Validate(); !fault.empty()) throw SolveError(Kind::kBadInput, fault);
-  if (trials.empty()) throw SolveError(Kind::kBadInput, "no trial to solve");
-  if (options.threads > 0) omp_set_num_threads(options.threads);
-  SkeletonSolution solution;
-  solution.model = options.model;
-  solution.weights = options.weights != EdgeWeights::kDefault ? options.weights
-                     : options.model == PoseModel::kSpm      ? EdgeWeights::kMi
-                                                             : EdgeWeights::kJoint;
-  const size_t min_frames = options.joint_fit.min_frames;
-  // A rigid 3-D pose needs 3 markers; the axis model (auto) and the SPM get by with 2.
-  const size_t min_markers = options.model == PoseModel::kRigid ? 3 : 2;
+namespace {
 
-  // Each trial's markers matched to the map, by label: a segment's slots are the labels some
-  // trial has, so that one marker is one slot in every trial whatever the files' column order.
+using Kind = SolveError::Kind;
+
+// Each trial's markers matched to the map by label (a TrialResult each, with what leaves a trial
+// out before any fit: no label of the map, too few frames).
+std::vector<mocap::ResolvedSegments> MatchTrials(const std::vector<Trial>& trials, const mocap::SegmentMap& map,
+                                                 size_t min_frames, SkeletonSolution& solution) {
   std::vector<mocap::ResolvedSegments> resolved;
   std::set<std::string> unknown_seen;
   for (const Trial& trial : trials) {
@@ -216,20 +207,25 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
     }
     solution.trials.push_back(std::move(result));
   }
+  return resolved;
+}
+
+// The session's segments: a slot for each map label that some trial has, so that one marker is
+// one slot in every trial whatever the files' column order; segments of fewer than min_markers
+// slots are dropped. Throws when fewer than 2 are left.
+std::vector<SessionSegment> SessionSegments(const std::vector<Trial>& trials, const mocap::SegmentMap& map,
+                                            const std::vector<mocap::ResolvedSegments>& resolved, size_t min_markers,
+                                            SkeletonSolution& solution) {
   std::vector<SessionSegment> segments;
   for (const auto& entry : map.segments) {
     SessionSegment segment{entry.name, {}, {entry.name, {}}};
     for (const std::string& label : entry.labels) {
-      for (size_t i = 0; i < trials.size(); ++i) {
-        const auto& found = resolved[i].segments;
-        const bool has = std::any_of(found.begin(), found.end(), [&](const auto& s) {
+      const bool some_trial_has = std::any_of(resolved.begin(), resolved.end(), [&](const auto& r) {
+        return std::any_of(r.segments.begin(), r.segments.end(), [&](const auto& s) {
           return s.name == entry.name && std::find(s.labels.begin(), s.labels.end(), label) != s.labels.end();
         });
-        if (has) {
-          segment.labels.push_back(label);
-          break;
-        }
-      }
+      });
+      if (some_trial_has) segment.labels.push_back(label);
     }
     if (segment.labels.size() >= min_markers) {
       segments.push_back(std::move(segment));
@@ -237,62 +233,55 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
       solution.dropped_segments.push_back(entry.name);
     }
   }
-  if (segments.size() < 2) {
-    std::string sample;
-    for (size_t i = 0; i < solution.unknown_labels.size() && i < 8; ++i) {
-      sample += (i ? ", " : "") + solution.unknown_labels[i];
-    }
-    if (solution.unknown_labels.size() > 8) sample += ", ...";
-    const std::string what = trials.size() == 1 ? trials[0].name : "the session's trials";
-    throw SolveError(Kind::kMapDoesNotFit,
-                     what + ": a skeleton needs at least 2 segments with " + std::to_string(min_markers) +
-                         " of their markers, found " + std::to_string(segments.size()) +
-                         "; the segment map names markers the file does not have" +
-                         (sample.empty() ? "" : " (its labels: " + sample + ")"));
-  }
+  if (segments.size() >= 2) return segments;
+  std::string sample;
+  for (size_t i = 0; i < solution.unknown_labels.size() && i < 8; ++i) sample += (i ? ", " : "") + solution.unknown_labels[i];
+  if (solution.unknown_labels.size() > 8) sample += ", ...";
+  const std::string what = trials.size() == 1 ? trials[0].name : "the session's trials";
+  throw SolveError(Kind::kMapDoesNotFit, what + ": a skeleton needs at least 2 segments with " +
+                                             std::to_string(min_markers) + " of their markers, found " +
+                                             std::to_string(segments.size()) +
+                                             "; the segment map names markers the file does not have" +
+                                             (sample.empty() ? "" : " (its labels: " + sample + ")"));
+}
 
-  if (solution.UsedTrials() == 0) {
-    if (trials.size() == 1) throw SolveError(Kind::kTooLittleMotion, trials[0].name + ": " + solution.trials[0].rejected);
-    throw SolveError(Kind::kTooLittleMotion, "no trial of the session can be used" + RejectionReasons(solution));
-  }
-
-  // The used trials' frames one after another, each marker in its segment's slot.
-  const auto gather = [&]() {
-    size_t total = 0;
-    for (auto& s : segments) s.points.frames.clear();
-    for (size_t i = 0; i < trials.size(); ++i) {
-      TrialResult& result = solution.trials[i];
-      if (!result.rejected.empty()) continue;
-      result.begin = total;
-      total += result.frames;
-      const mocap::MarkerRecording& rec = trials[i].recording;
-      for (auto& segment : segments) {
-        std::vector<std::optional<size_t>> slot_point(segment.labels.size());
-        for (const auto& found : resolved[i].segments) {
-          if (found.name != segment.name) continue;
-          for (size_t k = 0; k < found.labels.size(); ++k) {
-            const auto slot = std::find(segment.labels.begin(), segment.labels.end(), found.labels[k]);
-            if (slot != segment.labels.end()) slot_point[slot - segment.labels.begin()] = found.points[k];
-          }
-        }
-        for (size_t t = 0; t < rec.NumFrames(); ++t) {
-          std::vector<std::optional<Eigen::Vector3d>> frame(segment.labels.size());
-          for (size_t k = 0; k < slot_point.size(); ++k) {
-            if (slot_point[k] && rec.Present(t, *slot_point[k])) {
-              const size_t p = *slot_point[k];
-              frame[k] = Eigen::Vector3d(rec.At(t, p, 0), rec.At(t, p, 1), rec.At(t, p, 2));
-            }
-          }
-          segment.points.frames.push_back(std::move(frame));
+// The used trials' frames one after another into the segments' slots; sets each used trial's begin.
+void GatherFrames(const std::vector<Trial>& trials, const std::vector<mocap::ResolvedSegments>& resolved,
+                  std::vector<SessionSegment>& segments, SkeletonSolution& solution) {
+  size_t total = 0;
+  for (auto& s : segments) s.points.frames.clear();
+  for (size_t i = 0; i < trials.size(); ++i) {
+    TrialResult& result = solution.trials[i];
+    if (!result.rejected.empty()) continue;
+    result.begin = total;
+    total += result.frames;
+    const mocap::MarkerRecording& rec = trials[i].recording;
+    for (auto& segment : segments) {
+      std::vector<std::optional<size_t>> slot_point(segment.labels.size());
+      for (const auto& found : resolved[i].segments) {
+        if (found.name != segment.name) continue;
+        for (size_t k = 0; k < found.labels.size(); ++k) {
+          const auto slot = std::find(segment.labels.begin(), segment.labels.end(), found.labels[k]);
+          if (slot != segment.labels.end()) slot_point[slot - segment.labels.begin()] = found.points[k];
         }
       }
+      for (size_t t = 0; t < rec.NumFrames(); ++t) {
+        std::vector<std::optional<Eigen::Vector3d>> frame(segment.labels.size());
+        for (size_t k = 0; k < slot_point.size(); ++k) {
+          if (slot_point[k] && rec.Present(t, *slot_point[k])) {
+            const size_t p = *slot_point[k];
+            frame[k] = Eigen::Vector3d(rec.At(t, p, 0), rec.At(t, p, 1), rec.At(t, p, 2));
+          }
+        }
+        segment.points.frames.push_back(std::move(frame));
+      }
     }
-  };
-  gather();
-  solution.tracks = FitTracks(segments);
+  }
+}
 
-  // Each trial on its own: one whose gaps leave no pair posed together, or in which nothing
-  // turns, shows no joint; the session is solved from the others.
+// Each trial on its own: one whose gaps leave no pair posed together, or in which nothing turns,
+// shows no joint and is left out. Whether any was.
+bool RejectTrialsWithoutMotion(SkeletonSolution& solution, size_t min_frames, double min_rotation) {
   bool left_out = false;
   for (TrialResult& result : solution.trials) {
     if (!result.rejected.empty()) continue;
@@ -305,71 +294,51 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
                         std::to_string(min_frames) +
                         " are needed (a segment is posed in a frame where 3 of its markers are present, or 2 for "
                         "its axis alone)";
-    } else if (const double turning = topo::RelativeRotationRms(slice, min_frames).maxCoeff();
-               turning < options.min_rotation) {
+    } else if (const double turning = topo::RelativeRotationRms(slice, min_frames).maxCoeff(); turning < min_rotation) {
       result.rejected = "too little motion to tell the topology: no two segments turn against each other by more "
                         "than " + Degrees(turning) + " degrees rms (a static or too short recording; at least " +
-                        Degrees(options.min_rotation) + " is needed)";
+                        Degrees(min_rotation) + " is needed)";
     }
     left_out |= !result.rejected.empty();
   }
-  if (solution.UsedTrials() == 0) {
-    if (trials.size() == 1) throw SolveError(Kind::kTooLittleMotion, trials[0].name + ": " + solution.trials[0].rejected);
-    throw SolveError(Kind::kTooLittleMotion, "no trial of the session can be used" + RejectionReasons(solution));
-  }
-  // A trial left out takes no part in the marker models either.
-  if (left_out) {
-    gather();
-    solution.tracks = FitTracks(segments);
-  }
+  return left_out;
+}
 
-  std::vector<std::string> names;
-  for (const auto& s : segments) names.push_back(s.name);
-  const std::string root_name = options.root.empty() ? "Pelvis" : options.root;
-  std::optional<int> root;
-  for (size_t s = 0; s < names.size(); ++s) {
-    if (names[s] == root_name) root = static_cast<int>(s);
-  }
-  if (!options.root.empty() && !root) throw SolveError(Kind::kBadInput, "root " + options.root + ": no such segment");
+void ThrowUnlessSomeTrialIsUsed(const std::vector<Trial>& trials, const SkeletonSolution& solution) {
+  if (solution.UsedTrials() > 0) return;
+  if (trials.size() == 1) throw SolveError(Kind::kTooLittleMotion, trials[0].name + ": " + solution.trials[0].rejected);
+  throw SolveError(Kind::kTooLittleMotion, "no trial of the session can be used" + RejectionReasons(solution));
+}
 
-  std::vector<size_t> starts;
-  for (const auto& t : solution.trials) {
-    if (t.rejected.empty()) starts.push_back(t.begin);
+// The weights the tree is taken from: the joint weights, or the MI of 3-D or of SPM poses.
+Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, const SkeletonSolveOptions& options,
+                                 SkeletonSolution& solution) {
+  if (options.model != PoseModel::kSpm) {
+    return solution.weights == EdgeWeights::kMi ? topo::RigidMutualInformationMatrix(solution.tracks)
+                                                : topo::JointWeights(solution.tracks, options.joint_fit).weight;
   }
-  // The tree: from the joint weights, or from the MI of 3-D or of SPM poses.
-  Eigen::MatrixXd weights;
-  if (options.model == PoseModel::kSpm) {
-    solution.view_axes = ViewAxes(segments, options.view);
-    const auto [u, v] = solution.view_axes;
-    solution.spm_tracks.resize(segments.size());
+  const auto [u, v] = solution.view_axes;
+  solution.spm_tracks.resize(segments.size());
 #pragma omp parallel for schedule(dynamic)
-    for (size_t s = 0; s < segments.size(); ++s) {
-      topo::SegmentPoints2d plane{segments[s].name, {}};
-      for (const auto& frame : segments[s].points.frames) {
-        auto& projected = plane.frames.emplace_back();
-        for (const auto& p : frame) {
-          projected.push_back(p ? std::optional<Eigen::Vector2d>(Eigen::Vector2d((*p)[u], (*p)[v])) : std::nullopt);
-        }
+  for (size_t s = 0; s < segments.size(); ++s) {
+    topo::SegmentPoints2d plane{segments[s].name, {}};
+    for (const auto& frame : segments[s].points.frames) {
+      auto& projected = plane.frames.emplace_back();
+      for (const auto& p : frame) {
+        projected.push_back(p ? std::optional<Eigen::Vector2d>(Eigen::Vector2d((*p)[u], (*p)[v])) : std::nullopt);
       }
-      solution.spm_tracks[s] = topo::FitPoseTrack(plane, {2.0 * 5.0, 50});
     }
-    weights = topo::MutualInformationMatrix(solution.spm_tracks);
-  } else {
-    solution.view_axes = ViewAxes(segments, options.view);
-    weights = solution.weights == EdgeWeights::kMi ? topo::RigidMutualInformationMatrix(solution.tracks)
-                                                   : topo::JointWeights(solution.tracks, options.joint_fit).weight;
+    solution.spm_tracks[s] = topo::FitPoseTrack(plane, {2.0 * 5.0, 50});
   }
-  solution.topology = topo::TreeFromWeights(names, weights, root);
-  std::vector<topo::UndirectedEdge> tree;
-  std::vector<topo::DirectedEdge> directed;
-  for (const auto& e : solution.topology.edges) {
-    tree.emplace_back(std::min(e.parent, e.child), std::max(e.parent, e.child));
-    directed.push_back({e.parent, e.child});
-  }
-  solution.margins = topo::EdgeMargins(solution.topology.mi, tree);
-  // How far each tree pair turns, against how far noise alone would turn it: the relative
-  // rotation away from the first frame carries both frames' pose noise, E|dθ|² = 2 (tr P_a + tr P_b).
-  const Eigen::MatrixXd turning = topo::RelativeRotationRms(solution.tracks, min_frames);
+  return topo::MutualInformationMatrix(solution.spm_tracks);
+}
+
+// What the data cannot decide about each tree edge: how far its pair turns against how far noise
+// alone would turn it (the relative rotation away from the first frame carries both frames' pose
+// noise, E|dθ|² = 2 (tr P_a + tr P_b)), and with the joint weights, its bootstrap alternatives.
+void FlagEdges(const std::vector<topo::UndirectedEdge>& tree, const std::vector<size_t>& starts,
+               const SkeletonSolveOptions& options, SkeletonSolution& solution) {
+  const Eigen::MatrixXd turning = topo::RelativeRotationRms(solution.tracks, options.joint_fit.min_frames);
   std::vector<double> rotation_noise(solution.tracks.size(), 0.0);
   for (size_t s = 0; s < solution.tracks.size(); ++s) {
     size_t n = 0;
@@ -391,6 +360,57 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
         solution.topology.mi, tree, topo::BootstrapJointWeights(solution.tracks, options.joint_fit, starts, options.bootstrap),
         options.alternative_share);
   }
+}
+
+}  // namespace
+
+SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::SegmentMap& map,
+                               const SkeletonSolveOptions& options) {
+  if (const std::string fault = options.Validate(); !fault.empty()) throw SolveError(Kind::kBadInput, fault);
+  if (trials.empty()) throw SolveError(Kind::kBadInput, "no trial to solve");
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  SkeletonSolution solution;
+  solution.model = options.model;
+  solution.weights = options.weights != EdgeWeights::kDefault ? options.weights
+                     : options.model == PoseModel::kSpm      ? EdgeWeights::kMi
+                                                             : EdgeWeights::kJoint;
+  const size_t min_frames = options.joint_fit.min_frames;
+  // A rigid 3-D pose needs 3 markers; the axis model (auto) and the SPM get by with 2.
+  const size_t min_markers = options.model == PoseModel::kRigid ? 3 : 2;
+  const std::vector<mocap::ResolvedSegments> resolved = MatchTrials(trials, map, min_frames, solution);
+  std::vector<SessionSegment> segments = SessionSegments(trials, map, resolved, min_markers, solution);
+  std::vector<std::string> names;
+  std::optional<int> root;
+  for (const auto& s : segments) {
+    if (s.name == (options.root.empty() ? "Pelvis" : options.root)) root = static_cast<int>(names.size());
+    names.push_back(s.name);
+  }
+  if (!options.root.empty() && !root) throw SolveError(Kind::kBadInput, "root " + options.root + ": no such segment");
+  ThrowUnlessSomeTrialIsUsed(trials, solution);
+
+  GatherFrames(trials, resolved, segments, solution);
+  solution.tracks = FitTracks(segments);
+  if (RejectTrialsWithoutMotion(solution, min_frames, options.min_rotation)) {
+    ThrowUnlessSomeTrialIsUsed(trials, solution);
+    // A trial left out takes no part in the marker models either.
+    GatherFrames(trials, resolved, segments, solution);
+    solution.tracks = FitTracks(segments);
+  }
+  std::vector<size_t> starts;
+  for (const auto& t : solution.trials) {
+    if (t.rejected.empty()) starts.push_back(t.begin);
+  }
+
+  solution.view_axes = ViewAxes(segments, options.view);
+  solution.topology = topo::TreeFromWeights(names, EdgeWeightMatrix(segments, options, solution), root);
+  std::vector<topo::UndirectedEdge> tree;
+  std::vector<topo::DirectedEdge> directed;
+  for (const auto& e : solution.topology.edges) {
+    tree.emplace_back(std::min(e.parent, e.child), std::max(e.parent, e.child));
+    directed.push_back({e.parent, e.child});
+  }
+  solution.margins = topo::EdgeMargins(solution.topology.mi, tree);
+  FlagEdges(tree, starts, options, solution);
   solution.skeleton =
       topo::BuildSkeleton(solution.tracks, directed, solution.topology.root, options.joint_fit, starts);
   if (options.fit_motion) {
