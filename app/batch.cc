@@ -369,11 +369,9 @@ class SessionRunner {
 
 }  // namespace
 
-int BatchResult::ExitCode() const {
-  const bool all_good = std::all_of(sessions.begin(), sessions.end(), [](const auto& s) {
-    return s.status == "ok" || s.status == "reused";
-  }) && std::all_of(trials.begin(), trials.end(), [](const auto& t) { return t.status != "failed"; });
-  return all_good ? 0 : 4;
+bool BatchResult::AllDone() const {
+  return std::all_of(sessions.begin(), sessions.end(), [](const auto& s) { return s.status == "ok" || s.status == "reused"; }) &&
+         std::all_of(trials.begin(), trials.end(), [](const auto& t) { return t.status != "failed"; });
 }
 
 std::vector<SessionPlan> FindSessions(const std::string& root, const std::string& skip) {

@@ -53,8 +53,8 @@ struct BatchProgress {
 struct BatchResult {
   std::vector<SessionRow> sessions;  // sorted by folder
   std::vector<TrialRow> trials;      // in the sessions' order
-  // 0 when every session and trial is ok or reused, 4 when some failed or were skipped.
-  int ExitCode() const;
+  // Every session and trial ok or reused: none failed or was skipped.
+  bool AllDone() const;
 };
 
 // A session found under the root: its folder (relative), its trial files (sorted), the map file

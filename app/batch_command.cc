@@ -84,7 +84,7 @@ int RunBatchCommand(BatchArgs& args) {
   }
   std::cout << result.sessions.size() << " sessions, " << result.trials.size() << " trials: " << ok << " solved, "
             << reused << " reused, " << failed << " failed -> " << options.output << "/summary.json\n";
-  return result.ExitCode();
+  return result.AllDone() ? kExitOk : kExitSomeFailed;
 }
 
 }  // namespace

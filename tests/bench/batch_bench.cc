@@ -42,7 +42,7 @@ void BM_Batch(benchmark::State& state) {
   options.force = true;
   for (auto _ : state) {
     const app::BatchResult result = app::RunBatch(options);
-    if (result.ExitCode() != 0) state.SkipWithError("a session failed");
+    if (!result.AllDone()) state.SkipWithError("a session failed");
   }
   state.SetItemsProcessed(state.iterations() * 8);  // sessions
 }
