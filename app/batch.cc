@@ -11,7 +11,6 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -84,14 +83,21 @@ std::string OptionsText(const BatchOptions& o) {
   return text.str();
 }
 
-// Removes what an interrupted write left: WriteFileAtomically's temporaries (".NAME.tmpN").
+// WriteFileAtomically's temporaries are named ".NAME.tmpN", N decimal digits.
+bool IsTemporaryName(const std::string& name) {
+  const size_t tmp = name.rfind(".tmp");
+  if (name.size() < 2 || name[0] != '.' || tmp == std::string::npos || tmp < 2 || tmp + 4 == name.size()) return false;
+  return std::all_of(name.begin() + static_cast<std::ptrdiff_t>(tmp + 4), name.end(),
+                     [](unsigned char c) { return std::isdigit(c); });
+}
+
+// Removes what an interrupted write left: WriteFileAtomically's temporaries.
 void RemoveTemporaries(const fs::path& output) {
-  static const std::regex temporary(R"(\..+\.tmp[0-9]+)");
   std::error_code ec;
   std::vector<fs::path> stale;
   for (auto it = fs::recursive_directory_iterator(output, fs::directory_options::skip_permission_denied, ec);
        !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (it->is_regular_file(ec) && std::regex_match(it->path().filename().string(), temporary)) stale.push_back(it->path());
+    if (it->is_regular_file(ec) && IsTemporaryName(it->path().filename().string())) stale.push_back(it->path());
   }
   for (const auto& p : stale) fs::remove(p, ec);
 }

@@ -142,7 +142,13 @@ TEST(Batch, ASecondRunReusesAndAChangedTrialRedoesOnlyItsSession) {
   MakeArchive(archive, 2);
   ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + out.string()).exit_code, 0);
   const auto first = Files(out);
+  // What a killed write leaves is swept; other files of the user's are left alone.
+  std::ofstream(out / "subject1/session1/.wave.bvh.tmp4242") << "half a file";
+  std::ofstream(out / ".notes.tmp") << "mine";
   const CliRun again = Cli("-q batch " + archive.string() + " -o " + out.string());
+  EXPECT_FALSE(fs::exists(out / "subject1/session1/.wave.bvh.tmp4242"));
+  ASSERT_TRUE(fs::exists(out / ".notes.tmp"));
+  fs::remove(out / ".notes.tmp");
   ASSERT_EQ(again.exit_code, 0) << again.out;
   for (const auto& [trial, status] : Statuses(ReadJson(out / "summary.json"))) EXPECT_EQ(status, "reused") << trial;
   EXPECT_EQ(Files(out), first);
