@@ -65,7 +65,7 @@ nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution) {
   nlohmann::json report = TopologyToJson(topology);
   report["weights"] = pipeline::ToString(solution.weights);
   report["model"] = pipeline::ToString(solution.model);
-  const topo::JointChainSummary chain = topo::SummariseJointChain(skeleton);
+  const topo::JointChainSummary chain = topo::SummariseJointChain(skeleton, solution.tracks);
   for (size_t e = 0; e < topology.edges.size(); ++e) {
     const int child_segment = topology.edges[e].child;
     size_t s = 0;

@@ -90,24 +90,28 @@ std::vector<Eigen::Vector3d> JointPositions(const RecoveredSkeleton& skeleton, s
   return positions;
 }
 
-JointChainSummary SummariseJointChain(const RecoveredSkeleton& skeleton) {
+JointChainSummary SummariseJointChain(const RecoveredSkeleton& skeleton, const std::vector<RigidTrack>& tracks) {
   const size_t n = skeleton.names.size();
   const size_t frames = n > 0 ? skeleton.poses[0].size() : 0;
   JointChainSummary summary{std::vector<Eigen::Vector3d>(n, Eigen::Vector3d::Zero()), std::vector<double>(n, 0.0)};
+  std::vector<size_t> counted(n, 0);
   for (size_t t = 0; t < frames; ++t) {
     const std::vector<Eigen::Vector3d> chain = JointPositions(skeleton, t);
     for (size_t s = 0; s < n; ++s) {
       summary.mean_position[s] += chain[s];
+      // Where the parent's own fit (the root's, for the root) puts the joint this frame.
       const int parent = skeleton.parent[s];
-      if (parent < 0) continue;
-      const Eigen::Vector3d carried = skeleton.poses[parent][t] * (skeleton.origin[parent] + skeleton.offset[s]);
+      const auto& pose = tracks[skeleton.track[parent < 0 ? s : static_cast<size_t>(parent)]].poses[t];
+      if (!pose) continue;
+      const Eigen::Vector3d carried =
+          parent < 0 ? *pose * skeleton.origin[s] : *pose * (skeleton.origin[parent] + skeleton.offset[s]);
       summary.deviation_rms[s] += (chain[s] - carried).squaredNorm();
+      ++counted[s];
     }
   }
-  if (frames == 0) return summary;
   for (size_t s = 0; s < n; ++s) {
-    summary.mean_position[s] /= static_cast<double>(frames);
-    summary.deviation_rms[s] = std::sqrt(summary.deviation_rms[s] / static_cast<double>(frames));
+    if (frames > 0) summary.mean_position[s] /= static_cast<double>(frames);
+    summary.deviation_rms[s] = counted[s] ? std::sqrt(summary.deviation_rms[s] / static_cast<double>(counted[s])) : 0.0;
   }
   return summary;
 }

@@ -273,6 +273,9 @@ TEST(CliSkeletonSession, SeveralInputsAreOneSession) {
   const CliRun eval = Cli("eval " + (out / "skeleton.json").string() + " " + (session / "truth.json").string());
   EXPECT_NE(eval.out.find("14 / 14"), std::string::npos) << eval.out;
   for (const auto& e : report["edges"]) {
+    // The motion fit moves each joint off where its parent's own fit puts it, by a few mm.
+    EXPECT_GT(e["bone_deviation_rms_mm"].get<double>(), 0.1) << e;
+    EXPECT_LT(e["bone_deviation_rms_mm"].get<double>(), 30.0) << e;
     EXPECT_TRUE(e["alternatives"].is_array()) << e;
     EXPECT_TRUE(e["undetermined"].is_boolean()) << e;
   }

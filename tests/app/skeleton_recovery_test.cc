@@ -147,7 +147,7 @@ TEST(SkeletonExport, BvhFollowsTheJointChainWithConstantBones) {
   }
   EXPECT_LT(worst, 1.0);
   // And the chain stays near what each joint's own segments say: a few marker-noise widths.
-  const topo::JointChainSummary summary = topo::SummariseJointChain(skeleton);
+  const topo::JointChainSummary summary = topo::SummariseJointChain(skeleton, r.tracks);
   EXPECT_EQ(summary.deviation_rms[0], 0.0);  // the root's joint is its own origin
   for (size_t s = 1; s < skeleton.names.size(); ++s) {
     EXPECT_LT(summary.deviation_rms[s], 60.0) << skeleton.names[s];

@@ -44,12 +44,13 @@ RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
 std::vector<Eigen::Vector3d> JointPositions(const RecoveredSkeleton& skeleton, size_t t);
 
 // Per segment, over all frames (the chain computed once a frame): the mean chained joint
-// position, and the rms distance between it and the centre as the parent's pose carries it
-// (0 for the root).
+// position, and the rms distance between it and the centre as the parent's own rigid fit (the
+// root's, for the root) carries it, over the frames that fit has: how far the skeleton's motion
+// is from what the segments' markers alone say. `tracks`: those the skeleton was built from.
 struct JointChainSummary {
   std::vector<Eigen::Vector3d> mean_position;
   std::vector<double> deviation_rms;
 };
-JointChainSummary SummariseJointChain(const RecoveredSkeleton& skeleton);
+JointChainSummary SummariseJointChain(const RecoveredSkeleton& skeleton, const std::vector<RigidTrack>& tracks);
 
 }  // namespace topo
