@@ -28,16 +28,23 @@ const NamedEdgeSet& Truth(const SyntheticSession& session) { return session.tria
 
 // Seeds 1-10: the standing trials alone join the legs wrongly (their feet and thighs do not move
 // against each other) and the arms-hanging one the arms; the session, pooling them, is exact.
+// The tree alone: no bootstrap for the flags.
+pipeline::SkeletonSolveOptions TreeOnly() {
+  pipeline::SkeletonSolveOptions options;
+  options.bootstrap.replicas = 0;
+  return options;
+}
+
 TEST(SessionSolve, TheSessionFindsTheTreeItsTrialsMissAlone) {
   int session_exact = 0, standing_missed = 0, standing_total = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const SyntheticSession session = MakeSyntheticSession(seed);
     const std::vector<pipeline::Trial> trials = Trials(session);
-    const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(trials, session.map);
+    const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(trials, session.map, TreeOnly());
     session_exact += ScoreTree(solution.topology, Truth(session)).Exact();
     for (const auto& trial : trials) {
       if (trial.name != "reach" && trial.name != "wave") continue;
-      const auto alone = pipeline::SolveSkeleton({trial}, session.map);
+      const auto alone = pipeline::SolveSkeleton({trial}, session.map, TreeOnly());
       standing_missed += !ScoreTree(alone.topology, Truth(session)).Exact();
       ++standing_total;
     }
@@ -197,7 +204,8 @@ TEST(SessionSolve, MotionFittedToAllMarkersBeatsTheChainedFits) {
       sets.push_back(t.markers);
       names.push_back(t.name);
     }
-    pipeline::SkeletonSolveOptions chained;
+    const pipeline::SkeletonSolveOptions fitted = TreeOnly();
+    pipeline::SkeletonSolveOptions chained = TreeOnly();
     chained.fit_motion = false;
     const auto marker_rms = [&](const pipeline::SkeletonSolveOptions& options) {
       const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(Trials(session), session.map, options);
@@ -207,7 +215,7 @@ TEST(SessionSolve, MotionFittedToAllMarkersBeatsTheChainedFits) {
       }
       return sum;
     };
-    closer_markers += marker_rms({}) < 0.5 * marker_rms(chained);
+    closer_markers += marker_rms(fitted) < 0.5 * marker_rms(chained);
     const auto median_joint_error = [&](const pipeline::SkeletonSolveOptions& options) {
       std::vector<double> all;
       for (const auto& [joint, errors] : ScoreSession(sets, names, options, false).joint_error_mm) {
@@ -216,7 +224,7 @@ TEST(SessionSolve, MotionFittedToAllMarkersBeatsTheChainedFits) {
       std::sort(all.begin(), all.end());
       return all[all.size() / 2];
     };
-    closer_joints += median_joint_error({}) < median_joint_error(chained);
+    closer_joints += median_joint_error(fitted) < median_joint_error(chained);
   }
   EXPECT_EQ(closer_markers, 4);
   EXPECT_EQ(closer_joints, 4);
