@@ -19,6 +19,7 @@
 #include "mocap_io/atomic_file.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
+#include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
 #include "session_files.h"
 #include "skeleton_report.h"
@@ -91,16 +92,29 @@ bool IsTemporaryName(const std::string& name) {
                      [](unsigned char c) { return std::isdigit(c); });
 }
 
-// Removes what an interrupted write left: WriteFileAtomically's temporaries.
-void RemoveTemporaries(const fs::path& output) {
+// Removes what an interrupted write left: WriteFileAtomically's temporaries, in `folder` and, with
+// `recursive`, below it.
+void RemoveTemporaries(const fs::path& folder, bool recursive) {
   std::error_code ec;
   std::vector<fs::path> stale;
-  for (auto it = fs::recursive_directory_iterator(output, fs::directory_options::skip_permission_denied, ec);
-       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (it->is_regular_file(ec) && IsTemporaryName(it->path().filename().string())) stale.push_back(it->path());
+  const auto consider = [&](const fs::directory_entry& entry) {
+    if (entry.is_regular_file(ec) && IsTemporaryName(entry.path().filename().string())) stale.push_back(entry.path());
+  };
+  if (recursive) {
+    for (auto it = fs::recursive_directory_iterator(folder, fs::directory_options::skip_permission_denied, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      consider(*it);
+    }
+  } else {
+    for (auto it = fs::directory_iterator(folder, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+      consider(*it);
+    }
   }
   for (const auto& p : stale) fs::remove(p, ec);
 }
+
+// Thrown inside a session when the batch is stopping before the session could write.
+struct Stopped {};
 
 struct SessionOutcome {
   SessionRow row;
@@ -250,25 +264,28 @@ class SessionRunner {
       } else {
         SolveSession(trials, trial_plan, map, solve, outcome, outputs);
       }
+      for (const TrialRow& row : outcome.trials) outcome.row.trials_failed += row.status == "failed";
+      if (outcome.row.status.empty()) outcome.row.status = "ok";
+      outcome.row.seconds = Since(started);
+      if (outcome.row.status == "ok") {
+        const auto writing = Writing();
+        // The log, then the state file last: with it the session's outputs are whole.
+        const std::string log = (out_ / "batch.log").string();
+        mocap::WriteFileAtomically(log, [&](std::ostream& out) { out << log_; });
+        outputs.push_back("batch.log");
+        nlohmann::json trials_json = nlohmann::json::array();
+        for (const auto& t : outcome.trials) trials_json.push_back(TrialRowJson(t));
+        WriteJson((out_ / kStateFile).string(), {{"key", key},
+                                                 {"outputs", outputs},
+                                                 {"session", SessionRowJson(outcome.row)},
+                                                 {"trials", trials_json}});
+      }
     } catch (const mocap::IoError& e) {
       return Failed(std::move(outcome), names, e.what(), started);
     } catch (const fs::filesystem_error& e) {
       return Failed(std::move(outcome), names, e.what(), started);
-    }
-    for (const TrialRow& row : outcome.trials) outcome.row.trials_failed += row.status == "failed";
-    if (outcome.row.status.empty()) outcome.row.status = "ok";
-    outcome.row.seconds = Since(started);
-    if (outcome.row.status == "ok") {
-      // The log, then the state file last: with it the session's outputs are whole.
-      const std::string log = (out_ / "batch.log").string();
-      mocap::WriteFileAtomically(log, [&](std::ostream& out) { out << log_; });
-      outputs.push_back("batch.log");
-      nlohmann::json trials_json = nlohmann::json::array();
-      for (const auto& t : outcome.trials) trials_json.push_back(TrialRowJson(t));
-      WriteJson((out_ / kStateFile).string(), {{"key", key},
-                                               {"outputs", outputs},
-                                               {"session", SessionRowJson(outcome.row)},
-                                               {"trials", trials_json}});
+    } catch (const Stopped&) {
+      return Failed(std::move(outcome), names, "the batch was stopped before the session was written", started);
     }
     return outcome;
   }
@@ -286,18 +303,27 @@ class SessionRunner {
       TrialRow& row = outcome.trials[i];
       row.session = plan_.folder;
       row.trial = names[i];
-      if (row.status != "ok") {
-        row.status = "failed";
-        if (row.error.empty()) row.error = "session failed: " + error;
-      }
+      // A trial already written fails with its session too: without the state file the next run
+      // solves the session again.
+      row.status = "failed";
+      if (row.error.empty()) row.error = "session failed: " + error;
     }
     outcome.row.trials_failed = plan_.trials.size();
     return outcome;
   }
 
+  // Held while the session writes; throws Stopped when the batch is stopping.
+  std::shared_lock<std::shared_mutex> Writing() const {
+    if (!options_.stop) return {};
+    auto lock = options_.stop->BeginWriting();
+    if (!lock) throw Stopped{};
+    return std::move(*lock);
+  }
+
   // The trial rows of one solution's trials, and its outputs written.
   void Record(const pipeline::SkeletonSolution& solution, const std::vector<size_t>& trial_plan, double solve_seconds,
               SessionOutcome& outcome, std::vector<std::string>& outputs, bool session_files) {
+    const auto writing = Writing();
     size_t total_frames = 0;
     for (const auto& t : solution.trials) total_frames += t.frames;
     for (size_t k = 0; k < solution.trials.size(); ++k) {
@@ -387,6 +413,7 @@ std::vector<SessionPlan> FindSessions(const std::string& root, const std::string
   const fs::path skipped = skip.empty() ? fs::path() : fs::weakly_canonical(skip, ec);
   std::map<fs::path, std::vector<std::string>> by_folder;
   std::map<fs::path, std::uintmax_t> bytes;
+  std::map<fs::path, size_t> frames;
   fs::recursive_directory_iterator it(base, fs::directory_options::skip_permission_denied, ec);
   if (ec) throw mocap::IoError(root, "", "cannot read the folder: " + ec.message());
   for (; it != fs::recursive_directory_iterator(); it.increment(ec)) {
@@ -398,6 +425,11 @@ std::vector<SessionPlan> FindSessions(const std::string& root, const std::string
     if (!it->is_regular_file(ec) || !IsTrialFile(it->path())) continue;
     by_folder[it->path().parent_path()].push_back(it->path().string());
     bytes[it->path().parent_path()] += it->file_size(ec);
+    try {
+      frames[it->path().parent_path()] += mocap::DeclaredFrames(it->path().string());
+    } catch (const mocap::IoError&) {
+      // Counted as none: the trial fails quickly when its session is solved.
+    }
   }
   std::vector<SessionPlan> sessions;
   for (auto& [folder, files] : by_folder) {
@@ -407,6 +439,7 @@ std::vector<SessionPlan> FindSessions(const std::string& root, const std::string
     std::sort(files.begin(), files.end());
     plan.trials = std::move(files);
     plan.bytes = bytes[folder];
+    plan.frames = frames[folder];
     // The nearest segments.json, from the session's folder up to the root.
     for (fs::path up = folder;; up = up.parent_path()) {
       if (fs::is_regular_file(up / "segments.json", ec)) {
@@ -420,6 +453,64 @@ std::vector<SessionPlan> FindSessions(const std::string& root, const std::string
   return sessions;
 }
 
+void BatchStop::Stop() {
+  requested_ = true;
+  writing_.lock();  // held until the process ends: no session writes after this
+}
+
+std::optional<std::shared_lock<std::shared_mutex>> BatchStop::BeginWriting() {
+  if (requested_) return std::nullopt;
+  std::shared_lock<std::shared_mutex> lock(writing_);
+  if (requested_) return std::nullopt;
+  return lock;
+}
+
+std::vector<std::vector<size_t>> DealShards(const std::vector<SessionPlan>& sessions, size_t count) {
+  std::vector<std::vector<size_t>> shards(std::max<size_t>(count, 1));
+  std::vector<size_t> order(sessions.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return sessions[a].frames > sessions[b].frames; });
+  std::vector<size_t> load(shards.size(), 0);
+  for (const size_t i : order) {
+    const size_t lightest = static_cast<size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    shards[lightest].push_back(i);
+    load[lightest] += sessions[i].frames;
+  }
+  for (auto& shard : shards) std::sort(shard.begin(), shard.end());
+  return shards;
+}
+
+std::string ShardFile(const std::string& output, const Shard& shard) {
+  return (fs::path(output) / "shards" / (std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json"))
+      .string();
+}
+
+namespace {
+
+void WriteSummary(const std::string& output, const BatchResult& result) {
+  nlohmann::json sessions = nlohmann::json::array(), trials = nlohmann::json::array();
+  for (const auto& s : result.sessions) sessions.push_back(SessionRowJson(s));
+  for (const auto& t : result.trials) trials.push_back(TrialRowJson(t));
+  WriteJson((fs::path(output) / "summary.json").string(), {{"sessions", sessions}, {"trials", trials}});
+  const std::string csv = TrialRowsCsv(result.trials);
+  mocap::WriteFileAtomically((fs::path(output) / "summary.csv").string(), [&](std::ostream& out) { out << csv; });
+}
+
+SessionRow SessionRowFromJson(const nlohmann::json& s) {
+  SessionRow row{s.at("session"), s.at("status"), s.at("error"), s.at("trials"), s.at("trials_failed"),
+                 s.at("seconds"), {}};
+  for (const auto& e : s.at("tree")) row.tree.emplace_back(e.at(0), e.at(1));
+  return row;
+}
+
+TrialRow TrialRowFromJson(const nlohmann::json& t) {
+  return {t.at("session"), t.at("trial"), t.at("status"), t.at("error"), t.at("frames"), t.at("seconds"),
+          t.at("marker_rms_mm").is_null() ? kNaN : t.at("marker_rms_mm").get<double>()};
+}
+
+}  // namespace
+
 BatchResult RunBatch(const BatchOptions& options, const std::function<void(const BatchProgress&)>& progress) {
   // The output must be a folder we can write before anything runs.
   std::error_code ec;
@@ -427,9 +518,22 @@ BatchResult RunBatch(const BatchOptions& options, const std::function<void(const
   if (ec || !fs::is_directory(options.output)) {
     throw mocap::IoError(options.output, "", "cannot create the output folder" + (ec ? ": " + ec.message() : ""));
   }
-  mocap::CheckWritable((fs::path(options.output) / "summary.json").string());
-  const std::vector<SessionPlan> plans = FindSessions(options.root, options.output);
-  RemoveTemporaries(options.output);
+  const std::string results_file =
+      options.shard ? ShardFile(options.output, *options.shard) : (fs::path(options.output) / "summary.json").string();
+  if (options.shard) fs::create_directories(fs::path(results_file).parent_path(), ec);
+  mocap::CheckWritable(results_file);
+  const std::vector<SessionPlan> all = FindSessions(options.root, options.output);
+  std::vector<SessionPlan> plans;
+  if (options.shard) {
+    // Only this shard's sessions, and only their temporaries swept: other shards may be writing.
+    const std::vector<std::vector<size_t>> dealt = DealShards(all, options.shard->count);
+    for (const size_t i : dealt.at(options.shard->index)) plans.push_back(all[i]);
+    for (const auto& plan : plans) RemoveTemporaries(fs::path(options.output) / plan.folder, false);
+    RemoveTemporaries(fs::path(results_file).parent_path(), false);
+  } else {
+    plans = all;
+    RemoveTemporaries(options.output, true);
+  }
 
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int workers = std::max(1, std::min<int>(jobs, static_cast<int>(plans.size())));
@@ -451,8 +555,9 @@ BatchResult RunBatch(const BatchOptions& options, const std::function<void(const
   std::vector<size_t> order(plans.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return plans[a].bytes > plans[b].bytes; });
+  const auto stopping = [&] { return stop || (options.stop && options.stop->Requested()); };
   const auto work = [&] {
-    while (!stop) {
+    while (!stopping()) {
       const size_t k = next++;
       if (k >= order.size()) break;
       const size_t i = order[k];
@@ -485,12 +590,105 @@ BatchResult RunBatch(const BatchOptions& options, const std::function<void(const
     result.sessions.push_back(outcomes[i].row);
     for (auto& t : outcomes[i].trials) result.trials.push_back(std::move(t));
   }
-  nlohmann::json sessions = nlohmann::json::array(), trials = nlohmann::json::array();
-  for (const auto& s : result.sessions) sessions.push_back(SessionRowJson(s));
-  for (const auto& t : result.trials) trials.push_back(TrialRowJson(t));
-  WriteJson((fs::path(options.output) / "summary.json").string(), {{"sessions", sessions}, {"trials", trials}});
-  const std::string csv = TrialRowsCsv(result.trials);
-  mocap::WriteFileAtomically((fs::path(options.output) / "summary.csv").string(), [&](std::ostream& out) { out << csv; });
+  std::optional<std::shared_lock<std::shared_mutex>> writing;
+  if (options.stop && !(writing = options.stop->BeginWriting())) return result;  // stopped: no results file
+  if (options.shard) {
+    size_t frames = 0;
+    for (const auto& p : plans) frames += p.frames;
+    nlohmann::json sessions = nlohmann::json::array(), trials = nlohmann::json::array();
+    for (const auto& s : result.sessions) sessions.push_back(SessionRowJson(s));
+    for (const auto& t : result.trials) trials.push_back(TrialRowJson(t));
+    WriteJson(results_file, {{"shard", options.shard->index},
+                             {"of", options.shard->count},
+                             {"frames", frames},
+                             {"sessions", sessions},
+                             {"trials", trials}});
+  } else {
+    WriteSummary(options.output, result);
+  }
+  return result;
+}
+
+BatchResult MergeShards(const BatchOptions& options, std::vector<Shard>* missing) {
+  // The sharding: N from the files OUT/shards/I-of-N.json, the newest where there are several.
+  const fs::path folder = fs::path(options.output) / "shards";
+  std::error_code ec;
+  size_t count = 0;
+  fs::file_time_type newest{};
+  for (auto it = fs::directory_iterator(folder, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    size_t index = 0, of = 0;
+    int used = 0;
+    if (std::sscanf(name.c_str(), "%zu-of-%zu.json%n", &index, &of, &used) != 2 ||
+        static_cast<size_t>(used) != name.size() || of == 0 || index >= of) {
+      continue;
+    }
+    const auto time = it->last_write_time(ec);
+    if (count == 0 || time > newest) {
+      count = of;
+      newest = time;
+    }
+  }
+  if (count == 0) {
+    throw mocap::IoError(folder.string(), "", "no shard results (I-of-N.json): run 'batch --shard I/N' first");
+  }
+  const std::vector<SessionPlan> plans = FindSessions(options.root, options.output);
+  const auto dealt = DealShards(plans, count);
+  std::vector<size_t> shard_of(plans.size());
+  for (size_t k = 0; k < dealt.size(); ++k) {
+    for (const size_t i : dealt[k]) shard_of[i] = k;
+  }
+  // Each shard's rows, by session.
+  std::map<std::string, SessionRow> sessions;
+  std::map<std::string, std::vector<TrialRow>> trials;
+  std::vector<bool> present(count, false);
+  for (size_t k = 0; k < count; ++k) {
+    const std::string path = ShardFile(options.output, {k, count});
+    std::ifstream in(path);
+    if (!in) continue;
+    try {
+      const nlohmann::json shard = nlohmann::json::parse(in);
+      for (const auto& s : shard.at("sessions")) {
+        SessionRow row = SessionRowFromJson(s);
+        sessions[row.session] = std::move(row);
+      }
+      for (const auto& t : shard.at("trials")) {
+        TrialRow row = TrialRowFromJson(t);
+        trials[row.session].push_back(std::move(row));
+      }
+      present[k] = true;
+    } catch (const nlohmann::json::exception& e) {
+      throw mocap::IoError(path, "", std::string("not a shard's results: ") + e.what());
+    }
+  }
+  if (missing) {
+    missing->clear();
+    for (size_t k = 0; k < count; ++k) {
+      if (!present[k]) missing->push_back({k, count});
+    }
+  }
+  BatchResult result;
+  for (size_t i = 0; i < plans.size(); ++i) {
+    const SessionPlan& plan = plans[i];
+    const auto found = sessions.find(plan.folder);
+    if (found != sessions.end()) {
+      result.sessions.push_back(found->second);
+      for (auto& t : trials[plan.folder]) result.trials.push_back(std::move(t));
+      continue;
+    }
+    const Shard shard{shard_of[i], count};
+    const std::string error =
+        present[shard.index]
+            ? "not in the results of shard " + std::to_string(shard.index) + "/" + std::to_string(count) +
+                  ": the archive changed after that shard ran; run it again"
+            : "shard " + std::to_string(shard.index) + "/" + std::to_string(count) + " has no results (" +
+                  ShardFile(options.output, shard) + "): run it again";
+    result.sessions.push_back({plan.folder, "failed", error, plan.trials.size(), plan.trials.size(), 0.0, {}});
+    for (const auto& name : TrialNames(plan.trials, kSessionFiles)) {
+      result.trials.push_back({plan.folder, name, "failed", error, 0, 0.0, kNaN});
+    }
+  }
+  WriteSummary(options.output, result);
   return result;
 }
 

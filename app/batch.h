@@ -3,15 +3,40 @@
 // motion on it; resumable, crash-safe, parallel. `mocaptopo batch` is a thin caller of RunBatch.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
+#include <shared_mutex>
 #include <string>
 #include <vector>
 
 #include "pipeline/skeleton_solve.h"
 
 namespace app {
+
+// One of `count` shards of an archive (index 0-based): `batch --shard INDEX/COUNT`.
+struct Shard {
+  size_t index = 0, count = 1;
+};
+
+// Stops a running batch from another thread (a signal's) without a half-written output: no new
+// session starts, and no output is written once Stop() has returned.
+class BatchStop {
+ public:
+  bool Requested() const { return requested_; }
+  // Waits until no session is writing, then holds the outputs: nothing more is written. For the
+  // caller to exit after it.
+  void Stop();
+  // Held by the batch while a session writes its outputs; false when the batch is stopping (then
+  // nothing may be written).
+  std::optional<std::shared_lock<std::shared_mutex>> BeginWriting();
+
+ private:
+  std::atomic<bool> requested_{false};
+  std::shared_mutex writing_;
+};
 
 struct BatchOptions {
   std::string root;    // the archive
@@ -24,6 +49,9 @@ struct BatchOptions {
   bool per_trial = false;  // solve each trial alone instead of the session
   bool force = false;      // redo sessions that could be reused
   bool fail_fast = false;  // stop taking sessions after the first failure
+  // Solve only this shard's sessions and write OUT/shards/I-of-N.json instead of the summary.
+  std::optional<Shard> shard;
+  BatchStop* stop = nullptr;  // where given, a way to stop the batch from another thread
 };
 
 struct TrialRow {
@@ -58,12 +86,14 @@ struct BatchResult {
 };
 
 // A session found under the root: its folder (relative), its trial files (sorted), the map file
-// that applies to it (empty: none found).
+// that applies to it (empty: none found), its size on disk and the frames its trials' headers
+// declare (a trial whose header cannot be read counts none).
 struct SessionPlan {
   std::string folder;
   std::vector<std::string> trials;
   std::string map_file;
   std::uintmax_t bytes = 0;
+  size_t frames = 0;
 };
 
 // Every session under `root`: folders holding .c3d or .trc files (any case), at any depth, sorted
@@ -74,6 +104,21 @@ std::vector<SessionPlan> FindSessions(const std::string& root, const std::string
 // Runs the batch; `progress` is called once the sessions are found and then after each session
 // (from the workers, one call at a time). Throws mocap::IoError when nothing can run: root unreadable, output unwritable.
 BatchResult RunBatch(const BatchOptions& options, const std::function<void(const BatchProgress&)>& progress = {});
+
+// The sessions (indices into `sessions`, in their order) of each of `count` shards: dealt longest
+// first (by frames; ties in path order), each to the shard with the fewest frames so far (the
+// lowest-numbered on ties), so that the shards carry similar work and every machine deals alike.
+std::vector<std::vector<size_t>> DealShards(const std::vector<SessionPlan>& sessions, size_t count);
+
+// The file a shard writes its rows to: OUT/shards/I-of-N.json.
+std::string ShardFile(const std::string& output, const Shard& shard);
+
+// What `batch --merge` gives: the summary of a sharded run, built from OUT/shards/*-of-N.json (N
+// read from the files there; the newest sharding where several are) and written to
+// OUT/summary.json and summary.csv as one run would write them. The sessions of a shard with no
+// results are failed, the error naming the shard; `missing` receives those shards. Throws
+// mocap::IoError when ROOT cannot be read or OUT holds no shard results.
+BatchResult MergeShards(const BatchOptions& options, std::vector<Shard>* missing = nullptr);
 
 // The trial rows as CSV: session,trial,status,error,frames,seconds,marker_rms_mm.
 std::string TrialRowsCsv(const std::vector<TrialRow>& rows);

@@ -1,9 +1,15 @@
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <thread>
 
 #include <spdlog/spdlog.h>
 
@@ -18,7 +24,43 @@ namespace {
 struct BatchArgs {
   BatchOptions batch;
   SolveArgs solve;
+  std::string shard;  // "I/N"
+  bool merge = false;
 };
+
+// "I/N" with 0 <= I < N; empty: not a shard.
+std::optional<Shard> ParseShard(const std::string& text) {
+  size_t index = 0, count = 0;
+  int used = 0;
+  if (std::sscanf(text.c_str(), "%zu/%zu%n", &index, &count, &used) != 2 || static_cast<size_t>(used) != text.size() ||
+      count == 0 || index >= count || text[0] == '-') {
+    return std::nullopt;
+  }
+  return Shard{index, count};
+}
+
+// SIGTERM (a time limit, scancel), SIGINT and SIGHUP stop the batch between writes, so that it
+// leaves no half-written file, and end the process with 128 + the signal. The signals are taken
+// by one thread with sigwait; every other thread has them blocked.
+void StopOnSignals(BatchStop& stop) {
+  static sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  std::thread([&stop] {
+    int signal = 0;
+    if (sigwait(&signals, &signal) != 0) return;
+    std::fprintf(stderr, "\n");
+    spdlog::warn("stopping on signal {} ({}): no session starts, and the running ones are dropped once no file is "
+                 "being written; run the same command again to resume",
+                 signal, strsignal(signal));
+    stop.Stop();
+    spdlog::shutdown();
+    std::_Exit(128 + signal);
+  }).detach();
+}
 
 std::string Clock(double seconds) {
   const long s = static_cast<long>(seconds + 0.5);
@@ -27,8 +69,45 @@ std::string Clock(double seconds) {
   return text;
 }
 
+int RunMergeCommand(const BatchOptions& options) {
+  std::vector<Shard> missing;
+  BatchResult result;
+  try {
+    result = MergeShards(options, &missing);
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  for (const Shard& shard : missing) {
+    spdlog::error("shard {}/{} has no results ({}): run it again, then merge again", shard.index, shard.count,
+                  ShardFile(options.output, shard));
+  }
+  size_t failed = 0;
+  for (const auto& t : result.trials) failed += t.status == "failed";
+  std::cout << result.sessions.size() << " sessions, " << result.trials.size() << " trials, " << failed
+            << " failed; " << missing.size() << " shards missing -> " << options.output << "/summary.json\n";
+  return result.AllDone() ? kExitOk : kExitSomeFailed;
+}
+
 int RunBatchCommand(BatchArgs& args) {
   BatchOptions& options = args.batch;
+  if (args.merge) {
+    if (!args.shard.empty()) {
+      spdlog::error("--merge and --shard: merge once every shard has run, without --shard");
+      return kExitUsage;
+    }
+    return RunMergeCommand(options);
+  }
+  if (!args.shard.empty()) {
+    options.shard = ParseShard(args.shard);
+    if (!options.shard) {
+      spdlog::error("--shard {}: expected I/N with 0 <= I < N, as 0/3, 1/3, 2/3", args.shard);
+      return kExitUsage;
+    }
+  }
+  static BatchStop stop;
+  options.stop = &stop;
+  StopOnSignals(stop);
   options.segments = args.solve.segments;
   options.markerset = args.solve.markerset;
   options.solve = ToSolveOptions(args.solve);
@@ -83,7 +162,8 @@ int RunBatchCommand(BatchArgs& args) {
     if (t.status == "failed") spdlog::error("{}/{}: {}", t.session, t.trial, t.error);
   }
   std::cout << result.sessions.size() << " sessions, " << result.trials.size() << " trials: " << ok << " solved, "
-            << reused << " reused, " << failed << " failed -> " << options.output << "/summary.json\n";
+            << reused << " reused, " << failed << " failed -> "
+            << (options.shard ? ShardFile(options.output, *options.shard) : options.output + "/summary.json") << "\n";
   return result.AllDone() ? kExitOk : kExitSomeFailed;
 }
 
@@ -105,7 +185,9 @@ void AddBatchCommand(CLI::App& cli, int* exit_code) {
       "static fails alone and its session is solved from the rest). Every file is written "
       "atomically, so a run killed at any point and run again ends with the same outputs. Exit "
       "codes: 0 all ok or reused, 4 some trials or sessions failed (the rest are done), 1 nothing "
-      "could run (ROOT unreadable, OUT unwritable), 2 a usage error.");
+      "could run (ROOT unreadable, OUT unwritable), 2 a usage error; SIGTERM or SIGINT stops it between "
+      "writes (no file half-written) with 128 + the signal, and a rerun resumes. On a cluster, --shard I/N "
+      "solves one shard and --merge writes the summary from all of them (scripts/slurm/submit.sh).");
   cmd->add_option("ROOT", args->batch.root, "The archive: a folder of session folders")->required();
   cmd->add_option("-o,--output", args->batch.output, "Folder for the outputs (created if needed)")->required();
   AddSegmentMapOptions(cmd, args->solve);
@@ -118,6 +200,14 @@ void AddBatchCommand(CLI::App& cli, int* exit_code) {
   cmd->add_flag("--force", args->batch.force, "Solve every session again, even those that could be reused");
   cmd->add_flag("--fail-fast", args->batch.fail_fast,
                 "Stop at the first failure: sessions not yet started are listed as skipped");
+  cmd->add_option("--shard", args->shard,
+                  "I/N: solve only shard I (0-based) of N. Sessions are dealt longest first (by their headers' "
+                  "frames) to the shard with the fewest frames, the same on every machine; the shard writes its "
+                  "sessions' outputs and OUT/shards/I-of-N.json instead of the summary")
+      ->type_name("I/N");
+  cmd->add_flag("--merge", args->merge,
+                "Write OUT/summary.json and summary.csv from the shards' results in OUT/shards, as one run would; "
+                "the sessions of a shard with no results are failed, naming it (exit 4)");
   AddSolveOptions(cmd, args->solve);
   cmd->callback([args, exit_code] { *exit_code = RunBatchCommand(*args); });
 }

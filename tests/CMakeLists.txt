@@ -42,7 +42,7 @@ target_link_libraries(mocap_io_tests PRIVATE mocap_io nlohmann_json::nlohmann_js
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FIGURE_CHECKS REQUIRED IMPORTED_TARGET tinyxml2 cairo)
-mocaptopo_test(app_tests app/figures_test.cc app/session_solve_test.cc app/skeleton_recovery_test.cc
+mocaptopo_test(app_tests app/batch_shards_test.cc app/figures_test.cc app/session_solve_test.cc app/skeleton_recovery_test.cc
   app/synthetic_humanoid_test.cc)
 target_link_libraries(app_tests PRIVATE mocaptopo_app PkgConfig::FIGURE_CHECKS)
 

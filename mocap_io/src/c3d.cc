@@ -35,6 +35,7 @@ class Bytes {
       : bytes_(bytes), name_(name) {}
 
   size_t size() const { return bytes_.size(); }
+  const std::string& name() const { return name_; }
   void SetProcessor(C3dProcessor p) { processor_ = p; }
   C3dProcessor processor() const { return processor_; }
 
@@ -320,13 +321,15 @@ const C3dParameter* C3dFile::Find(const std::string& group, const std::string& n
   return nullptr;
 }
 
-C3dFile ParseC3d(std::span<const std::uint8_t> data, const std::string& name) {
-  Bytes bytes(data, name);
-  if (data.empty()) throw IoError(name, "", "the file is empty");
+namespace {
+
+// The header, the processor and the parameter section of a file whose first `data.size()`
+// bytes `bytes` holds (the whole file, or only its start when planning work).
+Header ReadHeaderAndParameters(Bytes& bytes, std::span<const std::uint8_t> data, C3dFile& file) {
+  if (data.empty()) throw IoError(bytes.name(), "", "the file is empty");
   if (data.size() < kBlock) bytes.Fail(0, "shorter than the 512-byte C3D header");
   if (bytes.U8(1) != 0x50) bytes.Fail(1, "not a C3D file (the header's second byte is not 0x50)");
 
-  C3dFile file;
   Header header;
   header.parameter_block = bytes.U8(0);
   if (header.parameter_block == 0) bytes.Fail(0, "the parameter section pointer is 0");
@@ -356,8 +359,36 @@ C3dFile ParseC3d(std::span<const std::uint8_t> data, const std::string& name) {
   const size_t parameter_end =
       header_data_at > parameter_start ? std::min(header_data_at, data.size()) : data.size();
   file.parameters = ReadParameters(bytes, parameter_start, parameter_end, file.warnings);
-  std::vector<std::string>& warnings = file.warnings;
+  return header;
+}
 
+// The first frame's number and the count of frames: 32-bit TRIAL fields where present, then the
+// header, then POINT:FRAMES beyond 65535.
+std::pair<size_t, size_t> FirstFrameAndCount(const Header& header, const C3dFile& file) {
+  size_t first_frame = header.first_frame;
+  size_t frames = header.last_frame >= header.first_frame
+                      ? size_t{header.last_frame} - header.first_frame + 1
+                      : 0;
+  const auto start_field = Field32(file.Find("TRIAL", "ACTUAL_START_FIELD"));
+  const auto end_field = Field32(file.Find("TRIAL", "ACTUAL_END_FIELD"));
+  if (start_field && end_field && *end_field >= *start_field && *end_field - *start_field + 1 > frames) {
+    first_frame = *start_field;
+    frames = *end_field - *start_field + 1;
+  } else if (const auto point_frames = Count(file.Find("POINT", "FRAMES"));
+             point_frames && *point_frames > frames &&
+             *point_frames > size_t{65535} - header.first_frame + 1) {
+    frames = *point_frames;  // more frames than the header's 16-bit last frame can number
+  }
+  return {first_frame, frames};
+}
+
+}  // namespace
+
+C3dFile ParseC3d(std::span<const std::uint8_t> data, const std::string& name) {
+  Bytes bytes(data, name);
+  C3dFile file;
+  const Header header = ReadHeaderAndParameters(bytes, data, file);
+  std::vector<std::string>& warnings = file.warnings;
   // Points and their format: the parameters where present, the header otherwise.
   const size_t points = Count(file.Find("POINT", "USED")).value_or(header.points);
   const C3dParameter* scale_parameter = file.Find("POINT", "SCALE");
@@ -393,21 +424,7 @@ C3dFile ParseC3d(std::span<const std::uint8_t> data, const std::string& name) {
                        ") points outside the file");
   }
 
-  // Frames: 32-bit TRIAL fields where present, then the header, then POINT:FRAMES beyond 65535.
-  size_t first_frame = header.first_frame;
-  size_t frames = header.last_frame >= header.first_frame
-                      ? size_t{header.last_frame} - header.first_frame + 1
-                      : 0;
-  const auto start_field = Field32(file.Find("TRIAL", "ACTUAL_START_FIELD"));
-  const auto end_field = Field32(file.Find("TRIAL", "ACTUAL_END_FIELD"));
-  if (start_field && end_field && *end_field >= *start_field && *end_field - *start_field + 1 > frames) {
-    first_frame = *start_field;
-    frames = *end_field - *start_field + 1;
-  } else if (const auto point_frames = Count(file.Find("POINT", "FRAMES"));
-             point_frames && *point_frames > frames &&
-             *point_frames > size_t{65535} - header.first_frame + 1) {
-    frames = *point_frames;  // more frames than the header's 16-bit last frame can number
-  }
+  const auto [first_frame, frames] = FirstFrameAndCount(header, file);
 
   // Analog samples follow each frame's points. Writers disagree on the header's count (some
   // store channels, not channels x samples a frame), so the parameters' count is a second
@@ -481,6 +498,25 @@ C3dFile ReadC3d(const std::string& path) {
   if (!in) throw IoError(path, "", "cannot open the file");
   std::vector<std::uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return ParseC3d(data, path);
+}
+
+size_t C3dDeclaredFrames(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "", "cannot open the file");
+  // The header and the parameter section only: the section starts at the block the header's
+  // first byte names and spans at most 255 blocks.
+  std::vector<std::uint8_t> start(kBlock);
+  in.read(reinterpret_cast<char*>(start.data()), static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<size_t>(in.gcount()));
+  if (start.size() == kBlock) {
+    start.resize((size_t{start[0]} + 255) * kBlock);
+    in.read(reinterpret_cast<char*>(start.data()) + kBlock, static_cast<std::streamsize>(start.size() - kBlock));
+    start.resize(kBlock + static_cast<size_t>(in.gcount()));
+  }
+  Bytes bytes(start, path);
+  C3dFile file;
+  const Header header = ReadHeaderAndParameters(bytes, start, file);
+  return FirstFrameAndCount(header, file).second;
 }
 
 }  // namespace mocap

@@ -81,4 +81,17 @@ LoadedRecording LoadRecording(const std::string& path) {
   return loaded;
 }
 
+size_t DeclaredFrames(const std::string& path) {
+  switch (DetectFormat(path)) {
+    case FileFormat::kC3d:
+      return C3dDeclaredFrames(path);
+    case FileFormat::kTrc:
+      return TrcDeclaredFrames(path);
+    case FileFormat::kBvh:
+    case FileFormat::kPoints2d:
+      break;
+  }
+  return LoadRecording(path).recording.NumFrames();
+}
+
 }  // namespace mocap

@@ -48,7 +48,41 @@ std::optional<double> Number(const std::string& cell) {
   return v;
 }
 
+// Lines 2 and 3 of the header: its keys and their values.
+std::map<std::string, std::string> HeaderFields(const std::string& keys_line, const std::string& values_line) {
+  const std::vector<std::string> keys = Cells(keys_line), values = Cells(values_line);
+  std::map<std::string, std::string> header;
+  for (size_t k = 0; k < keys.size() && k < values.size(); ++k) {
+    if (!keys[k].empty()) header[keys[k]] = values[k];
+  }
+  return header;
+}
+
 }  // namespace
+
+size_t TrcDeclaredFrames(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "", "cannot open the file");
+  std::string lines[3];
+  for (auto& line : lines) {
+    std::getline(in, line);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+  }
+  if (lines[0].rfind("PathFileType", 0) != 0) {
+    throw IoError(path, "line 1", "not a TRC file: the first line must start with 'PathFileType'");
+  }
+  const auto header = HeaderFields(lines[1], lines[2]);
+  if (const auto it = header.find("NumFrames"); it != header.end()) {
+    if (const auto n = Number(it->second); n && *n >= 0 && *n < 1e9) return static_cast<size_t>(*n);
+  }
+  // No usable count: the rows after the header's two remaining lines, counted.
+  size_t rows = 0;
+  std::string line;
+  for (int skip = 0; skip < 2 && std::getline(in, line); ++skip) {
+  }
+  while (std::getline(in, line)) rows += line.find_first_not_of(" \t\r") != std::string::npos;
+  return rows;
+}
 
 TrcFile ParseTrc(const std::string& text, const std::string& name) {
   std::vector<std::string> lines;
@@ -75,11 +109,7 @@ TrcFile ParseTrc(const std::string& text, const std::string& name) {
   }
   TrcFile file;
   // Lines 2 and 3: header keys and their values.
-  const std::vector<std::string> keys = Cells(lines[1]), values = Cells(lines[2]);
-  std::map<std::string, std::string> header;
-  for (size_t k = 0; k < keys.size() && k < values.size(); ++k) {
-    if (!keys[k].empty()) header[keys[k]] = values[k];
-  }
+  std::map<std::string, std::string> header = HeaderFields(lines[1], lines[2]);
   MarkerRecording& rec = file.recording;
   const auto header_number = [&](const char* key) -> std::optional<double> {
     const auto it = header.find(key);

@@ -209,6 +209,129 @@ TEST(Batch, AKilledRunResumesToTheSameOutputs) {
   }
 }
 
+// The summary's rows without their timings.
+nlohmann::json Untimed(nlohmann::json summary) {
+  for (auto& s : summary["sessions"]) s.erase("seconds");
+  for (auto& t : summary["trials"]) t.erase("seconds");
+  return summary;
+}
+
+// Every shard run, then --merge: the same summary and session files as one run; shards/ besides.
+TEST(Batch, ShardsMergedGiveWhatOneRunGives) {
+  testing_files::ScratchDir dir;
+  const fs::path archive = dir.path() / "archive", out = dir.path() / "out", reference = dir.path() / "reference";
+  MakeArchive(archive, 4);
+  ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + reference.string() + " -j 2").exit_code, 0);
+  size_t sessions = 0, frames = 0;
+  for (int i = 0; i < 3; ++i) {
+    const CliRun run = Cli("batch " + archive.string() + " -o " + out.string() + " -j 1 --shard " +
+                           std::to_string(i) + "/3");
+    ASSERT_EQ(run.exit_code, 0) << run.out;
+    EXPECT_FALSE(fs::exists(out / "summary.json")) << "a shard wrote the summary";
+    const nlohmann::json shard = ReadJson(out / "shards" / (std::to_string(i) + "-of-3.json"));
+    EXPECT_EQ(shard["shard"], i);
+    EXPECT_EQ(shard["of"], 3);
+    sessions += shard["sessions"].size();
+    frames += shard["frames"].get<size_t>();
+  }
+  EXPECT_EQ(sessions, 4u);
+  size_t read = 0;  // the frames the trials hold, as one run read them
+  const nlohmann::json one_run = ReadJson(reference / "summary.json");
+  for (const auto& t : one_run["trials"]) read += t["frames"].get<size_t>();
+  EXPECT_EQ(frames, read);  // what the headers declare
+  const CliRun merged = Cli("batch " + archive.string() + " -o " + out.string() + " --merge");
+  ASSERT_EQ(merged.exit_code, 0) << merged.out;
+  EXPECT_EQ(Untimed(ReadJson(out / "summary.json")), Untimed(ReadJson(reference / "summary.json")));
+  std::map<std::string, std::string> files = Files(out);
+  for (auto it = files.begin(); it != files.end();) it = it->first.rfind("shards/", 0) == 0 ? files.erase(it) : std::next(it);
+  EXPECT_EQ(files, Files(reference));
+  // A second sharded run reuses its sessions, as one run would.
+  const CliRun again = Cli("batch " + archive.string() + " -o " + out.string() + " --shard 1/3");
+  ASSERT_EQ(again.exit_code, 0) << again.out;
+  const nlohmann::json shard = ReadJson(out / "shards" / "1-of-3.json");
+  ASSERT_FALSE(shard["trials"].empty());
+  for (const auto& t : shard["trials"]) EXPECT_EQ(t["status"], "reused");
+}
+
+// A shard that never ran: --merge lists its sessions as failed, naming the shard, and exits 4;
+// --merge with no shard results at all, and a malformed --shard, are errors.
+TEST(Batch, MergeNamesTheMissingShard) {
+  testing_files::ScratchDir dir;
+  const fs::path archive = dir.path() / "archive", out = dir.path() / "out";
+  MakeArchive(archive, 3);
+  const CliRun none = Cli("batch " + archive.string() + " -o " + out.string() + " --merge");
+  EXPECT_EQ(none.exit_code, 1) << none.out;
+  EXPECT_NE(none.out.find("no shard results"), std::string::npos) << none.out;
+  for (const char* bad : {"3/3", "1", "-1/3", "1/0", "a/b", "1/3x"}) {
+    const CliRun run = Cli("batch " + archive.string() + " -o " + out.string() + " --shard " + bad);
+    EXPECT_EQ(run.exit_code, 2) << bad << ": " << run.out;
+  }
+  ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + out.string() + " --shard 0/3").exit_code, 0);
+  ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + out.string() + " --shard 2/3").exit_code, 0);
+  const CliRun merged = Cli("batch " + archive.string() + " -o " + out.string() + " --merge");
+  EXPECT_EQ(merged.exit_code, 4) << merged.out;
+  EXPECT_NE(merged.out.find("shard 1/3 has no results"), std::string::npos) << merged.out;
+  const nlohmann::json summary = ReadJson(out / "summary.json");
+  ASSERT_EQ(summary["sessions"].size(), 3u);
+  int failed = 0;
+  for (const auto& s : summary["sessions"]) {
+    if (s["status"] != "failed") continue;
+    ++failed;
+    EXPECT_NE(s["error"].get<std::string>().find("shard 1/3"), std::string::npos) << s;
+  }
+  EXPECT_EQ(failed, 1);
+  for (const auto& t : summary["trials"]) EXPECT_NE(t["trial"], "") << t;
+  // The shard run at last, and the merge is whole.
+  ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + out.string() + " --shard 1/3").exit_code, 0);
+  EXPECT_EQ(Cli("-q batch " + archive.string() + " -o " + out.string() + " --merge").exit_code, 0);
+}
+
+// SIGTERM (a time limit, scancel) stops the batch between writes: exit 128 + 15, no temporary
+// and no session without its state file's outputs; the rerun resumes to the uninterrupted files.
+TEST(Batch, SigtermStopsBetweenWritesAndTheRerunResumes) {
+  testing_files::ScratchDir dir;
+  const fs::path archive = dir.path() / "archive", out = dir.path() / "out", reference = dir.path() / "reference";
+  MakeArchive(archive, 4, 300);
+  ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + reference.string() + " -j 1").exit_code, 0);
+  const std::string cli = MOCAPTOPO_CLI, root = archive.string(), output = out.string();
+  std::vector<const char*> argv = {cli.c_str(), "-q", "batch", root.c_str(), "-o", output.c_str(), "-j", "1", nullptr};
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, cli.c_str(), nullptr, nullptr, const_cast<char* const*>(argv.data()), environ), 0);
+  const auto finished = [&] {
+    int n = 0;
+    if (!fs::exists(out)) return 0;
+    for (const auto& e : fs::recursive_directory_iterator(out)) n += e.path().filename() == "batch.json";
+    return n;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (finished() < 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the batch ended before the signal came";
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  EXPECT_FALSE(fs::exists(out / "summary.json")) << "a stopped batch wrote a summary of what it did not do";
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    if (e.path().filename() != "batch.json") continue;
+    const nlohmann::json state = ReadJson(e.path());
+    for (const auto& name : state["outputs"]) {
+      EXPECT_TRUE(fs::is_regular_file(e.path().parent_path() / name.get<std::string>())) << name;
+    }
+  }
+  const int done_before = finished();
+  const CliRun resumed = Cli("-q batch " + archive.string() + " -o " + out.string() + " -j 1");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
+  EXPECT_EQ(Files(out), Files(reference));
+  int reused = 0;
+  const nlohmann::json summary = ReadJson(out / "summary.json");
+  for (const auto& s : summary["sessions"]) reused += s["status"] == "reused";
+  EXPECT_EQ(reused, done_before);
+}
+
 // Where a session's map comes from, and what happens without one; --per-trial and --fail-fast.
 TEST(Batch, MapsOptionsAndExitCodes) {
   testing_files::ScratchDir dir;

@@ -1,5 +1,8 @@
 // Every shared C3D file against what an established C3D library read from it.
+#include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <optional>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -75,6 +78,28 @@ TEST(C3dReference, EveryReadableFileMatchesTheReference) {
     }
   }
   EXPECT_GE(checked, 34);
+}
+
+// What the header and parameters declare is what a whole read finds, without the data section:
+// the count a batch deals its shards by.
+TEST(C3dReference, DeclaredFramesAreTheFramesAWholeReadFinds) {
+  REQUIRE_SHARED_DATA(shared);
+  int checked = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(shared / "samples" / "c3d")) {
+    std::string ext = entry.path().extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (!entry.is_regular_file() || ext != ".c3d") continue;
+    SCOPED_TRACE(entry.path().string());
+    std::optional<size_t> frames;
+    try {
+      frames = ReadC3d(entry.path().string()).recording.NumFrames();
+    } catch (const IoError&) {
+      continue;  // broken, or truncated: its header may still declare frames
+    }
+    EXPECT_EQ(C3dDeclaredFrames(entry.path().string()), *frames);
+    ++checked;
+  }
+  EXPECT_GE(checked, 35);
 }
 
 TEST(C3dReference, FilesTheReferenceFailedOnStillLoadUnlessBroken) {

@@ -1,11 +1,13 @@
 #include "mocap_io/trc.h"
 
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
 #include "../shared_data.h"
+#include "test_files.h"
 #include "mocap_io/io_error.h"
 
 namespace mocap {
@@ -118,6 +120,22 @@ INSTANTIATE_TEST_SUITE_P(
                "1\t0\t1\t2\t3\n2\t0.1\t1\t2\t3\n",
                "line 8", "ends after 2 of the 3 frames"}));
 
+// The header's NumFrames where it has one (a planner must not read the rows), else the rows
+// counted; not a TRC: the reader's error.
+TEST(Trc, DeclaredFramesFromTheHeaderOrTheRows) {
+  testing_files::ScratchDir dir;
+  const auto write = [&](const std::string& name, const std::string& text) {
+    const std::string path = (dir.path() / name).string();
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  };
+  const std::string rows = "Frame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n\n1\t0\t1\t2\t3\n2\t0.1\t1\t2\t3\n3\t0.2\t1\t2\t3\n";
+  EXPECT_EQ(TrcDeclaredFrames(write("declared.trc", "PathFileType\t4\r\nNumFrames\tUnits\r\n7\tmm\r\n" + rows)), 7u);
+  EXPECT_EQ(TrcDeclaredFrames(write("counted.trc", "PathFileType\t4\nUnits\nmm\n" + rows)), 3u);
+  EXPECT_THROW(TrcDeclaredFrames(write("other.trc", "hello\n")), IoError);
+  EXPECT_THROW(TrcDeclaredFrames((dir.path() / "absent.trc").string()), IoError);
+}
+
 TEST(Trc, AbsurdHeaderCountsOnlyWarn) {
   const TrcFile trc = ParseTrc(
       "PathFileType\t4\nNumFrames\tNumMarkers\tUnits\n1e300\t-7\tmm\nFrame#\tTime\tA\t\t\n"
@@ -152,6 +170,7 @@ TEST(TrcSamples, EverySharedTrcLoadsAndBrokenOnesFail) {
     }
     const TrcFile trc = ReadTrc(entry.path().string());
     EXPECT_GT(trc.recording.NumFrames(), 0u);
+    EXPECT_EQ(TrcDeclaredFrames(entry.path().string()), trc.recording.NumFrames());
     EXPECT_GT(trc.recording.NumPoints(), 0u);
     ++loaded;
   }

@@ -52,4 +52,9 @@ C3dFile ReadC3d(const std::string& path);
 // The same from bytes in memory; `name` stands for the file in messages.
 C3dFile ParseC3d(std::span<const std::uint8_t> bytes, const std::string& name);
 
+// The number of frames the file declares, from its header and parameter section alone (the
+// count ReadC3d takes), for planning work over many files. Throws IoError as ReadC3d does for
+// a header or parameter section that cannot be read.
+size_t C3dDeclaredFrames(const std::string& path);
+
 }  // namespace mocap

@@ -31,4 +31,8 @@ struct LoadedRecording {
 // Throws IoError naming the file, the place and the reason.
 LoadedRecording LoadRecording(const std::string& path);
 
+// The frames a file holds as its header declares them, read from the header alone for C3D and
+// TRC (BVH and points2d files are read whole): for planning work over many files. Throws IoError.
+size_t DeclaredFrames(const std::string& path);
+
 }  // namespace mocap

@@ -26,6 +26,11 @@ struct TrcFile {
 TrcFile ReadTrc(const std::string& path);
 TrcFile ParseTrc(const std::string& text, const std::string& name);
 
+// The number of frames the header's NumFrames declares (the data rows counted where it has
+// none), for planning work over many files without reading them. Throws IoError for a file that
+// cannot be opened or is not TRC.
+size_t TrcDeclaredFrames(const std::string& path);
+
 // Writes a 3-D recording as a tab-separated TRC in its own units (OpenSim's layout: the five
 // header lines, a blank line, then a row a frame; a missing marker's cells are left empty), which
 // ParseTrc reads back to the same samples. `name` goes on the first line. Throws
