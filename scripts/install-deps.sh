@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   clang libclang-rt-14-dev
   librsvg2-dev libcairo2-dev libtinyxml2-dev libxxhash-dev
+  slurm-wlm munge
 )
 
 missing=()

@@ -18,10 +18,11 @@ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOCAPTOPO_WERRO
 cmake --build build-sanitize -j"$jobs"
 # The virtual-marker floors on the two longest clips (20 recoveries of 1901 and 358 frames) and
 # the 6-marker one (40 recoveries of walk 001, 20 of the run), and the session tests that solve
-# 10-30 sessions and trials or run a batch to a SIGKILL, run only in the Release pass above: the
+# 10-30 sessions and trials, run a batch to a SIGKILL or a SIGTERM, or run it on a local Slurm
+# cluster, run only in the Release pass above: the
 # sanitizers make these solves about 15 times slower (the dance clip alone takes over 10 minutes
 # on 2 cores), and the same code is run here by the shorter session, batch and flag tests.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS=suppressions="$root/tests/lsan.supp" \
   ctest --test-dir build-sanitize -j"$jobs" --output-on-failure \
-  -E '^(VirtualMarkers\.((Dance|Kick)ClipAtOneMillimetre|SixMarkersASegmentGiveTheWalkAndTheRun)|SessionSolve\.(TheSessionFindsTheTreeItsTrialsMissAlone|MotionFittedToAllMarkersBeatsTheChainedFits)|TreeEvidence\.StillFeetAreNeverJoinedWithoutAFlag|Batch\.AKilledRunResumesToTheSameOutputs)$'
+  -E '^(VirtualMarkers\.((Dance|Kick)ClipAtOneMillimetre|SixMarkersASegmentGiveTheWalkAndTheRun)|SessionSolve\.(TheSessionFindsTheTreeItsTrialsMissAlone|MotionFittedToAllMarkersBeatsTheChainedFits)|TreeEvidence\.StillFeetAreNeverJoinedWithoutAFlag|Batch\.(AKilledRunResumesToTheSameOutputs|SigtermStopsBetweenWritesAndTheRerunResumes)|SlurmBatch\..*)$'

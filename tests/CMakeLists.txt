@@ -46,6 +46,7 @@ mocaptopo_test(app_tests app/batch_shards_test.cc app/figures_test.cc app/sessio
   app/synthetic_humanoid_test.cc)
 target_link_libraries(app_tests PRIVATE mocaptopo_app PkgConfig::FIGURE_CHECKS)
 
-mocaptopo_test(cli_tests app/batch_test.cc app/cli_test.cc)
+mocaptopo_test(cli_tests app/batch_test.cc app/cli_test.cc app/slurm_test.cc)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_tests PRIVATE MOCAPTOPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests mocaptopo)

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../mocap_io/test_files.h"
+#include "batch_archive.h"
 #include "cli_run.h"
 
 extern char** environ;
@@ -28,33 +29,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using testing_batch::Files;
+using testing_batch::MakeArchive;
+using testing_batch::ReadJson;
+using testing_batch::Untimed;
 using testing_cli::Cli;
 using testing_cli::CliRun;
-
-nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(testing_files::ReadAll(path.string())); }
-
-// An archive of `sessions` synthetic sessions (short trials), as subject folders.
-void MakeArchive(const fs::path& root, int sessions, int frames = 150) {
-  for (int s = 1; s <= sessions; ++s) {
-    const fs::path folder = root / ("subject" + std::to_string(s)) / "session1";
-    const CliRun run = Cli("-q synth session --seed " + std::to_string(s) + " --frames " + std::to_string(frames) +
-                           " -o " + folder.string());
-    ASSERT_EQ(run.exit_code, 0) << run.out;
-  }
-}
-
-// Every file under a folder, relative, with its bytes; the files that hold timings left out.
-std::map<std::string, std::string> Files(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (!entry.is_regular_file()) continue;
-    const std::string name = entry.path().filename().string();
-    const std::string relative = entry.path().lexically_relative(root).generic_string();
-    const bool timed = name == "summary.json" || name == "summary.csv" || name == "batch.json" || name == "batch.log";
-    files[relative] = timed ? "" : testing_files::ReadAll(entry.path().string());
-  }
-  return files;
-}
 
 std::map<std::string, std::string> Statuses(const nlohmann::json& summary) {
   std::map<std::string, std::string> statuses;
@@ -209,13 +189,6 @@ TEST(Batch, AKilledRunResumesToTheSameOutputs) {
   }
 }
 
-// The summary's rows without their timings.
-nlohmann::json Untimed(nlohmann::json summary) {
-  for (auto& s : summary["sessions"]) s.erase("seconds");
-  for (auto& t : summary["trials"]) t.erase("seconds");
-  return summary;
-}
-
 // Every shard run, then --merge: the same summary and session files as one run; shards/ besides.
 TEST(Batch, ShardsMergedGiveWhatOneRunGives) {
   testing_files::ScratchDir dir;
@@ -242,9 +215,7 @@ TEST(Batch, ShardsMergedGiveWhatOneRunGives) {
   const CliRun merged = Cli("batch " + archive.string() + " -o " + out.string() + " --merge");
   ASSERT_EQ(merged.exit_code, 0) << merged.out;
   EXPECT_EQ(Untimed(ReadJson(out / "summary.json")), Untimed(ReadJson(reference / "summary.json")));
-  std::map<std::string, std::string> files = Files(out);
-  for (auto it = files.begin(); it != files.end();) it = it->first.rfind("shards/", 0) == 0 ? files.erase(it) : std::next(it);
-  EXPECT_EQ(files, Files(reference));
+  EXPECT_EQ(Files(out, {"shards"}), Files(reference));
   // A second sharded run reuses its sessions, as one run would.
   const CliRun again = Cli("batch " + archive.string() + " -o " + out.string() + " --shard 1/3");
   ASSERT_EQ(again.exit_code, 0) << again.out;

@@ -14,8 +14,9 @@ struct CliRun {
   std::string out;  // stdout and stderr together
 };
 
-inline CliRun Cli(const std::string& args) {
-  const std::string command = std::string(MOCAPTOPO_CLI) + " " + args + " 2>&1";
+// A shell command's exit code and its stdout and stderr together.
+inline CliRun Shell(const std::string& command_line) {
+  const std::string command = "{ " + command_line + "\n} 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   std::array<char, 4096> buffer;
@@ -23,5 +24,7 @@ inline CliRun Cli(const std::string& args) {
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+inline CliRun Cli(const std::string& args) { return Shell(std::string(MOCAPTOPO_CLI) + " " + args); }
 
 }  // namespace testing_cli
