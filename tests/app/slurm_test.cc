@@ -112,15 +112,21 @@ TEST(SlurmBatch, ArrayThenMergeEqualsOneBatchAndACancelledTaskResumes) {
   EXPECT_EQ(Files(out, {"shards", "slurm"}), Files(reference));
   for (int task = 0; task < 3; ++task) EXPECT_TRUE(fs::is_regular_file(out / "shards" / (std::to_string(task) + "-of-3.json")));
 
-  // Task 1 cancelled as soon as it runs: its shard has no results, the others do.
+  // Task 1 cancelled mid-run: once its first session is done (its log says so), while it solves
+  // its second. Its shard has no results; the others do.
   const fs::path cancelled = dir.path() / "cancelled";
   const auto [array2, merge2] = cluster.Submit(archive, cancelled, 3);
   const std::string task1 = array2 + "_1";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (cluster.State(task1) != "RUNNING" && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const fs::path log = cancelled / "slurm" / ("batch-" + task1 + ".log");
+  const auto first_done = [&] {
+    return fs::exists(log) && testing_files::ReadAll(log.string()).find("[1/2] session") != std::string::npos;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
+  while (!first_done() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  ASSERT_EQ(cluster.State(task1), "RUNNING");
+  ASSERT_TRUE(first_done()) << cluster.Run("cat " + cancelled.string() + "/slurm/*.log").out;
+  ASSERT_EQ(cluster.State(task1), "RUNNING") << "task 1 ended before it could be cancelled";
   ASSERT_EQ(cluster.Run("scancel " + task1).exit_code, 0);
   EXPECT_EQ(cluster.AwaitEnd(task1), "CANCELLED");
   EXPECT_EQ(cluster.AwaitEnd(merge2), "FAILED") << "the merge should exit 4 with a shard missing";
@@ -133,7 +139,8 @@ TEST(SlurmBatch, ArrayThenMergeEqualsOneBatchAndACancelledTaskResumes) {
   EXPECT_GE(missing, 1);
   ExpectNoTemporaries(cancelled);
 
-  // Submitted again: shards 0 and 2 reuse everything, shard 1 runs; the whole equals one batch.
+  // Submitted again: shards 0 and 2 reuse everything, shard 1 its finished session, and only the
+  // session it was solving is solved; the whole equals one batch.
   const auto [array3, merge3] = cluster.Submit(archive, cancelled, 3);
   ASSERT_EQ(cluster.AwaitEnd(merge3), "COMPLETED") << cluster.Run("cat " + cancelled.string() + "/slurm/*.log").out;
   const nlohmann::json resumed = ReadJson(cancelled / "summary.json");
@@ -147,7 +154,7 @@ TEST(SlurmBatch, ArrayThenMergeEqualsOneBatchAndACancelledTaskResumes) {
     if (s["status"] == "reused") s["status"] = "ok";
   }
   EXPECT_EQ(untimed, one_run);
-  EXPECT_GE(reused, 4) << "the shards that had finished were solved again";
+  EXPECT_EQ(reused, 4 * 4) << "of 5 sessions of 4 trials, all but the one cancelled mid-solve are reused";
   EXPECT_EQ(Files(cancelled, {"shards", "slurm"}), Files(reference));
   ExpectNoTemporaries(cancelled);
 }
