@@ -3,6 +3,7 @@
 add_library(mocaptopo_app STATIC
   batch.cc
   batch_command.cc
+  convert_command.cc
   eval_command.cc
   figures.cc
   graphviz_dot.cc

@@ -21,5 +21,6 @@ void AddInfoCommand(CLI::App& cli, int* exit_code);
 void AddSkeletonCommand(CLI::App& cli, int* exit_code);
 void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code);
 void AddBatchCommand(CLI::App& cli, int* exit_code);
+void AddConvertCommand(CLI::App& cli, int* exit_code);
 
 }  // namespace app

@@ -9,8 +9,8 @@
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
 #include "mocap_io/points2d.h"
+#include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
-#include "mocap_io/trc.h"
 #include "synthetic_humanoid.h"
 #include "synthetic_session.h"
 #include "topology_json.h"
@@ -27,6 +27,7 @@ struct SynthArgs {
   std::string map, bvh;
   double missing = VirtualMarkerOptions{}.missing;
   int markers = VirtualMarkerOptions{}.markers_per_segment;
+  bool c3d = false;  // session: trials as C3D instead of TRC
 };
 
 mocap::Points2d ToPoints2d(const topo::SyntheticRecording& rec) {
@@ -74,7 +75,7 @@ int RunSynthHumanoid(const SynthArgs& args) {
     if (j.parent >= 0) truth.emplace_back(joints[j.parent].name, j.name);
   }
   try {
-    mocap::WriteFileAtomically(args.output, [&](std::ostream& out) { mocap::WriteTrc(out, set.recording, args.output); });
+    mocap::WriteMarkerFile(args.output, set.recording);
     if (!args.map.empty()) {
       mocap::WriteFileAtomically(args.map, [&](std::ostream& out) { mocap::WriteSegmentMap(out, set.map); });
     }
@@ -104,8 +105,7 @@ int RunSynthSession(const SynthArgs& args) {
     std::filesystem::create_directories(dir, error);
     if (error) throw mocap::IoError(args.output, "", "cannot create the folder: " + error.message());
     for (const SyntheticTrial& trial : session.trials) {
-      const std::string trc = (dir / (trial.name + ".trc")).string();
-      mocap::WriteFileAtomically(trc, [&](std::ostream& out) { mocap::WriteTrc(out, trial.markers.recording, trc); });
+      mocap::WriteMarkerFile((dir / (trial.name + (args.c3d ? ".c3d" : ".trc"))).string(), trial.markers.recording);
       mocap::WriteFileAtomically((dir / (trial.name + ".clip.bvh")).string(),
                                  [&](std::ostream& out) { mocap::WriteBvh(out, trial.clip); });
     }
@@ -201,7 +201,10 @@ void AddSynthCommand(CLI::App& cli, int* exit_code) {
       ->check(CLI::IsMember({"chain3", "torso5", "random", "humanoid", "session"}));
   cmd->add_option("--seed", args->seed, "Random seed: the same seed gives the same file")
       ->capture_default_str();
-  cmd->add_option("-o,--output", args->output, "File to write: points2d CSV, TRC for humanoid, a folder for session")->required();
+  cmd->add_option("-o,--output", args->output,
+                  "File to write: points2d CSV; for humanoid a .trc or .c3d (by its extension); a folder for session")
+      ->required();
+  cmd->add_flag("--c3d", args->c3d, "session: write the trials as C3D instead of TRC");
   cmd->add_option("--truth", args->truth,
                   R"(Also write the true tree as {"edges": [{"parent": a, "child": b}, ...]})");
   cmd->add_option("--segments", args->preset.num_segments, "Segments of a random body")

@@ -4,6 +4,7 @@ add_library(mocap_io
   src/atomic_file.cc
   src/bvh.cc
   src/c3d.cc
+  src/c3d_writer.cc
   src/io_error.cc
   src/points2d.cc
   src/segment_map.cc

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "mocap_io/atomic_file.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
 #include "mocap_io/points2d.h"
@@ -79,6 +80,23 @@ LoadedRecording LoadRecording(const std::string& path) {
     }
   }
   return loaded;
+}
+
+void WriteMarkerFile(const std::string& path, const MarkerRecording& recording) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension != ".c3d" && extension != ".trc") {
+    throw IoError(path, "", "cannot write markers as '" + extension + "': use .c3d or .trc");
+  }
+  if (recording.dims != 3) throw IoError(path, "", "C3D and TRC hold 3-D markers; this recording is 2-D");
+  WriteFileAtomically(path, [&](std::ostream& out) {
+    if (extension == ".c3d") {
+      WriteC3d(out, recording);
+    } else {
+      WriteTrc(out, recording, std::filesystem::path(path).filename().string());
+    }
+  });
 }
 
 size_t DeclaredFrames(const std::string& path) {

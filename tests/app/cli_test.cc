@@ -230,6 +230,54 @@ TEST(CliInfo, BrokenFilesFailWithTheFileInTheMessage) {
   EXPECT_NE(out_of_range.out.find("out of range"), std::string::npos);
 }
 
+// TRC to C3D and back: what info reports of each is the same recording (labels, frames, rate,
+// first frame, coordinates of a frame within 0.001 mm).
+TEST(CliConvert, TrcToC3dAndBackKeepTheRecording) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::string trc = (shared / "samples/trc/MOTEK/ballet_reduced.trc").string();
+  const std::string c3d = dir.File("ballet.c3d"), back = dir.File("ballet.trc");
+  ASSERT_EQ(Cli("-q convert " + trc + " " + c3d).exit_code, 0);
+  ASSERT_EQ(Cli("-q convert " + c3d + " " + back).exit_code, 0);
+  std::vector<nlohmann::json> infos;
+  for (const std::string& file : {trc, c3d, back}) {
+    const CliRun run = Cli("-q info --json --frame 3 " + file);
+    ASSERT_EQ(run.exit_code, 0) << run.out;
+    infos.push_back(nlohmann::json::parse(run.out));
+  }
+  EXPECT_EQ(infos[1]["format"], "C3D");
+  for (const size_t k : {1u, 2u}) {
+    SCOPED_TRACE(k);
+    for (const char* field : {"frames", "points", "rate", "first_frame", "labels"}) {
+      EXPECT_EQ(infos[k][field], infos[0][field]) << field;
+    }
+    ASSERT_EQ(infos[k]["xyz"].size(), infos[0]["xyz"].size());
+    for (size_t p = 0; p < infos[0]["xyz"].size(); ++p) {
+      ASSERT_EQ(infos[k]["xyz"][p].is_null(), infos[0]["xyz"][p].is_null()) << p;
+      if (infos[0]["xyz"][p].is_null()) continue;
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_NEAR(infos[k]["xyz"][p][axis].get<double>(), infos[0]["xyz"][p][axis].get<double>(), 1e-3);
+      }
+    }
+  }
+}
+
+TEST(CliConvert, BadInputOrOutputFailsAndWritesNothing) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::string trc = (shared / "samples/trc/MOTEK/ballet_reduced.trc").string();
+  const CliRun extension = Cli("convert " + trc + " " + dir.File("out.obj"));
+  EXPECT_EQ(extension.exit_code, 1);
+  EXPECT_NE(extension.out.find("use .c3d or .trc"), std::string::npos) << extension.out;
+  const CliRun broken = Cli("convert " + (shared / "samples/trc/Truncated.trc").string() + " " + dir.File("out.c3d"));
+  EXPECT_EQ(broken.exit_code, 1);
+  EXPECT_NE(broken.out.find("Truncated.trc"), std::string::npos) << broken.out;
+  const CliRun bvh = Cli("convert " + (shared / "samples/cmu/01_01.bvh").string() + " " + dir.File("out.c3d"));
+  EXPECT_EQ(bvh.exit_code, 1);
+  EXPECT_NE(bvh.out.find("marker recordings"), std::string::npos) << bvh.out;
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
 }  // namespace
 
 namespace {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <ostream>
 #include <span>
 #include <string>
 #include <vector>
@@ -51,6 +52,15 @@ C3dFile ReadC3d(const std::string& path);
 
 // The same from bytes in memory; `name` stands for the file in messages.
 C3dFile ParseC3d(std::span<const std::uint8_t> bytes, const std::string& name);
+
+// Writes a 3-D recording as C3D to the c3d.org specification: Intel byte order, float data, a
+// complete POINT group (USED, SCALE, RATE, DATA_START, FRAMES, UNITS, LABELS and DESCRIPTIONS,
+// then LABELS2... past 255 points), ANALOG with no channels, and TRIAL:ACTUAL_START_FIELD /
+// ACTUAL_END_FIELD so that more than 65535 frames are counted; coordinates in the recording's
+// units, a missing point's residual -1. ReadC3d reads it back to the same labels, rate, first
+// frame and samples (to float precision). Throws std::invalid_argument for a 2-D recording or
+// more than 65535 points.
+void WriteC3d(std::ostream& out, const MarkerRecording& recording);
 
 // The number of frames the file declares, from its header and parameter section alone (the
 // count ReadC3d takes), for planning work over many files. Throws IoError as ReadC3d does for

@@ -31,6 +31,11 @@ struct LoadedRecording {
 // Throws IoError naming the file, the place and the reason.
 LoadedRecording LoadRecording(const std::string& path);
 
+// Writes a 3-D recording as C3D or TRC, by the path's extension (.c3d or .trc, any case),
+// atomically. Throws IoError naming the path for another extension, a 2-D recording or a file
+// that cannot be written.
+void WriteMarkerFile(const std::string& path, const MarkerRecording& recording);
+
 // The frames a file holds as its header declares them, read from the header alone for C3D and
 // TRC (BVH and points2d files are read whole): for planning work over many files. Throws IoError.
 size_t DeclaredFrames(const std::string& path);
