@@ -24,7 +24,7 @@ namespace {
 
 struct SkeletonArgs {
   std::vector<std::string> inputs;
-  std::string output, json, gltf, figures, dot;
+  std::string output, json, exported, figures, dot;
   SolveArgs solve;
 };
 
@@ -93,8 +93,8 @@ void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
 int RunSkeleton(const SkeletonArgs& args) {
   const auto started = std::chrono::steady_clock::now();
   const bool session = args.inputs.size() > 1;
-  if (session && !args.gltf.empty()) {
-    spdlog::error("--gltf takes one input; a session's trials are written as BVH into the -o folder");
+  if (session && !args.exported.empty()) {
+    spdlog::error("--export takes one input; a session's trials are written as BVH into the -o folder");
     return kExitUsage;
   }
   std::vector<pipeline::Trial> trials;
@@ -113,7 +113,7 @@ int RunSkeleton(const SkeletonArgs& args) {
     for (const std::string& path : {args.json, args.dot}) {
       if (!path.empty()) mocap::CheckWritable(path);
     }
-    if (!args.gltf.empty()) mocap::CheckExportable(args.gltf);
+    if (!args.exported.empty()) mocap::CheckExportable(args.exported);
     if (!args.figures.empty()) CheckFiguresDirectory(args.figures);
     map = ReadSegmentMapArgs(args.solve);
     const std::vector<std::string> names = TrialNames(args.inputs);
@@ -158,7 +158,7 @@ int RunSkeleton(const SkeletonArgs& args) {
     } else {
       const mocap::Skeleton bvh = solution.TrialBvh(0);
       mocap::WriteFileAtomically(args.output, [&](std::ostream& out) { mocap::WriteBvh(out, bvh); });
-      if (!args.gltf.empty()) mocap::ExportSkeleton(bvh, args.gltf);
+      if (!args.exported.empty()) mocap::ExportSkeleton(bvh, args.exported);
     }
     if (!args.json.empty()) WriteJson(args.json, report);
     if (!args.dot.empty()) WriteDot(args.dot, topology);
@@ -210,8 +210,11 @@ void AddSkeletonCommand(CLI::App& cli, int* exit_code) {
                   "centre and confidence (margin over the best replacing edge), per-segment model "
                   "and fit RMS in mm, and per trial its fit to the skeleton (\"trials\"); a "
                   "session's is also written as skeleton.json in its folder");
-  cmd->add_option("--gltf", args->gltf,
-                  "Also write the skeleton and motion as glTF 2.0 (.gltf/.glb) or Collada (.dae); one input only");
+  cmd->add_option("--export,--gltf", args->exported,
+                  "Also write the skeleton and its motion with a skinned bone mesh, for viewers, game engines and "
+                  "DCC tools, by the extension: .glb / .gltf (glTF 2.0), .dae (Collada) or .fbx (ASCII FBX 7.4); "
+                  "one input only")
+      ->type_name("OUT.glb|.gltf|.dae|.fbx");
   cmd->add_option("--figures", args->figures,
                   "Write mi.svg/png (the weight matrix), tree.svg/png (the tree) and frames.svg/png "
                   "(the skeleton over the first trial's markers at three frames, in the --view plane) here");

@@ -12,6 +12,10 @@ packages=(
   slurm-wlm munge
 )
 
+# node and npm run the tests' real glTF clients (tests/js): Debian's, unless the machine has them.
+command -v node >/dev/null || packages+=(nodejs)
+command -v npm >/dev/null || packages+=(npm)
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -7,6 +7,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 jobs=$(nproc)
 bash scripts/install-deps.sh
+# The glTF validator and three.js, at the versions tests/js/package-lock.json pins.
+npm ci --prefix tests/js --no-audit --no-fund
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMOCAPTOPO_WERROR=ON
 cmake --build build -j"$jobs"

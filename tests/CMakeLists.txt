@@ -34,6 +34,7 @@ mocaptopo_test(mocap_io_tests
   mocap_io/bvh_test.cc
   mocap_io/c3d_reference_test.cc
   mocap_io/c3d_test.cc
+  mocap_io/c3d_writer_test.cc
   mocap_io/points2d_test.cc
   mocap_io/segment_map_test.cc
   mocap_io/trc_test.cc
@@ -46,7 +47,7 @@ mocaptopo_test(app_tests app/batch_shards_test.cc app/figures_test.cc app/sessio
   app/synthetic_humanoid_test.cc)
 target_link_libraries(app_tests PRIVATE mocaptopo_app PkgConfig::FIGURE_CHECKS)
 
-mocaptopo_test(cli_tests app/batch_test.cc app/cli_test.cc app/slurm_test.cc)
+mocaptopo_test(cli_tests app/batch_test.cc app/cli_test.cc app/gltf_clients_test.cc app/slurm_test.cc)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE MOCAPTOPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests mocaptopo)

@@ -1,6 +1,7 @@
 #include "mocap_io/assimp_bridge.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -81,11 +82,106 @@ std::string ExportFormat(const std::string& path) {
   const std::string format = extension == ".gltf" ? "gltf2"
                              : extension == ".glb" ? "glb2"
                              : extension == ".dae" ? "collada"
+                             // ASCII FBX: the binary writer of Debian's assimp (5.2.5) leaves out
+                             // the records' null terminators (assimp issue 4686), and no reader,
+                             // assimp's own included, takes what it writes (pinned by a test).
+                             : extension == ".fbx" ? "fbxa"
                                                    : "";
   if (format.empty()) {
-    throw IoError(path, "", "unknown export format '" + extension + "' (use .gltf, .glb or .dae)");
+    throw IoError(path, "", "unknown export format '" + extension + "' (use .gltf, .glb, .dae or .fbx)");
   }
   return format;
+}
+
+// A thin bone shape from `from` to `to` (an octahedron, widest a fifth of the way along, its width
+// a tenth of its length), as 8 flat triangles: 24 vertices with their face normals.
+void AppendBoneShape(const Eigen::Vector3d& from, const Eigen::Vector3d& to, std::vector<Eigen::Vector3d>& vertices,
+                     std::vector<Eigen::Vector3d>& normals) {
+  const Eigen::Vector3d axis = to - from;
+  const double length = axis.norm();
+  const Eigen::Vector3d along = axis / length;
+  // Two directions across the bone.
+  const Eigen::Vector3d helper = std::abs(along.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d u = along.cross(helper).normalized(), v = along.cross(u);
+  const Eigen::Vector3d middle = from + 0.2 * axis;
+  const double radius = 0.1 * length;
+  const Eigen::Vector3d ring[4] = {middle + radius * u, middle + radius * v, middle - radius * u, middle - radius * v};
+  const auto triangle = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    for (const auto* p : {&a, &b, &c}) {
+      vertices.push_back(*p);
+      normals.push_back(n);
+    }
+  };
+  for (int k = 0; k < 4; ++k) {
+    triangle(from, ring[(k + 1) % 4], ring[k]);
+    triangle(to, ring[k], ring[(k + 1) % 4]);
+  }
+}
+
+// The skeleton's rest pose as a skinned mesh: one bone shape for each segment a joint carries
+// (towards each child and its end site; a small one at a joint with neither), bound wholly to
+// that joint, so that a viewer shows the skeleton moving. Returned with its bones: one a joint,
+// its offset matrix the inverse of the joint's rest (bind) transform.
+aiMesh* BoneMesh(const Skeleton& skeleton) {
+  const size_t n = skeleton.joints.size();
+  std::vector<Eigen::Vector3d> rest(n);  // rest positions: offsets summed, no rotation
+  std::vector<std::vector<Eigen::Vector3d>> targets(n);
+  double total = 0.0;
+  for (size_t j = 0; j < n; ++j) {
+    const int parent = skeleton.joints[j].parent;
+    rest[j] = skeleton.joints[j].offset + (parent >= 0 ? rest[static_cast<size_t>(parent)] : Eigen::Vector3d::Zero());
+    if (parent >= 0 && skeleton.joints[j].offset.norm() > 0) {
+      targets[static_cast<size_t>(parent)].push_back(skeleton.joints[j].offset);
+      total += skeleton.joints[j].offset.norm();
+    }
+    if (skeleton.joints[j].end_site && skeleton.joints[j].end_site->norm() > 0) {
+      targets[j].push_back(*skeleton.joints[j].end_site);
+    }
+  }
+  const double small = n > 1 && total > 0 ? 0.2 * total / static_cast<double>(n - 1) : 1.0;
+  std::vector<Eigen::Vector3d> vertices, normals;
+  std::vector<std::pair<unsigned, unsigned>> ranges(n);  // per joint: its first vertex and count
+  for (size_t j = 0; j < n; ++j) {
+    if (targets[j].empty()) targets[j].push_back(Eigen::Vector3d(0, small, 0));
+    const auto first = static_cast<unsigned>(vertices.size());
+    for (const auto& t : targets[j]) AppendBoneShape(rest[j], rest[j] + t, vertices, normals);
+    ranges[j] = {first, static_cast<unsigned>(vertices.size()) - first};
+  }
+  auto* mesh = new aiMesh();
+  mesh->mName = "bones";
+  mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  mesh->mMaterialIndex = 0;
+  mesh->mNumVertices = static_cast<unsigned>(vertices.size());
+  mesh->mVertices = new aiVector3D[vertices.size()];
+  mesh->mNormals = new aiVector3D[vertices.size()];
+  for (size_t k = 0; k < vertices.size(); ++k) {
+    mesh->mVertices[k] = aiVector3D(static_cast<ai_real>(vertices[k].x()), static_cast<ai_real>(vertices[k].y()),
+                                    static_cast<ai_real>(vertices[k].z()));
+    mesh->mNormals[k] = aiVector3D(static_cast<ai_real>(normals[k].x()), static_cast<ai_real>(normals[k].y()),
+                                   static_cast<ai_real>(normals[k].z()));
+  }
+  mesh->mNumFaces = mesh->mNumVertices / 3;
+  mesh->mFaces = new aiFace[mesh->mNumFaces];
+  for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+    mesh->mFaces[f].mNumIndices = 3;
+    mesh->mFaces[f].mIndices = new unsigned[3]{3 * f, 3 * f + 1, 3 * f + 2};
+  }
+  mesh->mNumBones = static_cast<unsigned>(n);
+  mesh->mBones = new aiBone*[n];
+  for (size_t j = 0; j < n; ++j) {
+    auto* bone = new aiBone();
+    bone->mName = skeleton.joints[j].name;
+    bone->mOffsetMatrix = aiMatrix4x4();  // the inverse of the rest transform, a translation
+    bone->mOffsetMatrix.a4 = static_cast<ai_real>(-rest[j].x());
+    bone->mOffsetMatrix.b4 = static_cast<ai_real>(-rest[j].y());
+    bone->mOffsetMatrix.c4 = static_cast<ai_real>(-rest[j].z());
+    bone->mNumWeights = ranges[j].second;
+    bone->mWeights = new aiVertexWeight[ranges[j].second];
+    for (unsigned k = 0; k < ranges[j].second; ++k) bone->mWeights[k] = aiVertexWeight(ranges[j].first + k, 1.0f);
+    mesh->mBones[j] = bone;
+  }
+  return mesh;
 }
 
 }  // namespace
@@ -149,16 +245,37 @@ Skeleton ImportSkeleton(const std::string& path) {
   visit(scene->mRootNode, -1, false, Eigen::Isometry3d::Identity());
   if (skeleton.joints.empty()) throw IoError(path, "", "the scene has no joints to animate");
 
-  // Sample at the keys of the channel with the most of them.
-  std::vector<double> times{0.0};
+  // Sample every frame: at the keys' commonest spacing, from the first key to the last. A reader
+  // may add keys between frames (assimp's FBX reader adds one where an Euler angle wraps), so the
+  // keys of the channel with the most of them are not the frames.
+  double first_key = 0.0, last_key = 0.0;
+  std::map<long long, size_t> spacings;  // in millionths of a tick
+  bool any_key = false;
   for (const auto& [name, channel] : channels) {
-    std::vector<double> keys;
-    for (unsigned k = 0; k < channel->mNumRotationKeys; ++k) keys.push_back(channel->mRotationKeys[k].mTime);
-    if (channel->mNumPositionKeys > keys.size()) {
-      keys.clear();
-      for (unsigned k = 0; k < channel->mNumPositionKeys; ++k) keys.push_back(channel->mPositionKeys[k].mTime);
+    const auto add = [&](double time, double previous, bool has_previous) {
+      first_key = any_key ? std::min(first_key, time) : time;
+      last_key = any_key ? std::max(last_key, time) : time;
+      any_key = true;
+      if (has_previous && time > previous) ++spacings[std::llround((time - previous) * 1e6)];
+    };
+    for (unsigned k = 0; k < channel->mNumRotationKeys; ++k) {
+      add(channel->mRotationKeys[k].mTime, k ? channel->mRotationKeys[k - 1].mTime : 0.0, k > 0);
     }
-    if (keys.size() > times.size()) times = keys;
+    for (unsigned k = 0; k < channel->mNumPositionKeys; ++k) {
+      add(channel->mPositionKeys[k].mTime, k ? channel->mPositionKeys[k - 1].mTime : 0.0, k > 0);
+    }
+  }
+  std::vector<double> times{first_key};
+  if (!spacings.empty()) {
+    const auto commonest = std::max_element(spacings.begin(), spacings.end(),
+                                            [](const auto& a, const auto& b) { return a.second < b.second; });
+    // The span over the whole number of such steps in it: the frames, without the rounding.
+    const auto steps = static_cast<size_t>(
+        std::max(1LL, std::llround((last_key - first_key) / (static_cast<double>(commonest->first) * 1e-6))));
+    times.resize(steps + 1);
+    for (size_t k = 0; k <= steps; ++k) {
+      times[k] = first_key + (last_key - first_key) * static_cast<double>(k) / static_cast<double>(steps);
+    }
   }
   const double ticks = animation && animation->mTicksPerSecond > 0 ? animation->mTicksPerSecond : 25.0;
   skeleton.num_frames = times.size();
@@ -208,8 +325,22 @@ void ExportSkeleton(const Skeleton& skeleton, const std::string& path) {
       kids[k]->mParent = parent;
     }
   };
+  // The skinned bone mesh on the scene's root node (a skinned mesh's node should have no parent
+  // transform, which glTF would ignore), with one plain material (readers such as assimp's own
+  // refuse a mesh without one).
+  scene->mRootNode->mNumMeshes = 1;
+  scene->mRootNode->mMeshes = new unsigned[1]{0};
   attach(scene->mRootNode, children.back());
   for (size_t j = 0; j < skeleton.joints.size(); ++j) attach(nodes[j], children[j]);
+  scene->mNumMeshes = 1;
+  scene->mMeshes = new aiMesh*[1]{BoneMesh(skeleton)};
+  auto* material = new aiMaterial();
+  const aiString material_name("bone");
+  material->AddProperty(&material_name, AI_MATKEY_NAME);
+  const aiColor4D grey(0.8f, 0.8f, 0.8f, 1.0f);
+  material->AddProperty(&grey, 1, AI_MATKEY_COLOR_DIFFUSE);
+  scene->mNumMaterials = 1;
+  scene->mMaterials = new aiMaterial*[1]{material};
 
   // One animation, a key a frame for every joint; time in seconds (one tick a second), which
   // the Collada exporter writes as it is and the glTF one divides by the tick rate.
@@ -247,6 +378,15 @@ void ExportSkeleton(const Skeleton& skeleton, const std::string& path) {
   }
   scene->mNumAnimations = 1;
   scene->mAnimations = new aiAnimation*[1]{animation};
+  if (format == "fbxa") {
+    // assimp's FBX writer turns the duration into the stack's LocalStop in whole seconds (its
+    // reader then drops the keys past it): with none, every key is kept. And it takes the frame
+    // rate from the scene's TimeMode (14: custom, at CustomFrameRate), 24 a second otherwise.
+    animation->mDuration = 0.0;
+    scene->mMetaData = aiMetadata::Alloc(2);
+    scene->mMetaData->Set(0, "TimeMode", static_cast<int32_t>(14));
+    scene->mMetaData->Set(1, "CustomFrameRate", 1.0 / frame_time);
+  }
 
   // Export into a fresh directory beside the target (a .gltf brings its .bin), then move the
   // files into place.

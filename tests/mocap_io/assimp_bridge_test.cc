@@ -67,11 +67,13 @@ TEST_P(AssimpSamples, OurBvhFilesReadBackInAssimp) {
   EXPECT_LT(WorstJointDistance(ours, theirs), 1e-3);
 }
 
-TEST_P(AssimpSamples, GltfAndColladaExportsKeepHierarchyAndMotion) {
+// Every export format read back by assimp: the same joints, frames and motion, and the skinned
+// bone mesh (one bone a joint, every vertex bound) that makes viewers show a skeleton.
+TEST_P(AssimpSamples, ExportsKeepHierarchyMotionAndTheSkin) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;
   const Skeleton ours = ReadBvh((shared / "samples" / GetParam()).string());
-  for (const char* name : {"out.gltf", "out.glb", "out.dae"}) {
+  for (const char* name : {"out.gltf", "out.glb", "out.dae", "out.fbx"}) {
     SCOPED_TRACE(name);
     ExportSkeleton(ours, dir.File(name));
     const Skeleton back = ImportSkeleton(dir.File(name));
@@ -79,11 +81,27 @@ TEST_P(AssimpSamples, GltfAndColladaExportsKeepHierarchyAndMotion) {
     EXPECT_EQ(back.num_frames, ours.num_frames);
     EXPECT_NEAR(back.frame_time, ours.frame_time, 1e-4);
     EXPECT_LT(WorstJointDistance(ours, back), 1e-2);
+    Assimp::Importer importer;
+    const aiScene* scene = importer.ReadFile(dir.File(name), 0);
+    ASSERT_NE(scene, nullptr) << importer.GetErrorString();
+    ASSERT_EQ(scene->mNumMeshes, 1u);
+    const aiMesh* mesh = scene->mMeshes[0];
+    EXPECT_GT(mesh->mNumFaces, 0u);
+    std::set<std::string> bones;
+    size_t weights = 0;
+    for (unsigned b = 0; b < mesh->mNumBones; ++b) {
+      bones.insert(mesh->mBones[b]->mName.C_Str());
+      for (unsigned w = 0; w < mesh->mBones[b]->mNumWeights; ++w) weights += mesh->mBones[b]->mWeights[w].mWeight > 0.5f;
+    }
+    std::set<std::string> joints;
+    for (const auto& j : ours.joints) joints.insert(j.name);
+    EXPECT_EQ(bones, joints);
+    EXPECT_EQ(weights, mesh->mNumVertices);
   }
   // Only the files asked for (and the .gltf's buffer) are left: no staging directory.
   std::set<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) names.insert(e.path().filename().string());
-  EXPECT_EQ(names, (std::set<std::string>{"out.gltf", "out.bin", "out.glb", "out.dae"}));
+  EXPECT_EQ(names, (std::set<std::string>{"out.gltf", "out.bin", "out.glb", "out.dae", "out.fbx"}));
 }
 
 INSTANTIATE_TEST_SUITE_P(Clips, AssimpSamples,
@@ -122,6 +140,22 @@ TEST(Assimp, FbxImportGivesTheHierarchyAndPose) {
   }
 }
 
+// Why .fbx is written as ASCII FBX: the binary FBX that Debian's assimp writes cannot be read,
+// not even by assimp. Should a later assimp mend it, this fails, and .fbx can become binary FBX
+// (which Blender's importer needs).
+TEST(Assimp, BinaryFbxFromThisAssimpDoesNotReadBack) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile((shared / "samples/bvh/bandai/dataset-1_run_normal_001.bvh").string(), 0);
+  ASSERT_NE(scene, nullptr);
+  Assimp::Exporter exporter;
+  ASSERT_EQ(exporter.Export(scene, "fbx", dir.File("binary.fbx")), AI_SUCCESS) << exporter.GetErrorString();
+  Assimp::Importer reader;
+  EXPECT_EQ(reader.ReadFile(dir.File("binary.fbx"), 0), nullptr);
+  EXPECT_NE(std::string(reader.GetErrorString()).find("FBX-Tokenize"), std::string::npos) << reader.GetErrorString();
+}
+
 TEST(Assimp, UnreadableFileIsAnIoError) {
   testing_files::ScratchDir dir;
   EXPECT_THROW(ImportSkeleton(dir.Write("junk.bvh", "not a bvh")), IoError);
@@ -136,9 +170,9 @@ TEST(Assimp, UnknownExportExtensionIsAnIoError) {
 // What ExportSkeleton would refuse, refused beforehand, and nothing written for what it takes.
 TEST(Assimp, CheckExportableRefusesWhatExportWouldAndWritesNothing) {
   testing_files::ScratchDir dir;
-  EXPECT_THROW(CheckExportable(dir.File("x.fbx")), IoError);
+  EXPECT_THROW(CheckExportable(dir.File("x.obj")), IoError);
   EXPECT_THROW(CheckExportable("/nonexistent-dir/x.gltf"), IoError);
-  for (const char* name : {"x.gltf", "x.glb", "x.dae"}) EXPECT_NO_THROW(CheckExportable(dir.File(name))) << name;
+  for (const char* name : {"x.gltf", "x.glb", "x.dae", "x.fbx"}) EXPECT_NO_THROW(CheckExportable(dir.File(name))) << name;
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
