@@ -18,6 +18,8 @@
 #include "mocap_io/atomic_file.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
+#include "mocap_io/recording_file.h"
+#include "mocap_io/segment_map.h"
 #include "topology_json.h"
 #include "session_experiment.h"
 #include "virtual_markers.h"
@@ -28,6 +30,7 @@ namespace {
 struct VirtualArgs {
   std::vector<std::string> clips;
   std::string clip, json;
+  std::string markers_out;  // one clip: the first seed's markers, as C3D or TRC
   bool alone = false;
   int seeds = 20;
   int first_seed = 1;
@@ -39,6 +42,11 @@ std::string Join(const std::vector<std::string>& items) {
   std::string joined;
   for (const auto& item : items) joined += (joined.empty() ? "" : ", ") + item;
   return joined;
+}
+
+// Where --write-markers puts the markers' segment map: beside them, as NAME.segments.json.
+std::string MarkersMapPath(const std::string& markers) {
+  return std::filesystem::path(markers).replace_extension(".segments.json").string();
 }
 
 // Writes the --json report; the exit code.
@@ -239,6 +247,10 @@ int RunVirtualMarkers(const VirtualArgs& args) {
   mocap::Skeleton clip;
   try {
     if (!args.json.empty()) mocap::CheckWritable(args.json);  // before the long work, not after
+    if (!args.markers_out.empty()) {
+      mocap::CheckWritable(args.markers_out);
+      mocap::CheckWritable(MarkersMapPath(args.markers_out));
+    }
     clip = mocap::ReadBvh(args.clip);
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());
@@ -255,6 +267,17 @@ int RunVirtualMarkers(const VirtualArgs& args) {
     const VirtualMarkerSet set =
         MakeVirtualMarkers(clip, args.options, static_cast<std::uint64_t>(args.first_seed + seed - 1));
     if (seed == 1) spdlog::info("{}: {:.4g} mm a unit (its hips taken to stand 0.9 m high)", args.clip, set.mm_per_unit);
+    if (seed == 1 && !args.markers_out.empty()) {
+      try {
+        mocap::WriteMarkerFile(args.markers_out, set.recording);
+        const std::string map = MarkersMapPath(args.markers_out);
+        mocap::WriteFileAtomically(map, [&](std::ostream& out) { mocap::WriteSegmentMap(out, set.map); });
+        spdlog::info("markers of seed {} -> {} (segment map {})", args.first_seed, args.markers_out, map);
+      } catch (const mocap::IoError& e) {
+        spdlog::error("{}", e.what());
+        return kExitBadInput;
+      }
+    }
     const mocap::ResolvedSegments segments = mocap::ResolveSegments(set.map, set.recording);
     std::vector<topo::RigidTrack> tracks;
     topo::Topology t;
@@ -354,11 +377,20 @@ void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code) {
   cmd->add_option("--markers", args->options.markers_per_segment, "Markers a segment")
       ->capture_default_str()
       ->check(CLI::Range(3, 32));
+  cmd->add_option("--write-markers", args->markers_out,
+                  "One clip: also write the first seed's markers (.c3d or .trc, by the extension) and their segment "
+                  "map beside them (NAME.segments.json), for 'skeleton' or other tools")
+      ->type_name("FILE.c3d|.trc");
   cmd->add_option("--json", args->json,
                   "Also write the counts as JSON: exact_trees, edges_right / edges_total, missed (true "
                   "edge -> seeds that missed it), per_seed (missed and took), joint_centre_error_mm");
   cmd->callback([args, exit_code] {
     const bool session = args->clips.size() > 1 || args->clips[0].find_first_of(":@") != std::string::npos;
+    if (session && !args->markers_out.empty()) {
+      spdlog::error("--write-markers takes one clip");
+      *exit_code = kExitUsage;
+      return;
+    }
     args->clip = args->clips[0];
     *exit_code = session ? RunVirtualSession(*args) : RunVirtualMarkers(*args);
   });

@@ -262,6 +262,25 @@ TEST(CliConvert, TrcToC3dAndBackKeepTheRecording) {
   }
 }
 
+// virtual-markers writes its markers as C3D with their map; skeleton solves them.
+TEST(CliConvert, VirtualMarkersWriteC3dThatSkeletonReads) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::string clip = (shared / "samples/bvh/bandai/dataset-1_run_normal_001.bvh").string();
+  const std::string c3d = dir.File("run.c3d");
+  ASSERT_EQ(Cli("-q virtual-markers " + clip + " --seeds 1 --write-markers " + c3d).exit_code, 0);
+  const CliRun info = Cli("-q info --json " + c3d);
+  ASSERT_EQ(info.exit_code, 0) << info.out;
+  const nlohmann::json i = nlohmann::json::parse(info.out);
+  EXPECT_EQ(i["format"], "C3D");
+  const nlohmann::json map = ReadJson(dir.File("run.segments.json"));
+  EXPECT_EQ(i["points"].get<size_t>(), 4 * map["segments"].size());
+  EXPECT_EQ(i["frames"], nlohmann::json::parse(Cli("-q info --json " + clip).out)["frames"]);
+  const CliRun solved = Cli("-q skeleton " + c3d + " --segments " + dir.File("run.segments.json") + " -o " + dir.File("run.bvh"));
+  EXPECT_EQ(solved.exit_code, 0) << solved.out;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir.File("run.bvh")));
+}
+
 TEST(CliConvert, BadInputOrOutputFailsAndWritesNothing) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;
