@@ -169,13 +169,20 @@ std::vector<C3dParameter> ReadParameters(const Bytes& bytes, size_t start, size_
     }
     const size_t record_end = last ? area_end : offset_at + offset;
     const size_t body = offset_at + 2;
+    // A record whose contents run past its end: where its pointer leads on to the next record,
+    // the pointer and the contents disagree and either may be wrong, so nothing after it can be
+    // trusted: an error. Where the pointer leads nowhere (the last record we can read), the
+    // record alone is damaged: it is skipped with a warning, and what was read before it stands.
+    struct Damaged {
+      std::string reason;
+    };
     const auto overrun = [&](const std::string& what, size_t end) {
       if (end > record_end) {
-        bytes.Fail(pos, "parameter record " + name + ": its " + what + " runs to byte " +
-                            std::to_string(end) + ", past the record's end at byte " +
-                            std::to_string(record_end));
+        throw Damaged{what + " run to byte " + std::to_string(end) + ", past the record's end at byte " +
+                      std::to_string(record_end)};
       }
     };
+    try {
     if (id < 0) {
       overrun("description length", body + 1);
       group_names[-id] = name;
@@ -237,6 +244,11 @@ std::vector<C3dParameter> ReadParameters(const Bytes& bytes, size_t start, size_
         }
         read.emplace_back(std::move(p), id);
       }
+    }
+    } catch (const Damaged& damaged) {
+      if (!last) bytes.Fail(pos, "parameter record " + name + ": " + damaged.reason);
+      warnings.push_back("parameter record " + name + " at byte " + std::to_string(pos) + " is damaged (" +
+                         damaged.reason + "): skipped");
     }
     if (last) break;
     pos = offset_at + offset;

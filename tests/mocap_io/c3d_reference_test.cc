@@ -119,7 +119,7 @@ TEST(C3dReference, FilesTheReferenceFailedOnStillLoadUnlessBroken) {
         EXPECT_EQ(e.path(), path);
         EXPECT_FALSE(e.reason().empty());
       }
-    } else if (file.find("bad_parameter_section") == std::string::npos) {
+    } else {  // bad_parameter_section.c3d among them: C3dSamples.DamagedParameterSection... pins it
       EXPECT_NO_THROW({
         const C3dFile c3d = ReadC3d(path);
         EXPECT_GT(c3d.recording.NumFrames(), 0u);

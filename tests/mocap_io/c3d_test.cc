@@ -295,14 +295,12 @@ TEST(C3dSamples, MacSampleIsReadAsMips) {
 TEST(C3dSamples, DamagedParameterSectionReadsWhatIsSound) {
   REQUIRE_SHARED_DATA(shared);
   const std::string path = (shared / "samples/c3d/c3d.org/sample18/bad_parameter_section.c3d").string();
-  try {
-    const C3dFile c3d = ReadC3d(path);
-    EXPECT_EQ(c3d.recording.NumPoints(), 45u);
-    EXPECT_EQ(c3d.recording.NumFrames(), 332u);
-    EXPECT_FALSE(c3d.warnings.empty());
-  } catch (const IoError& e) {
-    EXPECT_EQ(e.path(), path);  // the other allowed outcome: a clear message
-  }
+  // As another open reader reads it: 45 points, 332 frames; the damaged LABELS record skipped.
+  const C3dFile c3d = ReadC3d(path);
+  EXPECT_EQ(c3d.recording.NumPoints(), 45u);
+  EXPECT_EQ(c3d.recording.NumFrames(), 332u);
+  ASSERT_FALSE(c3d.warnings.empty());
+  EXPECT_NE(c3d.warnings.back().find("damaged"), std::string::npos) << c3d.warnings.back();
 }
 
 // type1.C3D: the reference library read it as if it had no analog samples; the file's layout
