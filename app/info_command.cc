@@ -38,6 +38,10 @@ int RunInfo(const InfoArgs& args) {
   for (const std::string& w : loaded.warnings) spdlog::warn("{}: {}", args.input, w);
   const mocap::MarkerRecording& rec = loaded.recording;
   if (args.frame && (*args.frame < 0 || static_cast<size_t>(*args.frame) >= rec.NumFrames())) {
+    if (rec.NumPoints() == 0) {
+      spdlog::error("{}: --frame: the file has no points", args.input);
+      return kExitBadInput;
+    }
     spdlog::error("{}: --frame {} is out of range: the file has frames 0 to {}", args.input,
                   *args.frame, static_cast<long>(rec.NumFrames()) - 1);
     return kExitBadInput;
@@ -45,7 +49,7 @@ int RunInfo(const InfoArgs& args) {
   const bool bvh = loaded.format == mocap::FileFormat::kBvh;
   nlohmann::json info{{"file", args.input},
                       {"format", mocap::ToString(loaded.format)},
-                      {"frames", rec.NumFrames()},
+                      {"frames", loaded.frames},
                       {"points", rec.NumPoints()},
                       {"rate", rec.rate},
                       {"first_frame", rec.first_frame},
@@ -53,6 +57,12 @@ int RunInfo(const InfoArgs& args) {
                       {"units", bvh ? nlohmann::json(nullptr) : nlohmann::json(rec.file_units)},
                       {"missing_fraction", MissingFraction(rec)}};
   if (loaded.processor) info["processor"] = mocap::ToString(*loaded.processor);
+  if (loaded.analog) {
+    info["analog"] = {{"channels", loaded.analog->channels},
+                      {"rate", loaded.analog->rate},
+                      {"labels", loaded.analog->labels},
+                      {"units", loaded.analog->units}};
+  }
   if (args.frame) {
     const auto t = static_cast<size_t>(*args.frame);
     nlohmann::json xyz = nlohmann::json::array();
@@ -74,13 +84,22 @@ int RunInfo(const InfoArgs& args) {
   }
   std::cout << args.input << "\n  format      " << info["format"].get<std::string>();
   if (loaded.processor) std::cout << " (" << mocap::ToString(*loaded.processor) << " processor)";
-  std::cout << "\n  frames      " << rec.NumFrames() << " from frame " << rec.first_frame
+  std::cout << "\n  frames      " << loaded.frames << " from frame " << rec.first_frame
             << "\n  " << (bvh ? "joints      " : "points      ") << rec.NumPoints()
             << "\n  rate        " << rec.rate << " Hz"
             << "\n  units       " << (bvh ? "(not stated)" : rec.file_units)
             << "\n  missing     " << 100.0 * MissingFraction(rec) << " % of samples\n  labels     ";
   for (const std::string& label : loaded.stated_labels) std::cout << ' ' << label;
   std::cout << "\n";
+  if (loaded.analog && loaded.analog->channels > 0) {
+    std::cout << "  analog      " << loaded.analog->channels << " channels at " << loaded.analog->rate << " Hz:";
+    for (size_t k = 0; k < loaded.analog->labels.size(); ++k) {
+      const std::string& unit = k < loaded.analog->units.size() ? loaded.analog->units[k] : "";
+      std::cout << ' ' << (loaded.analog->labels[k].empty() ? "(unnamed)" : loaded.analog->labels[k])
+                << (unit.empty() ? "" : " (" + unit + ")");
+    }
+    std::cout << "\n";
+  }
   if (args.frame) std::cout << "  frame " << *args.frame << ": " << info["xyz"].dump() << "\n";
   return kExitOk;
 }
@@ -90,12 +109,16 @@ int RunInfo(const InfoArgs& args) {
 void AddInfoCommand(CLI::App& cli, int* exit_code) {
   auto args = std::make_shared<InfoArgs>();
   CLI::App* cmd = cli.add_subcommand(
-      "info", "Describe a C3D, TRC, BVH or points2d file: format, processor, frames, points (a "
-              "BVH's are its joints), rate, units, labels and the fraction of missing samples.");
+      "info", "Describe a C3D, TRC, BVH or points2d file: format, frames, points, rate, units, labels");
+  cmd->footer(
+      "A BVH's points are its joints. For C3D also the processor and the analog channels (force plates, EMG: their "
+      "count, rate, labels and units); a C3D with analog data only shows the frames its header declares.\n\n"
+      "Example: mocaptopo info trial.c3d --json");
   cmd->add_option("FILE", args->input, "The file to describe")->required();
   cmd->add_flag("--json", args->json,
                 "Print JSON: frames, points, rate, first_frame (the file's 1-based number of its "
-                "first frame), labels, units (as the file states them; null for BVH)");
+                "first frame), labels, units (as the file states them; null for BVH); for C3D also processor "
+                "and analog {channels, rate, labels, units}");
   cmd->add_option("--frame", args->frame,
                   "Also give \"xyz\": one [x, y, z] or null (missing) a point in this 0-based "
                   "frame, in the file's own units (a BVH's joint positions by forward kinematics)");

@@ -263,6 +263,21 @@ std::vector<C3dParameter> ReadParameters(const Bytes& bytes, size_t start, size_
 }
 
 // An unsigned count stored in a signed 16-bit parameter (or a float one, for counts > 32767).
+// `count` strings of GROUP:NAME, then of NAME2, NAME3... (255 a parameter at most), as stated;
+// blank where the file has fewer.
+std::vector<std::string> Strings(const C3dFile& file, const std::string& group, const std::string& name,
+                                 size_t count) {
+  std::vector<std::string> strings;
+  if (const C3dParameter* p = file.Find(group, name)) strings = p->strings;
+  for (int k = 2; strings.size() < count; ++k) {
+    const C3dParameter* more = file.Find(group, name + std::to_string(k));
+    if (!more) break;
+    strings.insert(strings.end(), more->strings.begin(), more->strings.end());
+  }
+  strings.resize(count);
+  return strings;
+}
+
 std::optional<size_t> Count(const C3dParameter* p) {
   if (!p || p->numbers.empty()) return std::nullopt;
   double v = p->numbers[0];
@@ -463,20 +478,20 @@ C3dFile ParseC3d(std::span<const std::uint8_t> data, const std::string& name) {
                                 " whole frames of the " + std::to_string(frames) + " declared");
   }
 
+  file.frames = frames;
+  file.analog.channels = std::min<size_t>(analog_used.value_or(0), 65535);  // ANALOG:USED is 16-bit
+  if (analog_rate && !analog_rate->numbers.empty() && analog_rate->numbers[0] > 0) {
+    file.analog.rate = analog_rate->numbers[0];
+  }
+  file.analog.labels = Strings(file, "ANALOG", "LABELS", file.analog.channels);
+  file.analog.units = Strings(file, "ANALOG", "UNITS", file.analog.channels);
+
   MarkerRecording& rec = file.recording;
   rec.dims = 3;
   rec.rate = rate;
   rec.first_frame = static_cast<int>(first_frame);
 
-  // Labels: LABELS, then LABELS2, LABELS3... for files with more than 255 points.
-  std::vector<std::string> labels;
-  if (const C3dParameter* p = file.Find("POINT", "LABELS")) labels = p->strings;
-  for (int k = 2; labels.size() < points; ++k) {
-    const C3dParameter* more = file.Find("POINT", "LABELS" + std::to_string(k));
-    if (!more) break;
-    labels.insert(labels.end(), more->strings.begin(), more->strings.end());
-  }
-  labels.resize(points);
+  std::vector<std::string> labels = Strings(file, "POINT", "LABELS", points);
   file.stated_labels = labels;
   for (size_t k = 0; k < points; ++k) {
     if (labels[k].empty()) labels[k] = "POINT" + std::to_string(k + 1);

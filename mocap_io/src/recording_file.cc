@@ -56,6 +56,8 @@ LoadedRecording LoadRecording(const std::string& path) {
       loaded.recording = std::move(c3d.recording);
       loaded.stated_labels = std::move(c3d.stated_labels);
       loaded.processor = c3d.processor;
+      loaded.analog = std::move(c3d.analog);
+      loaded.frames = c3d.frames;
       loaded.warnings = std::move(c3d.warnings);
       break;
     }
@@ -79,6 +81,7 @@ LoadedRecording LoadRecording(const std::string& path) {
       break;
     }
   }
+  if (loaded.format != FileFormat::kC3d) loaded.frames = loaded.recording.NumFrames();
   return loaded;
 }
 

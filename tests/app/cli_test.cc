@@ -216,6 +216,21 @@ TEST(CliInfo, TrcAndBvhGiveTheSameFields) {
   EXPECT_NEAR(b["rate"].get<double>(), 120.0, 0.01);
 }
 
+// A C3D's analog channels (force plates, EMG), as info describes them.
+TEST(CliInfo, C3dAnalogChannelsAreDescribed) {
+  REQUIRE_SHARED_DATA(shared);
+  const CliRun run = Cli("-q info --json " + (shared / "samples/c3d/others/Gait.c3d").string());
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const nlohmann::json analog = nlohmann::json::parse(run.out)["analog"];
+  EXPECT_EQ(analog["channels"], 28);
+  EXPECT_EQ(analog["rate"], 1000.0);
+  ASSERT_EQ(analog["labels"].size(), 28u);
+  EXPECT_EQ(analog["labels"][0], "F1X");
+  EXPECT_EQ(analog["units"][0], "N");
+  const CliRun text = Cli("-q info " + (shared / "samples/c3d/others/Gait.c3d").string());
+  EXPECT_NE(text.out.find("28 channels at 1000 Hz"), std::string::npos) << text.out;
+}
+
 TEST(CliInfo, BrokenFilesFailWithTheFileInTheMessage) {
   REQUIRE_SHARED_DATA(shared);
   for (const auto* file : {"c3d/others/Empty.c3d", "c3d/others/badParameterOffset.c3d",

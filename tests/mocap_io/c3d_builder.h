@@ -25,6 +25,7 @@ struct C3dSpec {
   double rate = 100.0;
   int analog_channels = 0;
   int analog_samples_per_frame = 0;
+  std::vector<std::string> analog_labels;  // ANALOG:LABELS where given
   std::string units = "mm";
   std::vector<std::string> labels;  // defaults to M1, M2...
   bool frames_in_trial_fields = false;  // header last frame left at 0xFFFF
@@ -194,6 +195,7 @@ class C3dBuilder {
     Group(out, "ANALOG", 2);
     Int16(out, 2, "USED", {spec_.analog_channels});
     Float(out, 2, "RATE", spec_.rate * spec_.analog_samples_per_frame);
+    if (!spec_.analog_labels.empty()) Strings(out, 2, "LABELS", spec_.analog_labels, 8);
     if (spec_.frames_in_trial_fields) {
       Group(out, "TRIAL", 3);
       const int start = spec_.first_frame, end = spec_.first_frame + spec_.frames - 1;

@@ -7,6 +7,7 @@
 
 #include "../shared_data.h"
 #include "c3d_builder.h"
+#include "test_files.h"
 #include "mocap_io/io_error.h"
 
 namespace mocap {
@@ -104,6 +105,28 @@ TEST(C3d, FrameCountsBeyond65535FromAFloatPointFrames) {
   bytes[8] = bytes[9] = 0xFF;  // the header's last frame saturated at 65535
   const C3dFile c3d = ParseC3d(bytes, "float-frames.c3d");
   EXPECT_EQ(c3d.recording.NumFrames(), 66000u);
+}
+
+// Force plates or EMG alone: no points, and the frames the header declares; the channels' count,
+// rate and labels are described.
+TEST(C3d, AnalogOnlyFileKeepsItsFramesAndDescribesItsChannels) {
+  C3dSpec spec;
+  spec.points = 0;
+  spec.frames = 4564;
+  spec.analog_channels = 3;
+  spec.analog_samples_per_frame = 10;
+  spec.analog_labels = {"FX", "FY", "EMG1"};
+  const C3dFile c3d = Parse(spec);
+  EXPECT_EQ(c3d.recording.NumPoints(), 0u);
+  EXPECT_EQ(c3d.frames, 4564u);
+  EXPECT_EQ(c3d.analog.channels, 3u);
+  EXPECT_DOUBLE_EQ(c3d.analog.rate, 1000.0);
+  EXPECT_EQ(c3d.analog.labels, (std::vector<std::string>{"FX", "FY", "EMG1"}));
+  testing_files::ScratchDir dir;
+  const std::vector<std::uint8_t> bytes = C3dBuilder(spec).Build();
+  std::ofstream(dir.File("analog.c3d"), std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  EXPECT_EQ(C3dDeclaredFrames(dir.File("analog.c3d")), 4564u);
 }
 
 TEST(C3d, AnalogSamplesBetweenFramesAreSkipped) {

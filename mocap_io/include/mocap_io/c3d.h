@@ -29,11 +29,22 @@ struct C3dParameter {
   std::vector<std::string> strings;
 };
 
+// The analog channels a C3D file holds beside its points (force plates, EMG): what they are,
+// not their samples.
+struct C3dAnalog {
+  size_t channels = 0;
+  double rate = 0.0;  // samples a second
+  std::vector<std::string> labels, units;  // ANALOG:LABELS (LABELS2...) and UNITS, as stated
+};
+
 struct C3dFile {
   // Points in millimetres, missing where the residual is negative. Its labels are unique: a
   // repeated label gets "_2", "_3"... and a blank one "POINT<n>".
   MarkerRecording recording;
   std::vector<std::string> stated_labels;  // the labels as the file states them, blanks trimmed
+  // Frames the file holds: the recording's, and also where it has no points (analog data only).
+  size_t frames = 0;
+  C3dAnalog analog;
   C3dProcessor processor = C3dProcessor::kIntel;
   bool float_data = false;
   double point_scale = 1.0;   // POINT:SCALE (or the header's), as stored

@@ -24,6 +24,9 @@ struct LoadedRecording {
   MarkerRecording recording;
   std::vector<std::string> stated_labels;   // as the file names its points
   std::optional<C3dProcessor> processor;    // C3D only
+  std::optional<C3dAnalog> analog;          // C3D only: its analog channels
+  // Frames the file holds: the recording's, and also a C3D's with no points (analog data only).
+  size_t frames = 0;
   std::optional<Skeleton> skeleton;         // BVH only
   std::vector<std::string> warnings;
 };
