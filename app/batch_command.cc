@@ -171,9 +171,8 @@ int RunBatchCommand(BatchArgs& args) {
 
 void AddBatchCommand(CLI::App& cli, int* exit_code) {
   auto args = std::make_shared<BatchArgs>();
-  CLI::App* cmd = cli.add_subcommand(
-      "batch",
-      "Solve every capture session of an archive. Every .c3d and .trc file under ROOT (any depth, "
+  CLI::App* cmd = cli.add_subcommand("batch", "Solve every capture session of an archive, resumably, on one machine or a cluster");
+  cmd->footer("Solve every capture session of an archive. Every .c3d and .trc file under ROOT (any depth, "
       "extensions in any case) is a trial; the trials in one folder are a session (one marker "
       "placement), solved as one skeleton as 'skeleton' solves several inputs. A session's segment "
       "map is segments.json in its folder or the nearest folder above it inside ROOT, else "
@@ -187,7 +186,8 @@ void AddBatchCommand(CLI::App& cli, int* exit_code) {
       "codes: 0 all ok or reused, 4 some trials or sessions failed (the rest are done), 1 nothing "
       "could run (ROOT unreadable, OUT unwritable), 2 a usage error; SIGTERM or SIGINT stops it between "
       "writes (no file half-written) with 128 + the signal, and a rerun resumes. On a cluster, --shard I/N "
-      "solves one shard and --merge writes the summary from all of them (scripts/slurm/submit.sh).");
+      "solves one shard and --merge writes the summary from all of them (scripts/slurm/submit.sh)."
+      "\n\nExample:\n  mocaptopo batch archive/ -o solved/ --markerset cmu41 -j 8");
   cmd->add_option("ROOT", args->batch.root, "The archive: a folder of session folders")->required();
   cmd->add_option("-o,--output", args->batch.output, "Folder for the outputs (created if needed)")->required();
   AddSegmentMapOptions(cmd, args->solve);

@@ -45,9 +45,10 @@ int RunEval(const EvalArgs& args) {
 
 void AddEvalCommand(CLI::App& cli, int* exit_code) {
   auto args = std::make_shared<EvalArgs>();
-  CLI::App* cmd = cli.add_subcommand(
-      "eval", "Compare a recovered topology with the true one: prints correct edges / total, "
-              "ignoring edge direction.");
+  CLI::App* cmd = cli.add_subcommand("eval", "Compare a recovered topology with the true one: correct edges / total");
+  cmd->footer("Compare a recovered topology with the true one: prints correct edges / total, "
+              "ignoring edge direction."
+      "\n\nExample:\n  mocaptopo eval tree.json truth.json");
   cmd->add_option("RESULT", args->result, "Topology JSON written by 'topology --json'")
       ->required()
       ->check(CLI::ExistingFile);

@@ -187,9 +187,8 @@ int RunSkeleton(const SkeletonArgs& args) {
 
 void AddSkeletonCommand(CLI::App& cli, int* exit_code) {
   auto args = std::make_shared<SkeletonArgs>();
-  CLI::App* cmd = cli.add_subcommand(
-      "skeleton",
-      "Labelled markers (C3D or TRC) -> skeleton -> BVH. Fits each segment's pose in each frame "
+  CLI::App* cmd = cli.add_subcommand("skeleton", "Labelled markers (C3D, TRC) of one trial or a session -> the skeleton, as BVH");
+  cmd->footer("Labelled markers (C3D or TRC) -> skeleton -> BVH. Fits each segment's pose in each frame "
       "(by default 3-D rigid: Kabsch, then Ceres under a Cauchy loss; segments of 2 markers get "
       "an axis without spin; see --model), weighs every pair of segments, takes the maximum "
       "spanning tree (root Pelvis when present, else the tree's centre), fits each joint's centre as the point fixed "
@@ -198,7 +197,8 @@ void AddSkeletonCommand(CLI::App& cli, int* exit_code) {
       "whole motion. Several inputs are one session (one marker placement, several trials): one "
       "skeleton is solved from all of them, each pair's evidence pooled over every trial, and "
       "each trial's motion is put on it; -o is then a folder that receives skeleton.json and one "
-      "<trial>.bvh per input. A trial too short or static is left out with a warning.");
+      "<trial>.bvh per input. A trial too short or static is left out with a warning."
+      "\n\nExample:\n  mocaptopo skeleton trial.c3d --markerset cmu41 -o trial.bvh --export trial.glb\n  mocaptopo skeleton walk.trc rom.trc --segments segments.json -o session/");
   cmd->add_option("INPUT", args->inputs, "C3D or TRC recordings of labelled markers: one trial, or a session's trials")
       ->required()
       ->check(CLI::ExistingFile);

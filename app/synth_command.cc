@@ -179,9 +179,8 @@ int RunSynth(const SynthArgs& args) {
 
 void AddSynthCommand(CLI::App& cli, int* exit_code) {
   auto args = std::make_shared<SynthArgs>();
-  CLI::App* cmd = cli.add_subcommand(
-      "synth",
-      "Generate a synthetic articulated body. chain3, torso5 and random are 2-D bodies like the "
+  CLI::App* cmd = cli.add_subcommand("synth", "Generate synthetic bodies with their true trees: 2-D (the paper's), a humanoid, a session");
+  cmd->footer("Generate a synthetic articulated body. chain3, torso5 and random are 2-D bodies like the "
       "paper's Section 6: rigid segments 40-120 px long in a 640x480 image, joined by rotational "
       "and prismatic joints, moving along random smooth trajectories; 3-6 feature points a segment "
       "with Gaussian noise, written in the points2d CSV format (frame,segment,point,x,y), which "
@@ -192,7 +191,8 @@ void AddSynthCommand(CLI::App& cli, int* exit_code) {
       "'skeleton' with several inputs and 'batch': one placement of the humanoid's markers and four "
       "trials, rom (every joint, 120 frames), reach and wave (standing: pelvis and legs still) and "
       "steps (arms hanging still), written into the -o folder as <trial>.trc with segments.json, "
-      "truth.json and each trial's clip as <trial>.clip.bvh.");
+      "truth.json and each trial's clip as <trial>.clip.bvh."
+      "\n\nExample:\n  mocaptopo synth session --seed 1 -o subject1/session1");
   cmd->add_option("PRESET", args->preset.name,
                   "chain3 (S1-S2 rotational, S2-S3 prismatic, 100 frames), torso5 (humanoid "
                   "torso, 5 segments, 150 frames), random (--segments N, 300 frames), humanoid "

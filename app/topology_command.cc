@@ -200,12 +200,12 @@ int RunTopology(const TopologyArgs& args) {
 
 void AddTopologyCommand(CLI::App& cli, int* exit_code) {
   auto args = std::make_shared<TopologyArgs>();
-  CLI::App* cmd = cli.add_subcommand(
-      "topology",
-      "Recover the articulated topology of tracked rigid segments. Fits an SPM pose to each "
+  CLI::App* cmd = cli.add_subcommand("topology", "Recover the topology of tracked segments (points2d, BVH) by the paper's method");
+  cmd->footer("Recover the articulated topology of tracked rigid segments. Fits an SPM pose to each "
       "segment's points in each frame (Ceres, Cauchy loss), estimates the mutual information of "
       "every pair of segment motions (kernel density estimate of scaled twists, Eqs. 10-14), "
-      "and prints the maximum spanning tree hung from its root.");
+      "and prints the maximum spanning tree hung from its root."
+      "\n\nExample:\n  mocaptopo topology body.csv --json tree.json --figures figs/");
   cmd->add_option("FILE", args->input,
                   "Points file (points2d CSV, as 'synth' writes), or a BVH: its joints become rigid "
                   "segments with their known motion, a ground-projection root is left out, joints "

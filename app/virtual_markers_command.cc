@@ -351,13 +351,13 @@ int RunVirtualMarkers(const VirtualArgs& args) {
 
 void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code) {
   auto args = std::make_shared<VirtualArgs>();
-  CLI::App* cmd = cli.add_subcommand(
-      "virtual-markers",
-      "Measure the main job on a BVH clip: put 4 markers (--markers) on each of its rigid segments at random "
+  CLI::App* cmd = cli.add_subcommand("virtual-markers", "Measure the main job on BVH clips: virtual markers, noise, gaps; trees and joints scored");
+  cmd->footer("Measure the main job on a BVH clip: put 4 markers (--markers) on each of its rigid segments at random "
       "places a few centimetres from the bone, add Gaussian noise and drop some samples, recover "
       "the tree as 'skeleton' does, and count how often it is the clip's own (ground root left "
       "out, locked joints merged), and how far the joint centres fitted as 'skeleton' fits them are "
-      "from the clip's own joints. Units are set by taking the hips to stand 0.9 m high.");
+      "from the clip's own joints. Units are set by taking the hips to stand 0.9 m high."
+      "\n\nExample:\n  mocaptopo virtual-markers clip.bvh --seeds 20 --noise 1");
   cmd->add_option("CLIP", args->clips,
                   "BVH clip; several (one subject, one hierarchy) are the trials of a session, each seed one "
                   "marker placement on all of them, solved as 'skeleton' solves a session. A trial may be "

@@ -24,11 +24,21 @@ nlohmann::json ReadJson(const std::string& path) {
   return nlohmann::json::parse(testing_files::ReadAll(path));
 }
 
+// --help lists every subcommand in one short line; each subcommand's own --help has the detail
+// and an example.
 TEST(Cli, HelpNamesEverySubcommand) {
   const CliRun run = Cli("--help");
   EXPECT_EQ(run.exit_code, 0);
-  for (const char* sub : {"synth", "topology", "eval"}) {
-    EXPECT_NE(run.out.find(sub), std::string::npos) << sub;
+  for (const char* sub : {"info", "skeleton", "batch", "convert", "synth", "virtual-markers", "topology", "eval"}) {
+    SCOPED_TRACE(sub);
+    const size_t at = run.out.find(std::string("\n  ") + sub + " ");
+    ASSERT_NE(at, std::string::npos);
+    const std::string line = run.out.substr(at + 1, run.out.find('\n', at + 1) - at - 1);
+    EXPECT_LE(line.size(), 130u) << line;
+    const CliRun own = Cli(std::string(sub) + " --help");
+    EXPECT_EQ(own.exit_code, 0);
+    EXPECT_NE(own.out.find("Example:"), std::string::npos) << own.out;
+    EXPECT_NE(own.out.find(std::string("mocaptopo ") + sub), std::string::npos) << own.out;
   }
   EXPECT_NE(Cli("topology --help").out.find("--json"), std::string::npos);
   EXPECT_NE(Cli("synth --help").out.find("points2d"), std::string::npos);
