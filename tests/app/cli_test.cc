@@ -144,7 +144,7 @@ TEST(Cli, AnUnwritableOutputFailsTheRunWhole) {
   EXPECT_FALSE(std::filesystem::exists(trc));
   ASSERT_EQ(Cli("synth humanoid --frames 120 -o " + trc + " --map " + dir.File("h.json")).exit_code, 0);
   const std::string skeleton = "skeleton " + trc + " --segments " + dir.File("h.json") + " -o " + dir.File("out.bvh");
-  for (const std::string& bad : std::vector<std::string>{" --gltf " + dir.File("out.fbx"), " --json /nonexistent-dir/r.json",
+  for (const std::string& bad : std::vector<std::string>{" --export " + dir.File("out.obj"), " --json /nonexistent-dir/r.json",
                                                          " --dot /nonexistent-dir/t.dot",
                                                          " --figures " + trc + "/figures"}) {
     run = Cli(skeleton + bad);

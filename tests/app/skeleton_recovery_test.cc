@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "../shared_data.h"
+#include "../test_names.h"
 #include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
 #include "libtopo/recovered_skeleton.h"
@@ -75,6 +76,7 @@ struct MarkerCase {
   const char* file;
   const char* markerset;
 };
+void PrintTo(const MarkerCase& c, std::ostream* out) { *out << c.file << " (" << c.markerset << ")"; }
 class AnatomicalTopology : public ::testing::TestWithParam<MarkerCase> {};
 
 TEST_P(AnatomicalTopology, RecoversTheAnatomicalTree) {
@@ -92,7 +94,8 @@ INSTANTIATE_TEST_SUITE_P(
                       MarkerCase{"cmu/01_01.c3d", "cmu41"},
                       MarkerCase{"c3d/PiG/PiG_Motion-FlatFoot-Full.c3d", "plugin-gait"},
                       MarkerCase{"c3d/PiG/PiG_Motion-FlatFoot-Hole.c3d", "plugin-gait"},
-                      MarkerCase{"c3d/PiG/PiG_Motion3_FF.c3d", "plugin-gait"}));
+                      MarkerCase{"c3d/PiG/PiG_Motion3_FF.c3d", "plugin-gait"}),
+    [](const auto& info) { return testing_names::FileStem(info.param.file); });
 
 // The paper's MI carried to 3-D (--weights mi) on the same recordings: what it gets now, below
 // the joint weight. Measured: 49 of 62 edges over the five, no tree exact; the misses are hips
@@ -194,7 +197,8 @@ INSTANTIATE_TEST_SUITE_P(
                       "bvh/bandai/dataset-1_punch_normal_001.bvh",
                       "bvh/bandai/dataset-1_run_normal_001.bvh",
                       "bvh/bandai/dataset-1_walk_normal_001.bvh",
-                      "bvh/bandai/dataset-1_walk_normal_002.bvh"));
+                      "bvh/bandai/dataset-1_walk_normal_002.bvh"),
+    [](const auto& info) { return testing_names::FileStem(info.param); });
 
 // Not yet the whole tree. In this clip the forearm turns against the upper arm almost only about
 // its own long axis, so the wrist is as fixed in the upper arm as the elbow is and the motion

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "../shared_data.h"
+#include "../test_names.h"
 #include "mocap_io/atomic_file.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
@@ -106,7 +107,8 @@ TEST_P(AssimpSamples, ExportsKeepHierarchyMotionAndTheSkin) {
 
 INSTANTIATE_TEST_SUITE_P(Clips, AssimpSamples,
                          ::testing::Values("bvh/bandai/dataset-1_run_normal_001.bvh",
-                                           "cmu/01_01.bvh"));
+                                           "cmu/01_01.bvh"),
+                         [](const auto& info) { return testing_names::FileStem(info.param); });
 
 // No FBX sample is shared, so assimp writes one (ASCII FBX) from a BVH clip. Its exporter
 // folds the clip's top node into the FBX scene and resamples the keys, so what can be compared

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "../shared_data.h"
+#include "../test_names.h"
 #include "mocap_io/io_error.h"
 
 namespace mocap {
@@ -94,6 +95,7 @@ struct BadBvh {
   const char* where;
   const char* reason;
 };
+void PrintTo(const BadBvh& bad, std::ostream* out) { *out << bad.where << ": " << bad.reason; }
 class BvhErrors : public ::testing::TestWithParam<BadBvh> {};
 
 TEST_P(BvhErrors, NameTheLineAndTheReason) {
@@ -119,7 +121,8 @@ INSTANTIATE_TEST_SUITE_P(
                "line 10", "more motion values"},
         BadBvh{"HIERARCHY\nROOT A\n{\nOFFSET 0 0 x\n", "line 4", "not a number"},
         BadBvh{"HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 99999 Xrotation\n", "line 5", "channel count"},
-        BadBvh{"HIERARCHY\nMOTION\nFrames: 0\nFrame Time: 1\n", "line 2", "no ROOT"}));
+        BadBvh{"HIERARCHY\nMOTION\nFrames: 0\nFrame Time: 1\n", "line 2", "no ROOT"}),
+    [](const auto& info) { return testing_names::Indexed(info.index, info.param.reason); });
 
 TEST(BvhSamples, EverySharedBvhLoadsAndRoundTrips) {
   REQUIRE_SHARED_DATA(shared);

@@ -6,11 +6,16 @@
 #include <gtest/gtest.h>
 
 #include "../shared_data.h"
+#include "../test_names.h"
 #include "c3d_builder.h"
 #include "test_files.h"
 #include "mocap_io/io_error.h"
 
 namespace mocap {
+
+// Test names and messages show a processor by its name (found by argument-dependent lookup).
+void PrintTo(C3dProcessor processor, std::ostream* out) { *out << ToString(processor); }
+
 namespace {
 
 using testing_files::C3dBuilder;
@@ -55,7 +60,10 @@ INSTANTIATE_TEST_SUITE_P(
     All, C3dEveryFormat,
     ::testing::Combine(::testing::Values(C3dProcessor::kIntel, C3dProcessor::kDec,
                                          C3dProcessor::kMips),
-                       ::testing::Bool()));
+                       ::testing::Bool()),
+    [](const auto& info) {
+      return std::string(ToString(std::get<0>(info.param))) + (std::get<1>(info.param) ? "Float" : "Integer");
+    });
 
 TEST(C3d, ParametersKeepTypesDimensionsAndLocks) {
   const C3dFile c3d = Parse(C3dSpec{});
@@ -188,6 +196,7 @@ struct Damage {
   const char* reason;
 };
 
+void PrintTo(const Damage& damage, std::ostream* out) { *out << damage.what << ": " << damage.reason; }
 class C3dMalformed : public ::testing::TestWithParam<Damage> {};
 
 TEST_P(C3dMalformed, FailsWithTheByteAndTheReason) {
@@ -214,11 +223,7 @@ INSTANTIATE_TEST_SUITE_P(
         Damage{"absurd frame count", [](auto& b) { b[8] = b[9] = 0x7F; }, "truncated"},
         Damage{"data past the end", [](auto& b) { b[16] = 0xFF; b[17] = 0x7F; }, "outside the file"},
         Damage{"record overruns", [](auto& b) { b[512 + 4 + 2 + 5 + 2 + 1] = 200; }, "past the record"}),
-    [](const auto& info) {
-      std::string name = info.param.what;
-      for (char& c : name) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      return name;
-    });
+    [](const auto& info) { return testing_names::Sanitized(info.param.what); });
 
 // Shared samples: the same recording in every processor format decodes to the same values.
 void ExpectSameRecording(const C3dFile& a, const C3dFile& b, double tolerance) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../test_names.h"
 #include "mocap_io/io_error.h"
 #include "test_files.h"
 
@@ -61,6 +62,7 @@ struct BadFile {
   const char* reason;
 };
 
+void PrintTo(const BadFile& bad, std::ostream* out) { *out << bad.where << ": " << bad.reason; }
 class Points2dErrors : public ::testing::TestWithParam<BadFile> {};
 
 TEST_P(Points2dErrors, NameTheLineAndTheFault) {
@@ -92,7 +94,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "both empty"},
         BadFile{"# mocaptopo points2d 1\n# rate -5\n", "line 2", "rate"},
         BadFile{"# mocaptopo points2d 1\nframe,segment,point,x,y\n0,,a,1,2\n", "line 3",
-                "names are required"}));
+                "names are required"}),
+    [](const auto& info) { return testing_names::Indexed(info.index, info.param.reason); });
 
 TEST(Points2d, MissingFileIsAnIoError) {
   EXPECT_THROW(ReadPoints2d("/nonexistent/points.csv"), IoError);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "../shared_data.h"
+#include "../test_names.h"
 #include "test_files.h"
 #include "mocap_io/io_error.h"
 
@@ -92,6 +93,7 @@ struct BadTrc {
   const char* where;
   const char* reason;
 };
+void PrintTo(const BadTrc& bad, std::ostream* out) { *out << bad.where << ": " << bad.reason; }
 class TrcErrors : public ::testing::TestWithParam<BadTrc> {};
 
 TEST_P(TrcErrors, NameTheLineAndTheReason) {
@@ -118,7 +120,8 @@ INSTANTIATE_TEST_SUITE_P(
         // Cut short: 2 of the 3 frames the header declares.
         BadTrc{"PathFileType\t4\nNumFrames\tUnits\n3\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n"
                "1\t0\t1\t2\t3\n2\t0.1\t1\t2\t3\n",
-               "line 8", "ends after 2 of the 3 frames"}));
+               "line 8", "ends after 2 of the 3 frames"}),
+    [](const auto& info) { return testing_names::Indexed(info.index, info.param.reason); });
 
 // The header's NumFrames where it has one (a planner must not read the rows), else the rows
 // counted; not a TRC: the reader's error.
