@@ -4,7 +4,7 @@
 # synthetic humanoid's session, one marker placement a seed. Prints each session kind's exact
 # trees, the edges missed and the joint errors.
 #   scripts/session-eval.sh [NOISE_MM] [MARKERS] [FIRST_SEED] [SEEDS] [EXTRA virtual-markers OPTIONS...]
-# Seeds 1-10 are the ones choices were made on; report on others (the README uses 101-130).
+# Seeds 1-10 are the ones choices were made on; report on others (docs/method.md uses 101-130).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cli=${MOCAPTOPO:-$root/build/bin/mocaptopo}
