@@ -7,6 +7,7 @@
 #include "libtopo/synthetic_body.h"
 #include "mocap_io/atomic_file.h"
 #include "mocap_io/bvh.h"
+#include "mocap_io/c3d.h"
 #include "mocap_io/io_error.h"
 #include "mocap_io/points2d.h"
 #include "mocap_io/recording_file.h"
@@ -27,7 +28,7 @@ struct SynthArgs {
   std::string map, bvh;
   double missing = VirtualMarkerOptions{}.missing;
   int markers = VirtualMarkerOptions{}.markers_per_segment;
-  bool c3d = false;  // session: trials as C3D instead of TRC
+  bool c3d = false;  // humanoid, session: markers as C3D whatever the name says; trials as .c3d
 };
 
 mocap::Points2d ToPoints2d(const topo::SyntheticRecording& rec) {
@@ -75,7 +76,11 @@ int RunSynthHumanoid(const SynthArgs& args) {
     if (j.parent >= 0) truth.emplace_back(joints[j.parent].name, j.name);
   }
   try {
-    mocap::WriteMarkerFile(args.output, set.recording);
+    if (args.c3d) {
+      mocap::WriteFileAtomically(args.output, [&](std::ostream& out) { mocap::WriteC3d(out, set.recording); });
+    } else {
+      mocap::WriteMarkerFile(args.output, set.recording);
+    }
     if (!args.map.empty()) {
       mocap::WriteFileAtomically(args.map, [&](std::ostream& out) { mocap::WriteSegmentMap(out, set.map); });
     }
@@ -204,7 +209,8 @@ void AddSynthCommand(CLI::App& cli, int* exit_code) {
   cmd->add_option("-o,--output", args->output,
                   "File to write: points2d CSV; for humanoid a .trc or .c3d (by its extension); a folder for session")
       ->required();
-  cmd->add_flag("--c3d", args->c3d, "session: write the trials as C3D instead of TRC");
+  cmd->add_flag("--c3d", args->c3d,
+                "humanoid: write the markers as C3D (as -o X.c3d does); session: the trials as <trial>.c3d, not .trc");
   cmd->add_option("--truth", args->truth,
                   R"(Also write the true tree as {"edges": [{"parent": a, "child": b}, ...]})");
   cmd->add_option("--segments", args->preset.num_segments, "Segments of a random body")

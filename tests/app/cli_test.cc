@@ -306,6 +306,21 @@ TEST(CliConvert, VirtualMarkersWriteC3dThatSkeletonReads) {
   EXPECT_TRUE(std::filesystem::is_regular_file(dir.File("run.bvh")));
 }
 
+// synth writes its markers as C3D on request, and skeleton solves them as it solves the TRC.
+TEST(CliConvert, SynthHumanoidAndSessionWriteC3d) {
+  testing_files::ScratchDir dir;
+  ASSERT_EQ(Cli("-q synth humanoid --frames 200 --c3d -o " + dir.File("h.c3d") + " --map " + dir.File("h.json")).exit_code, 0);
+  const nlohmann::json info = nlohmann::json::parse(Cli("-q info --json " + dir.File("h.c3d")).out);
+  EXPECT_EQ(info["format"], "C3D");
+  EXPECT_EQ(info["frames"], 200);
+  EXPECT_EQ(info["points"], 60);
+  EXPECT_EQ(Cli("-q skeleton " + dir.File("h.c3d") + " --segments " + dir.File("h.json") + " -o " + dir.File("h.bvh")).exit_code, 0);
+  ASSERT_EQ(Cli("-q synth session --seed 2 --frames 120 --c3d -o " + dir.File("session")).exit_code, 0);
+  for (const char* trial : {"rom", "reach", "wave", "steps"}) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir.path() / "session" / (std::string(trial) + ".c3d"))) << trial;
+  }
+}
+
 TEST(CliConvert, BadInputOrOutputFailsAndWritesNothing) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;
