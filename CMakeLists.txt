@@ -22,6 +22,19 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(assimp 5 REQUIRED)
 
+# The Python module (python/): on by default where pybind11 is found. Its libraries are linked
+# into a shared module, so everything is built position-independent then.
+find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 CONFIG QUIET)
+set(MOCAPTOPO_PYTHON_DEFAULT OFF)
+if(pybind11_FOUND AND Python_FOUND)
+  set(MOCAPTOPO_PYTHON_DEFAULT ON)
+endif()
+option(MOCAPTOPO_PYTHON "Build the Python module 'mocaptopo' (pybind11)" ${MOCAPTOPO_PYTHON_DEFAULT})
+if(MOCAPTOPO_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # Warnings for our own targets only.
 add_library(mocaptopo_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports a false overlap inside std::string's operator+ (GCC bug 105651).
@@ -33,6 +46,9 @@ add_subdirectory(libtopo)
 add_subdirectory(mocap_io)
 add_subdirectory(pipeline)
 add_subdirectory(app)
+if(MOCAPTOPO_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(MOCAPTOPO_BUILD_TESTS)
   enable_testing()

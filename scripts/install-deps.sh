@@ -10,6 +10,7 @@ packages=(
   clang libclang-rt-14-dev
   librsvg2-dev libcairo2-dev libtinyxml2-dev libxxhash-dev
   slurm-wlm munge
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 
 # node and npm run the tests' real glTF clients (tests/js): Debian's, unless the machine has them.

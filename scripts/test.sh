@@ -10,12 +10,18 @@ bash scripts/install-deps.sh
 # The glTF validator and three.js, at the versions tests/js/package-lock.json pins.
 npm ci --prefix tests/js --no-audit --no-fund
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMOCAPTOPO_WERROR=ON
+# Debian's Python, whose numpy, pytest and matplotlib install-deps.sh installs (another python3
+# may come first on PATH).
+python=/usr/bin/python3
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMOCAPTOPO_WERROR=ON -DMOCAPTOPO_PYTHON=ON -DPython_EXECUTABLE="$python"
 cmake --build build -j"$jobs"
 ctest --test-dir build -j"$jobs" --output-on-failure
+# The Python module against the command line it shares its C++ with.
+PYTHONPATH="$root/build/python" MOCAPTOPO_CLI="$root/build/bin/mocaptopo" MPLBACKEND=Agg \
+  "$python" -m pytest -q "$root/python/tests"
 
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOCAPTOPO_WERROR=ON \
-  -DMOCAPTOPO_BUILD_BENCHMARKS=OFF \
+  -DMOCAPTOPO_BUILD_BENCHMARKS=OFF -DMOCAPTOPO_PYTHON=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 cmake --build build-sanitize -j"$jobs"
 # The virtual-marker floors on the two longest clips (20 recoveries of 1901 and 358 frames) and
