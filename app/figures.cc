@@ -107,7 +107,7 @@ std::string MatrixSvg(const topo::Topology& topology, const std::string& weight_
   return s.str();
 }
 
-std::string TreeSvg(const topo::Topology& topology) {
+std::string TreeSvg(const topo::Topology& topology, const std::vector<bool>& flagged) {
   const auto n = static_cast<int>(topology.segments.size());
   std::vector<std::vector<int>> children(n);
   std::vector<int> depth(n, 0);
@@ -142,14 +142,25 @@ std::string TreeSvg(const topo::Topology& topology) {
   }
   std::ostringstream s;
   s << Header(2 * pad + std::max(0.0, next_leaf - 1) * dx + dx, 2 * pad + depth_max * dy);
-  for (const auto& e : topology.edges) {
+  bool any_flagged = false;
+  for (size_t k = 0; k < topology.edges.size(); ++k) {
+    const auto& e = topology.edges[k];
     const double width = 1.0 + 5.0 * (hi > lo ? (e.weight - lo) / (hi - lo) : 0.5);
-    s << R"svg(<line class="edge" x1=")svg" << px(e.parent) << R"svg(" y1=")svg" << py(e.parent) << R"svg(" x2=")svg"
-      << px(e.child) << R"svg(" y2=")svg" << py(e.child) << R"svg(" stroke="rgb(59,82,139)" stroke-width=")svg"
-      << width << R"svg("/>)svg" << "\n";
+    // An edge the data cannot decide is drawn dashed.
+    const bool dashed = k < flagged.size() && flagged[k];
+    any_flagged |= dashed;
+    s << R"svg(<line class=")svg" << (dashed ? "edge flagged" : "edge") << R"svg(" x1=")svg" << px(e.parent)
+      << R"svg(" y1=")svg" << py(e.parent) << R"svg(" x2=")svg" << px(e.child) << R"svg(" y2=")svg" << py(e.child)
+      << R"svg(" stroke="rgb(59,82,139)" stroke-width=")svg" << width << '"'
+      << (dashed ? R"svg( stroke-dasharray="7,5")svg" : "") << "/>\n";
     s << R"svg(<text class="edge-label" x=")svg" << 0.5 * (px(e.parent) + px(e.child)) + 4 << R"svg(" y=")svg"
       << 0.5 * (py(e.parent) + py(e.child)) << R"svg(" font-size="10" fill="rgb(120,20,20)" stroke="white" stroke-width="3" paint-order="stroke">)svg"
       << Fixed(e.weight) << "</text>\n";
+  }
+  if (any_flagged) {
+    s << R"svg(<text class="legend" x=")svg" << pad * 0.25 << R"svg(" y=")svg" << pad * 0.4
+      << R"svg(" font-size="11">dashed: an edge the data cannot decide (it has alternatives, or its pair hardly turns)</text>)svg"
+      << "\n";
   }
   for (int v = 0; v < n; ++v) {
     s << R"svg(<circle class="node" cx=")svg" << px(v) << R"svg(" cy=")svg" << py(v) << R"svg(" r="6" fill=")svg"
@@ -251,12 +262,13 @@ void CheckFiguresDirectory(const std::string& directory) {
 }
 
 void WriteFigures(const std::string& directory, const topo::Topology& topology,
-                  const std::string& weight_name, const std::vector<StickFrame>& frames) {
+                  const std::string& weight_name, const std::vector<StickFrame>& frames,
+                  const std::vector<bool>& flagged) {
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
   if (ec) throw mocap::IoError(directory, "", "cannot create the directory: " + ec.message());
   const std::pair<const char*, std::string> figures[] = {
-      {"mi", MatrixSvg(topology, weight_name)}, {"tree", TreeSvg(topology)}, {"frames", FramesSvg(frames)}};
+      {"mi", MatrixSvg(topology, weight_name)}, {"tree", TreeSvg(topology, flagged)}, {"frames", FramesSvg(frames)}};
   for (const auto& [name, svg] : figures) {
     const std::string base = (std::filesystem::path(directory) / name).string();
     mocap::WriteFileAtomically(base + ".svg", [&](std::ostream& out) { out << svg; });

@@ -23,8 +23,9 @@ struct StickFrame {
 
 // The weight matrix: one labelled row and column a segment, one cell an entry, a colour bar.
 std::string MatrixSvg(const topo::Topology& topology, const std::string& weight_name);
-// The tree, root on top, edge width by weight, each edge labelled with its weight.
-std::string TreeSvg(const topo::Topology& topology);
+// The tree, root on top, edge width by weight, each edge labelled with its weight; the edges
+// `flagged` (in topology.edges' order: the data cannot decide them) dashed, with a legend.
+std::string TreeSvg(const topo::Topology& topology, const std::vector<bool>& flagged = {});
 // The stick figures side by side, all at one scale. y points up, as in the recordings.
 std::string FramesSvg(const std::vector<StickFrame>& frames);
 
@@ -35,9 +36,11 @@ void WritePng(const std::string& svg, const std::string& path);
 // (checked on the nearest part of the path that exists); creates and writes nothing.
 void CheckFiguresDirectory(const std::string& directory);
 
-// Writes mi, tree and frames as .svg and .png into `directory` (created if needed).
+// Writes mi, tree and frames as .svg and .png into `directory` (created if needed); `flagged`
+// as TreeSvg takes it.
 void WriteFigures(const std::string& directory, const topo::Topology& topology,
-                  const std::string& weight_name, const std::vector<StickFrame>& frames);
+                  const std::string& weight_name, const std::vector<StickFrame>& frames,
+                  const std::vector<bool>& flagged = {});
 
 // The tree in Graphviz DOT through Boost.Graph's write_graphviz.
 void WriteDot(const std::string& path, const topo::Topology& topology);

@@ -163,9 +163,14 @@ int RunSkeleton(const SkeletonArgs& args) {
     if (!args.json.empty()) WriteJson(args.json, report);
     if (!args.dot.empty()) WriteDot(args.dot, topology);
     if (!args.figures.empty()) {
+      std::vector<bool> flagged(topology.edges.size(), false);
+      for (size_t e = 0; e < flagged.size(); ++e) {
+        flagged[e] = (e < solution.undetermined.size() && solution.undetermined[e]) ||
+                     (e < solution.alternatives.size() && !solution.alternatives[e].empty());
+      }
       WriteFigures(args.figures, topology,
                    solution.weights == pipeline::EdgeWeights::kMi ? "mutual information" : "joint weight",
-                   FigureFrames(solution, trials[first_used], solution.trials[first_used]));
+                   FigureFrames(solution, trials[first_used], solution.trials[first_used]), flagged);
     }
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());

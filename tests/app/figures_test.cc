@@ -71,6 +71,23 @@ TEST(Figures, MatrixHasALabelPerSegmentOnBothAxesAndACellPerEntry) {
   for (size_t k = 1; k < ys.size(); ++k) EXPECT_GE(ys[k] - ys[k - 1], 12.0);
 }
 
+// Edges the data cannot decide are dashed, the others not, and a legend says what dashes mean.
+TEST(Figures, FlaggedTreeEdgesAreDashed) {
+  const topo::Topology t = TwentySegments();
+  std::vector<bool> flagged(t.edges.size(), false);
+  flagged[2] = flagged[7] = true;
+  Svg svg(TreeSvg(t, flagged));
+  ASSERT_NE(svg.root(), nullptr);
+  const auto dashed = ElementsWithClass(svg.root(), "edge flagged");
+  ASSERT_EQ(dashed.size(), 2u);
+  for (const auto* line : dashed) EXPECT_NE(line->Attribute("stroke-dasharray"), nullptr);
+  for (const auto* line : ElementsWithClass(svg.root(), "edge")) EXPECT_EQ(line->Attribute("stroke-dasharray"), nullptr);
+  EXPECT_EQ(ElementsWithClass(svg.root(), "legend").size(), 1u);
+  Svg plain(TreeSvg(t));
+  EXPECT_TRUE(ElementsWithClass(plain.root(), "edge flagged").empty());
+  EXPECT_TRUE(ElementsWithClass(plain.root(), "legend").empty());
+}
+
 TEST(Figures, TreeHasALineAndALabelPerEdgeAndNoCollidingNames) {
   const topo::Topology t = TwentySegments();
   Svg svg(TreeSvg(t));
