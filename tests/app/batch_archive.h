@@ -1,8 +1,14 @@
 // Archives of synthetic sessions for the batch tests, and what to compare of a batch's outputs.
 #pragma once
 
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
 #include <filesystem>
 #include <map>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -11,6 +17,8 @@
 
 #include "../mocap_io/test_files.h"
 #include "cli_run.h"
+
+extern "C" char** environ;
 
 namespace testing_batch {
 
@@ -43,6 +51,31 @@ inline std::map<std::string, std::string> Files(const fs::path& root, const std:
     files[relative] = timed ? "" : testing_files::ReadAll(entry.path().string());
   }
   return files;
+}
+
+// Sessions whose state file (batch.json, a session's last file) is written under `out`.
+inline int FinishedSessions(const fs::path& out) {
+  int n = 0;
+  if (!fs::exists(out)) return 0;
+  for (const auto& e : fs::recursive_directory_iterator(out)) n += e.path().filename() == "batch.json";
+  return n;
+}
+
+// `batch ARCHIVE -o OUT -j 1` started and sent `signal` once its first session is whole; its
+// wait status, or -1 where it could not be started.
+inline int BatchSignalledAfterFirstSession(const fs::path& archive, const fs::path& out, int signal) {
+  const std::string cli = MOCAPTOPO_CLI, root = archive.string(), output = out.string();
+  std::vector<const char*> argv = {cli.c_str(), "-q", "batch", root.c_str(), "-o", output.c_str(), "-j", "1", nullptr};
+  pid_t pid = 0;
+  if (posix_spawn(&pid, cli.c_str(), nullptr, nullptr, const_cast<char* const*>(argv.data()), environ) != 0) return -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (FinishedSessions(out) < 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, signal);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
 }
 
 // The summary's rows without their timings.

@@ -23,13 +23,13 @@
 #include "batch_archive.h"
 #include "cli_run.h"
 
-extern char** environ;
-
 namespace {
 
 namespace fs = std::filesystem;
 
+using testing_batch::BatchSignalledAfterFirstSession;
 using testing_batch::Files;
+using testing_batch::FinishedSessions;
 using testing_batch::MakeArchive;
 using testing_batch::ReadJson;
 using testing_batch::Untimed;
@@ -154,26 +154,10 @@ TEST(Batch, AKilledRunResumesToTheSameOutputs) {
   MakeArchive(archive, 4, 300);
   ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + reference.string() + " -j 1").exit_code, 0);
 
-  const std::string cli = MOCAPTOPO_CLI, root = archive.string(), output = out.string();
-  std::vector<const char*> argv = {cli.c_str(), "-q", "batch", root.c_str(), "-o", output.c_str(), "-j", "1", nullptr};
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, cli.c_str(), nullptr, nullptr, const_cast<char* const*>(argv.data()), environ), 0);
-  // Kill it once a session is whole and before the last is: a session's batch.json is its last file.
-  const auto finished = [&] {
-    int n = 0;
-    if (!fs::exists(out)) return 0;
-    for (const auto& e : fs::recursive_directory_iterator(out)) n += e.path().filename() == "batch.json";
-    return n;
-  };
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (finished() < 1 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  // Killed once a session is whole and before the last is.
+  const int status = BatchSignalledAfterFirstSession(archive, out, SIGKILL);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the batch ended before it could be killed";
-  const int done_before = finished();
+  const int done_before = FinishedSessions(out);
   ASSERT_GE(done_before, 1);
   ASSERT_LT(done_before, 4) << "killed too late to test a resume";
 
@@ -264,23 +248,7 @@ TEST(Batch, SigtermStopsBetweenWritesAndTheRerunResumes) {
   const fs::path archive = dir.path() / "archive", out = dir.path() / "out", reference = dir.path() / "reference";
   MakeArchive(archive, 4, 300);
   ASSERT_EQ(Cli("-q batch " + archive.string() + " -o " + reference.string() + " -j 1").exit_code, 0);
-  const std::string cli = MOCAPTOPO_CLI, root = archive.string(), output = out.string();
-  std::vector<const char*> argv = {cli.c_str(), "-q", "batch", root.c_str(), "-o", output.c_str(), "-j", "1", nullptr};
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, cli.c_str(), nullptr, nullptr, const_cast<char* const*>(argv.data()), environ), 0);
-  const auto finished = [&] {
-    int n = 0;
-    if (!fs::exists(out)) return 0;
-    for (const auto& e : fs::recursive_directory_iterator(out)) n += e.path().filename() == "batch.json";
-    return n;
-  };
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (finished() < 1 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  kill(pid, SIGTERM);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = BatchSignalledAfterFirstSession(archive, out, SIGTERM);
   ASSERT_TRUE(WIFEXITED(status));
   if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the batch ended before the signal came";
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
@@ -293,7 +261,7 @@ TEST(Batch, SigtermStopsBetweenWritesAndTheRerunResumes) {
       EXPECT_TRUE(fs::is_regular_file(e.path().parent_path() / name.get<std::string>())) << name;
     }
   }
-  const int done_before = finished();
+  const int done_before = FinishedSessions(out);
   const CliRun resumed = Cli("-q batch " + archive.string() + " -o " + out.string() + " -j 1");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
   EXPECT_EQ(Files(out), Files(reference));

@@ -85,18 +85,15 @@ TEST(C3dReference, EveryReadableFileMatchesTheReference) {
 TEST(C3dReference, DeclaredFramesAreTheFramesAWholeReadFinds) {
   REQUIRE_SHARED_DATA(shared);
   int checked = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(shared / "samples" / "c3d")) {
-    std::string ext = entry.path().extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (!entry.is_regular_file() || ext != ".c3d") continue;
-    SCOPED_TRACE(entry.path().string());
+  for (const auto& path : testing_files::FilesWithExtension(shared / "samples" / "c3d", ".c3d")) {
+    SCOPED_TRACE(path.string());
     std::optional<size_t> frames;
     try {
-      frames = ReadC3d(entry.path().string()).recording.NumFrames();
+      frames = ReadC3d(path.string()).recording.NumFrames();
     } catch (const IoError&) {
       continue;  // broken, or truncated: its header may still declare frames
     }
-    EXPECT_EQ(C3dDeclaredFrames(entry.path().string()), *frames);
+    EXPECT_EQ(C3dDeclaredFrames(path.string()), *frames);
     ++checked;
   }
   EXPECT_GE(checked, 35);

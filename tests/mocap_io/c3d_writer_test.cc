@@ -109,17 +109,14 @@ TEST(C3dWriter, TwoDimensionalRecordingIsRefused) {
 TEST(C3dWriter, EverySharedSampleReadsBackTheSame) {
   REQUIRE_SHARED_DATA(shared);
   int checked = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(shared / "samples" / "c3d")) {
-    std::string ext = entry.path().extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (!entry.is_regular_file() || ext != ".c3d") continue;
+  for (const auto& path : testing_files::FilesWithExtension(shared / "samples" / "c3d", ".c3d")) {
     C3dFile original;
     try {
-      original = ReadC3d(entry.path().string());
+      original = ReadC3d(path.string());
     } catch (const IoError&) {
       continue;
     }
-    SCOPED_TRACE(entry.path().string());
+    SCOPED_TRACE(path.string());
     const C3dFile back = RoundTrip(original.recording);
     // Our reader gives unique labels; the file keeps them as given.
     ExpectSame(original.recording, back.recording);
