@@ -121,34 +121,6 @@ struct SessionOutcome {
   std::vector<TrialRow> trials;
 };
 
-// The session's state file, if it says the session was solved with `key` and its outputs are
-// all there.
-std::optional<SessionOutcome> Reusable(const fs::path& folder, const std::string& key) {
-  std::ifstream in(folder / kStateFile);
-  if (!in) return std::nullopt;
-  nlohmann::json state;
-  try {
-    state = nlohmann::json::parse(in);
-    if (state.value("key", "") != key) return std::nullopt;
-    for (const auto& name : state.at("outputs")) {
-      if (!fs::is_regular_file(folder / name.get<std::string>())) return std::nullopt;
-    }
-    SessionOutcome outcome;
-    const auto& s = state.at("session");
-    outcome.row = {s.at("session"), "reused", "", s.at("trials"), s.at("trials_failed"), 0.0, {}};
-    for (const auto& e : s.at("tree")) outcome.row.tree.emplace_back(e.at(0), e.at(1));
-    for (const auto& t : state.at("trials")) {
-      TrialRow row{t.at("session"), t.at("trial"), t.at("status"), t.at("error"), t.at("frames"), 0.0,
-                   t.at("marker_rms_mm").is_null() ? kNaN : t.at("marker_rms_mm").get<double>()};
-      if (row.status == "ok") row.status = "reused";
-      outcome.trials.push_back(std::move(row));
-    }
-    return outcome;
-  } catch (const nlohmann::json::exception&) {
-    return std::nullopt;  // a state file of another version, or damaged: solve again
-  }
-}
-
 nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json TreeJson(const std::vector<std::pair<std::string, std::string>>& tree) {
@@ -166,6 +138,49 @@ nlohmann::json TrialRowJson(const TrialRow& t) {
 nlohmann::json SessionRowJson(const SessionRow& s) {
   return {{"session", s.session}, {"status", s.status}, {"error", s.error}, {"trials", s.trials},
           {"trials_failed", s.trials_failed}, {"seconds", s.seconds}, {"tree", TreeJson(s.tree)}};
+}
+
+// The rows back from their JSON (a state file, a shard's results).
+SessionRow SessionRowFromJson(const nlohmann::json& s) {
+  SessionRow row{s.at("session"), s.at("status"), s.at("error"), s.at("trials"), s.at("trials_failed"),
+                 s.at("seconds"), {}};
+  for (const auto& e : s.at("tree")) row.tree.emplace_back(e.at(0), e.at(1));
+  return row;
+}
+
+TrialRow TrialRowFromJson(const nlohmann::json& t) {
+  return {t.at("session"), t.at("trial"), t.at("status"), t.at("error"), t.at("frames"), t.at("seconds"),
+          t.at("marker_rms_mm").is_null() ? kNaN : t.at("marker_rms_mm").get<double>()};
+}
+
+
+// The session's state file, if it says the session was solved with `key` and its outputs are
+// all there.
+std::optional<SessionOutcome> Reusable(const fs::path& folder, const std::string& key) {
+  std::ifstream in(folder / kStateFile);
+  if (!in) return std::nullopt;
+  nlohmann::json state;
+  try {
+    state = nlohmann::json::parse(in);
+    if (state.value("key", "") != key) return std::nullopt;
+    for (const auto& name : state.at("outputs")) {
+      if (!fs::is_regular_file(folder / name.get<std::string>())) return std::nullopt;
+    }
+    SessionOutcome outcome;
+    outcome.row = SessionRowFromJson(state.at("session"));
+    outcome.row.status = "reused";
+    outcome.row.error.clear();
+    outcome.row.seconds = 0.0;
+    for (const auto& t : state.at("trials")) {
+      TrialRow row = TrialRowFromJson(t);
+      row.seconds = 0.0;
+      if (row.status == "ok") row.status = "reused";
+      outcome.trials.push_back(std::move(row));
+    }
+    return outcome;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;  // a state file of another version, or damaged: solve again
+  }
 }
 
 std::vector<std::pair<std::string, std::string>> NamedTree(const topo::Topology& topology) {
@@ -413,7 +428,6 @@ std::vector<SessionPlan> FindSessions(const std::string& root, const std::string
   const fs::path skipped = skip.empty() ? fs::path() : fs::weakly_canonical(skip, ec);
   std::map<fs::path, std::vector<std::string>> by_folder;
   std::map<fs::path, std::uintmax_t> bytes;
-  std::map<fs::path, size_t> frames;
   fs::recursive_directory_iterator it(base, fs::directory_options::skip_permission_denied, ec);
   if (ec) throw mocap::IoError(root, "", "cannot read the folder: " + ec.message());
   for (; it != fs::recursive_directory_iterator(); it.increment(ec)) {
@@ -425,11 +439,6 @@ std::vector<SessionPlan> FindSessions(const std::string& root, const std::string
     if (!it->is_regular_file(ec) || !IsTrialFile(it->path())) continue;
     by_folder[it->path().parent_path()].push_back(it->path().string());
     bytes[it->path().parent_path()] += it->file_size(ec);
-    try {
-      frames[it->path().parent_path()] += mocap::DeclaredFrames(it->path().string());
-    } catch (const mocap::IoError&) {
-      // Counted as none: the trial fails quickly when its session is solved.
-    }
   }
   std::vector<SessionPlan> sessions;
   for (auto& [folder, files] : by_folder) {
@@ -439,7 +448,6 @@ std::vector<SessionPlan> FindSessions(const std::string& root, const std::string
     std::sort(files.begin(), files.end());
     plan.trials = std::move(files);
     plan.bytes = bytes[folder];
-    plan.frames = frames[folder];
     // The nearest segments.json, from the session's folder up to the root.
     for (fs::path up = folder;; up = up.parent_path()) {
       if (fs::is_regular_file(up / "segments.json", ec)) {
@@ -465,6 +473,19 @@ std::optional<std::shared_lock<std::shared_mutex>> BatchStop::BeginWriting() {
   return lock;
 }
 
+void CountFrames(std::vector<SessionPlan>& sessions) {
+  for (SessionPlan& plan : sessions) {
+    plan.frames = 0;
+    for (const std::string& trial : plan.trials) {
+      try {
+        plan.frames += mocap::DeclaredFrames(trial);
+      } catch (const mocap::IoError&) {
+        // Counted as none: the trial fails quickly when its session is solved.
+      }
+    }
+  }
+}
+
 std::vector<std::vector<size_t>> DealShards(const std::vector<SessionPlan>& sessions, size_t count) {
   std::vector<std::vector<size_t>> shards(std::max<size_t>(count, 1));
   std::vector<size_t> order(sessions.size());
@@ -488,25 +509,18 @@ std::string ShardFile(const std::string& output, const Shard& shard) {
 
 namespace {
 
-void WriteSummary(const std::string& output, const BatchResult& result) {
+// {"sessions": [...], "trials": [...]}: what the summary and a shard's results hold.
+nlohmann::json RowsJson(const BatchResult& result) {
   nlohmann::json sessions = nlohmann::json::array(), trials = nlohmann::json::array();
   for (const auto& s : result.sessions) sessions.push_back(SessionRowJson(s));
   for (const auto& t : result.trials) trials.push_back(TrialRowJson(t));
-  WriteJson((fs::path(output) / "summary.json").string(), {{"sessions", sessions}, {"trials", trials}});
+  return {{"sessions", sessions}, {"trials", trials}};
+}
+
+void WriteSummary(const std::string& output, const BatchResult& result) {
+  WriteJson((fs::path(output) / "summary.json").string(), RowsJson(result));
   const std::string csv = TrialRowsCsv(result.trials);
   mocap::WriteFileAtomically((fs::path(output) / "summary.csv").string(), [&](std::ostream& out) { out << csv; });
-}
-
-SessionRow SessionRowFromJson(const nlohmann::json& s) {
-  SessionRow row{s.at("session"), s.at("status"), s.at("error"), s.at("trials"), s.at("trials_failed"),
-                 s.at("seconds"), {}};
-  for (const auto& e : s.at("tree")) row.tree.emplace_back(e.at(0), e.at(1));
-  return row;
-}
-
-TrialRow TrialRowFromJson(const nlohmann::json& t) {
-  return {t.at("session"), t.at("trial"), t.at("status"), t.at("error"), t.at("frames"), t.at("seconds"),
-          t.at("marker_rms_mm").is_null() ? kNaN : t.at("marker_rms_mm").get<double>()};
 }
 
 }  // namespace
@@ -522,9 +536,10 @@ BatchResult RunBatch(const BatchOptions& options, const std::function<void(const
       options.shard ? ShardFile(options.output, *options.shard) : (fs::path(options.output) / "summary.json").string();
   if (options.shard) fs::create_directories(fs::path(results_file).parent_path(), ec);
   mocap::CheckWritable(results_file);
-  const std::vector<SessionPlan> all = FindSessions(options.root, options.output);
+  std::vector<SessionPlan> all = FindSessions(options.root, options.output);
   std::vector<SessionPlan> plans;
   if (options.shard) {
+    CountFrames(all);
     // Only this shard's sessions, and only their temporaries swept: other shards may be writing.
     const std::vector<std::vector<size_t>> dealt = DealShards(all, options.shard->count);
     for (const size_t i : dealt.at(options.shard->index)) plans.push_back(all[i]);
@@ -595,14 +610,11 @@ BatchResult RunBatch(const BatchOptions& options, const std::function<void(const
   if (options.shard) {
     size_t frames = 0;
     for (const auto& p : plans) frames += p.frames;
-    nlohmann::json sessions = nlohmann::json::array(), trials = nlohmann::json::array();
-    for (const auto& s : result.sessions) sessions.push_back(SessionRowJson(s));
-    for (const auto& t : result.trials) trials.push_back(TrialRowJson(t));
-    WriteJson(results_file, {{"shard", options.shard->index},
-                             {"of", options.shard->count},
-                             {"frames", frames},
-                             {"sessions", sessions},
-                             {"trials", trials}});
+    nlohmann::json shard = RowsJson(result);
+    shard["shard"] = options.shard->index;
+    shard["of"] = options.shard->count;
+    shard["frames"] = frames;
+    WriteJson(results_file, shard);
   } else {
     WriteSummary(options.output, result);
   }
@@ -632,7 +644,8 @@ BatchResult MergeShards(const BatchOptions& options, std::vector<Shard>* missing
   if (count == 0) {
     throw mocap::IoError(folder.string(), "", "no shard results (I-of-N.json): run 'batch --shard I/N' first");
   }
-  const std::vector<SessionPlan> plans = FindSessions(options.root, options.output);
+  std::vector<SessionPlan> plans = FindSessions(options.root, options.output);
+  CountFrames(plans);
   const auto dealt = DealShards(plans, count);
   std::vector<size_t> shard_of(plans.size());
   for (size_t k = 0; k < dealt.size(); ++k) {

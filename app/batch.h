@@ -86,8 +86,8 @@ struct BatchResult {
 };
 
 // A session found under the root: its folder (relative), its trial files (sorted), the map file
-// that applies to it (empty: none found), its size on disk and the frames its trials' headers
-// declare (a trial whose header cannot be read counts none).
+// that applies to it (empty: none found), its size on disk and, once CountFrames has run, the
+// frames its trials' headers declare.
 struct SessionPlan {
   std::string folder;
   std::vector<std::string> trials;
@@ -104,6 +104,10 @@ std::vector<SessionPlan> FindSessions(const std::string& root, const std::string
 // Runs the batch; `progress` is called once the sessions are found and then after each session
 // (from the workers, one call at a time). Throws mocap::IoError when nothing can run: root unreadable, output unwritable.
 BatchResult RunBatch(const BatchOptions& options, const std::function<void(const BatchProgress&)>& progress = {});
+
+// Sets each session's frames from its trials' headers (a trial whose header cannot be read counts
+// none): only what dealing shards needs, so a batch of one machine does not read them.
+void CountFrames(std::vector<SessionPlan>& sessions);
 
 // The sessions (indices into `sessions`, in their order) of each of `count` shards: dealt longest
 // first (by frames; ties in path order), each to the shard with the fewest frames so far (the
