@@ -5,8 +5,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -22,6 +24,7 @@
 #include "mocap_io/trc.h"
 #include "pipeline/skeleton_solve.h"
 #include "skeleton_report.h"
+#include "solve_options.h"
 
 namespace py = pybind11;
 
@@ -90,42 +93,46 @@ mocap::SegmentMap ToSegmentMap(const py::object& segments) {
   return mocap::ReadSegmentMap(text);
 }
 
+// One of `choices`, else a ValueError naming the option.
+std::string Choice(const py::handle& value, const char* option, const std::vector<std::string>& choices) {
+  const std::string v = value.cast<std::string>();
+  if (std::find(choices.begin(), choices.end(), v) != choices.end()) return v;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  throw py::value_error(std::string(option) + " must be one of " + list + ", not '" + v + "'");
+}
+
+// The options as the command line maps them (app::ToSolveOptions), and those only the library has.
 pipeline::SkeletonSolveOptions ToOptions(const py::kwargs& kwargs) {
-  pipeline::SkeletonSolveOptions options;
+  app::SolveArgs args;
+  int threads = 0;
+  std::optional<int> replicas;
+  bool fit_motion = true;
   for (const auto& [key_object, value] : kwargs) {
     const std::string key = py::str(key_object);
     if (key == "model") {
-      const std::string v = value.cast<std::string>();
-      if (v != "auto" && v != "rigid" && v != "spm") throw py::value_error("model must be auto, rigid or spm");
-      options.model = v == "rigid" ? pipeline::PoseModel::kRigid
-                      : v == "spm" ? pipeline::PoseModel::kSpm
-                                   : pipeline::PoseModel::kAuto;
+      args.model = Choice(value, "model", {"auto", "rigid", "spm"});
     } else if (key == "weights") {
-      const std::string v = value.cast<std::string>();
-      if (v != "default" && v != "joint" && v != "mi") throw py::value_error("weights must be default, joint or mi");
-      options.weights = v == "joint" ? pipeline::EdgeWeights::kJoint
-                        : v == "mi"  ? pipeline::EdgeWeights::kMi
-                                     : pipeline::EdgeWeights::kDefault;
+      args.weights = Choice(value, "weights", {"default", "joint", "mi"});
     } else if (key == "root") {
-      options.root = value.cast<std::string>();
+      args.root = value.cast<std::string>();
     } else if (key == "view") {
-      const std::string v = value.cast<std::string>();
-      if (v != "auto" && v != "xy" && v != "xz" && v != "yz") throw py::value_error("view must be auto, xy, xz or yz");
-      options.view = v == "xy"   ? pipeline::View::kXy
-                     : v == "xz" ? pipeline::View::kXz
-                     : v == "yz" ? pipeline::View::kYz
-                                 : pipeline::View::kAuto;
+      args.view = Choice(value, "view", {"auto", "xy", "xz", "yz"});
     } else if (key == "threads") {
-      options.threads = value.cast<int>();
+      threads = value.cast<int>();
     } else if (key == "fit_motion") {
-      options.fit_motion = value.cast<bool>();
+      fit_motion = value.cast<bool>();
     } else if (key == "bootstrap_replicas") {
-      options.bootstrap.replicas = value.cast<int>();
+      replicas = value.cast<int>();
     } else {
       throw py::type_error("solve() got an unexpected option '" + key +
                            "' (model, weights, root, view, threads, fit_motion, bootstrap_replicas)");
     }
   }
+  pipeline::SkeletonSolveOptions options = app::ToSolveOptions(args);
+  options.threads = threads;
+  options.fit_motion = fit_motion;
+  if (replicas) options.bootstrap.replicas = *replicas;
   if (const std::string fault = options.Validate(); !fault.empty()) throw py::value_error(fault);
   return options;
 }
