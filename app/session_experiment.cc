@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <random>
 
 #include <Eigen/Eigenvalues>
 
@@ -83,12 +85,104 @@ TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedE
   return score;
 }
 
+double AdjustedRandIndex(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  std::map<std::string, double> rows, columns;
+  std::map<std::pair<std::string, std::string>, double> cells;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ++rows[a[i]];
+    ++columns[b[i]];
+    ++cells[{a[i], b[i]}];
+  }
+  const auto pairs = [](double n) { return n * (n - 1.0) / 2.0; };
+  double index = 0.0, row_sum = 0.0, column_sum = 0.0;
+  for (const auto& [key, n] : cells) index += pairs(n);
+  for (const auto& [key, n] : rows) row_sum += pairs(n);
+  for (const auto& [key, n] : columns) column_sum += pairs(n);
+  const double expected = row_sum * column_sum / pairs(static_cast<double>(a.size()));
+  const double most = 0.5 * (row_sum + column_sum);
+  return most == expected ? 1.0 : (index - expected) / (most - expected);
+}
+
+namespace {
+
+// The segments found from the trials' motion under shuffled labels, named after the true segments
+// they mostly hold; the trials come back relabelled.
+mocap::SegmentMap FoundMap(std::vector<pipeline::Trial>& trials, const mocap::SegmentMap& truth,
+                           const pipeline::SegmentFindingOptions& finding, std::uint64_t seed,
+                           FoundSegmentsScore& score) {
+  std::map<std::string, std::string> true_segment;  // original label -> its segment
+  for (const auto& s : truth.segments) {
+    for (const auto& label : s.labels) true_segment[label] = s.name;
+  }
+  const std::vector<std::string> original = trials.front().recording.labels;
+  std::vector<size_t> order(original.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937_64 random(seed);
+  std::shuffle(order.begin(), order.end(), random);
+  std::map<std::string, std::string> renamed, original_of;
+  for (size_t i = 0; i < original.size(); ++i) {
+    renamed[original[i]] = "M" + std::to_string(order[i] + 1);
+    original_of[renamed[original[i]]] = original[i];
+  }
+  std::vector<const mocap::MarkerRecording*> recordings;
+  for (pipeline::Trial& trial : trials) {
+    for (std::string& label : trial.recording.labels) label = renamed.at(label);
+    recordings.push_back(&trial.recording);
+  }
+  const pipeline::FoundSegments found = pipeline::FindSegments(recordings, finding);
+  mocap::SegmentMap map;
+  std::map<std::string, std::string> found_segment;  // shuffled label -> found segment's name
+  for (const auto& s : found.map.segments) {
+    std::map<std::string, size_t> votes;
+    for (const auto& label : s.labels) ++votes[true_segment[original_of[label]]];
+    std::string name = std::max_element(votes.begin(), votes.end(), [](auto& x, auto& y) { return x.second < y.second; })->first;
+    while (std::any_of(map.segments.begin(), map.segments.end(), [&](const auto& m) { return m.name == name; })) name += "#2";
+    for (const auto& label : s.labels) found_segment[label] = name;
+    map.segments.push_back({name, s.labels});
+  }
+  std::vector<std::string> true_labels, found_labels;
+  for (const auto& [label, was] : original_of) {
+    true_labels.push_back(true_segment[was]);
+    found_labels.push_back(found_segment.count(label) ? found_segment[label] : "left out " + label);
+  }
+  score.ari = AdjustedRandIndex(true_labels, found_labels);
+  score.found = found.map.segments.size();
+  score.truth = truth.segments.size();
+  score.eigengap = found.eigengap_segments;
+  score.left_out = found.left_out.size();
+  return map;
+}
+
+}  // namespace
+
 SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::vector<std::string>& names,
-                          const pipeline::SkeletonSolveOptions& options, bool alone) {
+                          const pipeline::SkeletonSolveOptions& options, bool alone,
+                          const pipeline::SegmentFindingOptions* find_segments, std::uint64_t shuffle_seed) {
   std::vector<pipeline::Trial> trials;
   for (size_t k = 0; k < sets.size(); ++k) trials.push_back({names[k], sets[k].recording});
   SessionScore score;
-  const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(trials, sets.front().map, options);
+  mocap::SegmentMap map = sets.front().map;
+  if (find_segments) {
+    score.segments.emplace();
+    const std::vector<pipeline::Trial> labelled = trials;
+    map = FoundMap(trials, map, *find_segments, shuffle_seed, *score.segments);
+    // The oracle for what was not found: its joint's turning in the session with the true map.
+    std::set<std::string> named;
+    for (const auto& s : map.segments) named.insert(s.name);
+    std::optional<pipeline::SkeletonSolution> truth;
+    for (const auto& s : sets.front().map.segments) {
+      if (named.count(s.name)) continue;
+      if (!truth) truth = pipeline::SolveSkeleton(labelled, sets.front().map, options);
+      double turning = NAN;
+      const topo::Topology& t = truth->topology;
+      for (size_t e = 0; e < t.edges.size(); ++e) {
+        const std::set<std::string> edge{t.segments[t.edges[e].parent], t.segments[t.edges[e].child]};
+        if (edge.count(s.name) && sets.front().truth.count(edge)) turning = truth->turning[e] / truth->noise_turning[e];
+      }
+      score.segments->unfound.emplace_back(s.name, turning);
+    }
+  }
+  const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(trials, map, options);
   score.session = ScoreSolution(solution, sets.front().truth);
   const topo::RecoveredSkeleton& s = solution.skeleton;
   for (size_t k = 0; k < sets.size(); ++k) {
@@ -121,7 +215,7 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
   if (alone) {
     for (const pipeline::Trial& trial : trials) {
       try {
-        score.alone.push_back(ScoreSolution(pipeline::SolveSkeleton({trial}, sets.front().map, options), sets.front().truth));
+        score.alone.push_back(ScoreSolution(pipeline::SolveSkeleton({trial}, map, options), sets.front().truth));
       } catch (const pipeline::SolveError&) {
         TreeScore none;
         none.total = sets.front().truth.size();

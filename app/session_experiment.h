@@ -3,12 +3,15 @@
 // clips' own trees and joints. What `virtual-markers` runs with several clips.
 #pragma once
 
+#include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "mocap_io/skeleton.h"
+#include "pipeline/segments_from_motion.h"
 #include "pipeline/skeleton_solve.h"
 #include "virtual_markers.h"
 
@@ -42,7 +45,22 @@ TreeScore ScoreTree(const topo::Topology& topology, const NamedEdgeSet& truth);
 // The same, and how the solution's flags (alternatives, undetermined) fall on right and wrong edges.
 TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedEdgeSet& truth);
 
+// The adjusted Rand index (Hubert & Arabie 1985) of two labellings of the same items: 1 when they
+// group alike, about 0 for chance.
+double AdjustedRandIndex(const std::vector<std::string>& a, const std::vector<std::string>& b);
+
+// How the segments found from the motion compare with the true ones.
+struct FoundSegmentsScore {
+  double ari = 0.0;  // over every marker; one left out counts as a group of its own
+  size_t found = 0, truth = 0, eigengap = 0, left_out = 0;
+  // The true segments no found segment is named after (merged into a neighbour, or split), and
+  // the oracle beside each: how far its joint turns over what noise alone turns it, in the
+  // session solved with the true map (NaN where that tree lacks the joint).
+  std::vector<std::pair<std::string, double>> unfound;
+};
+
 struct SessionScore {
+  std::optional<FoundSegmentsScore> segments;  // with the segments found from the motion
   TreeScore session;              // the session's tree
   std::vector<TreeScore> alone;   // each trial solved alone (empty unless asked)
   // Per true joint (by child segment), one entry a used trial: the rms over the trial's frames of
@@ -52,7 +70,13 @@ struct SessionScore {
 };
 
 // Solves the trials (one set each, the names given) as a session and, when `alone`, each alone.
+// With `find_segments`, the labels are first replaced by names shuffled with `shuffle_seed` (one
+// shuffle for the session) and the segments found from the motion (pipeline::FindSegments); each
+// found segment is named after the true segment most of its markers lie on, so that the tree and
+// the joints are scored as with the true map (a segment found twice counts as wrong).
 SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& trials, const std::vector<std::string>& names,
-                          const pipeline::SkeletonSolveOptions& options, bool alone);
+                          const pipeline::SkeletonSolveOptions& options, bool alone,
+                          const pipeline::SegmentFindingOptions* find_segments = nullptr,
+                          std::uint64_t shuffle_seed = 0);
 
 }  // namespace app

@@ -4,6 +4,7 @@ add_library(mocaptopo_pipeline
   src/marker_topology.cc
   src/rigid_bodies.cc
   src/segment_points.cc
+  src/segments_from_motion.cc
   src/skeleton_solve.cc
 )
 target_include_directories(mocaptopo_pipeline PUBLIC include)

@@ -44,10 +44,12 @@ target_link_libraries(mocap_io_tests PRIVATE mocap_io nlohmann_json::nlohmann_js
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FIGURE_CHECKS REQUIRED IMPORTED_TARGET tinyxml2 cairo)
 mocaptopo_test(app_tests app/batch_shards_test.cc app/figures_test.cc app/session_solve_test.cc app/skeleton_recovery_test.cc
+  pipeline/segments_from_motion_test.cc
   app/synthetic_humanoid_test.cc)
 target_link_libraries(app_tests PRIVATE mocaptopo_app PkgConfig::FIGURE_CHECKS)
 
-mocaptopo_test(cli_tests app/batch_test.cc app/cli_test.cc app/gltf_clients_test.cc app/slurm_test.cc)
+mocaptopo_test(cli_tests app/batch_test.cc app/cli_test.cc app/gltf_clients_test.cc app/segments_cli_test.cc
+  app/slurm_test.cc)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE MOCAPTOPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests mocaptopo)

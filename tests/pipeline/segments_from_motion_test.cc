@@ -1,0 +1,264 @@
+#include "pipeline/segments_from_motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+
+#include <Eigen/Geometry>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "mocap_io/recording_file.h"
+#include "pipeline/skeleton_solve.h"
+#include "session_experiment.h"
+#include "../shared_data.h"
+
+namespace pipeline {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Rigid bodies of `sizes` markers each, jointed in a chain (body b hangs from body b-1 at a joint
+// 150 mm along it) and turning about their joints as `turn` says (radians, per body, per frame);
+// Gaussian noise on each coordinate, a share of the samples missing. Labels are shuffled, so the
+// grouping cannot lean on their order; `truth` gets each label's body.
+struct Bodies {
+  mocap::MarkerRecording recording;
+  std::map<std::string, int> truth;
+};
+
+Bodies MakeBodies(const std::vector<int>& sizes, size_t frames, double noise_mm, double missing, std::uint64_t seed,
+                  const std::vector<double>& amplitude = {}) {
+  std::mt19937_64 random(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const size_t bodies = sizes.size();
+  // Each marker's place in its body's frame: 30-60 mm off the bone, somewhere along it.
+  std::vector<std::vector<Eigen::Vector3d>> local(bodies);
+  for (size_t b = 0; b < bodies; ++b) {
+    for (int k = 0; k < sizes[b]; ++k) {
+      const double along = 150.0 * uniform(random), angle = 2.0 * M_PI * uniform(random);
+      const double off = 30.0 + 30.0 * uniform(random);
+      local[b].emplace_back(off * std::cos(angle), along, off * std::sin(angle));
+    }
+  }
+  std::vector<double> phase(bodies * 3), rate(bodies * 3);
+  for (size_t i = 0; i < phase.size(); ++i) {
+    phase[i] = 2.0 * M_PI * uniform(random);
+    rate[i] = 0.02 + 0.05 * uniform(random);
+  }
+  std::vector<int> order;
+  for (size_t b = 0; b < bodies; ++b) {
+    for (int k = 0; k < sizes[b]; ++k) order.push_back(static_cast<int>(order.size()));
+  }
+  std::shuffle(order.begin(), order.end(), random);
+  Bodies out;
+  mocap::MarkerRecording& rec = out.recording;
+  rec.labels.resize(order.size());
+  {
+    size_t m = 0;
+    for (size_t b = 0; b < bodies; ++b) {
+      for (int k = 0; k < sizes[b]; ++k, ++m) {
+        rec.labels[m] = "M" + std::to_string(order[m] + 1);
+        out.truth[rec.labels[m]] = static_cast<int>(b);
+      }
+    }
+  }
+  rec.rate = 100.0;
+  rec.ResizeMissing(frames);
+  for (size_t f = 0; f < frames; ++f) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(100.0 * std::sin(0.01 * static_cast<double>(f)), 0.0, 900.0);
+    size_t m = 0;
+    for (size_t b = 0; b < bodies; ++b) {
+      const double a = amplitude.empty() ? 0.6 : amplitude[b];
+      Eigen::Vector3d angles;
+      for (int i = 0; i < 3; ++i) angles(i) = a * std::sin(phase[b * 3 + i] + rate[b * 3 + i] * static_cast<double>(f));
+      if (b > 0) pose = pose * Eigen::Translation3d(0.0, 150.0, 0.0);
+      pose = pose * Eigen::AngleAxisd(angles(0), Eigen::Vector3d::UnitX()) *
+             Eigen::AngleAxisd(angles(1), Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(angles(2), Eigen::Vector3d::UnitZ());
+      for (int k = 0; k < sizes[b]; ++k, ++m) {
+        if (uniform(random) < missing) continue;
+        const Eigen::Vector3d p = pose * local[b][static_cast<size_t>(k)];
+        for (int axis = 0; axis < 3; ++axis) rec.At(f, m, axis) = p(axis) + noise_mm * gauss(random);
+      }
+    }
+  }
+  return out;
+}
+
+// The found segments as one label per marker (left-out markers each a group of their own), and
+// the truth the same way, over every marker.
+double Index(const FoundSegments& found, const Bodies& bodies) {
+  std::map<std::string, std::string> group;
+  for (const auto& s : found.map.segments) {
+    for (const auto& label : s.labels) group[label] = s.name;
+  }
+  std::vector<std::string> a, b;
+  for (const auto& [label, body] : bodies.truth) {
+    a.push_back(std::to_string(body));
+    b.push_back(group.count(label) ? group[label] : "left out " + label);
+  }
+  return app::AdjustedRandIndex(a, b);
+}
+
+TEST(AdjustedRandIndex, IsOneForTheSameGroupingUnderOtherNamesAndLowForAnUnrelatedOne) {
+  EXPECT_DOUBLE_EQ(app::AdjustedRandIndex({"a", "a", "b", "b", "c"}, {"x", "x", "y", "y", "z"}), 1.0);
+  // Hubert & Arabie's index of these two groupings of 6, worked by hand: pairs together in both 2
+  // (a-x, b-z), in the rows 6, in the columns 3, expected 6 * 3 / 15, most (6 + 3) / 2.
+  EXPECT_NEAR(app::AdjustedRandIndex({"a", "a", "a", "b", "b", "b"}, {"x", "x", "y", "y", "z", "z"}),
+              (2.0 - 1.2) / (4.5 - 1.2), 1e-12);
+  EXPECT_LT(app::AdjustedRandIndex({"a", "b", "a", "b", "a", "b"}, {"x", "x", "x", "y", "y", "y"}), 0.1);
+}
+
+TEST(FindSegments, GroupsJointedRigidBodiesWithGapsOverManySeeds) {
+  int exact = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Bodies bodies = MakeBodies({5, 4, 4, 3, 4}, 1500, 1.0, 0.05, seed);
+    const FoundSegments found = FindSegments({&bodies.recording});
+    exact += Index(found, bodies) == 1.0;
+    ASSERT_FALSE(found.map.segments.empty());
+    // Named by size: the 5-marker body is S1, and sizes fall.
+    EXPECT_EQ(found.map.segments.front().name, "S1");
+    for (size_t s = 1; s < found.map.segments.size(); ++s) {
+      EXPECT_GE(found.map.segments[s - 1].labels.size(), found.map.segments[s].labels.size());
+    }
+  }
+  EXPECT_GE(exact, 19) << "of 20 seeds";
+}
+
+TEST(FindSegments, APairSeenTogetherOnlyInPartUsesTheFramesBothHave) {
+  Bodies bodies = MakeBodies({4, 4, 4}, 1200, 0.5, 0.0, 3);
+  // Two markers of one body never seen at once: one in the first half, one in the second.
+  const std::string& first = bodies.recording.labels[0];
+  const std::string* second = nullptr;
+  for (const auto& label : bodies.recording.labels) {
+    if (&label != &first && bodies.truth[label] == bodies.truth[first]) second = &label;
+  }
+  ASSERT_NE(second, nullptr);
+  const size_t a = 0, b = static_cast<size_t>(second - bodies.recording.labels.data());
+  for (size_t f = 0; f < 1200; ++f) {
+    for (int axis = 0; axis < 3; ++axis) bodies.recording.At(f, f < 600 ? b : a, axis) = NAN;
+  }
+  const FoundSegments found = FindSegments({&bodies.recording});
+  EXPECT_EQ(Index(found, bodies), 1.0);
+}
+
+TEST(FindSegments, LeavesOutAMarkerThatKeepsItsDistanceToNoneAndGroupsTooSmall) {
+  Bodies bodies = MakeBodies({4, 4, 4, 2}, 1000, 0.5, 0.0, 5);
+  // A marker that wanders on its own.
+  const size_t loose = bodies.recording.labels.size();
+  mocap::MarkerRecording& rec = bodies.recording;
+  mocap::MarkerRecording grown = rec;
+  grown.labels.push_back("LOOSE");
+  grown.ResizeMissing(rec.NumFrames());
+  for (size_t f = 0; f < rec.NumFrames(); ++f) {
+    for (size_t p = 0; p < loose; ++p) {
+      for (int axis = 0; axis < 3; ++axis) grown.At(f, p, axis) = rec.At(f, p, axis);
+    }
+    const double t = 0.013 * static_cast<double>(f);
+    grown.At(f, loose, 0) = 400.0 * std::sin(t);
+    grown.At(f, loose, 1) = 300.0 * std::cos(1.7 * t);
+    grown.At(f, loose, 2) = 700.0 + 200.0 * std::sin(2.3 * t);
+  }
+  const FoundSegments found = FindSegments({&grown});
+  EXPECT_EQ(found.map.segments.size(), 3u);
+  std::map<std::string, std::string> reasons;
+  for (const auto& m : found.left_out) reasons[m.label] = m.reason;
+  ASSERT_EQ(reasons.size(), 3u);  // the loose marker and the 2-marker body's two
+  EXPECT_THAT(reasons["LOOSE"], HasSubstr("keeps its distance to no other marker"));
+  for (const auto& [label, body] : bodies.truth) {
+    if (body == 3) {
+      EXPECT_THAT(reasons[label], HasSubstr("fewer than 3"));
+    }
+  }
+}
+
+TEST(FindSegments, NothingMovingIsAnErrorThatSaysSo) {
+  // Every body still: one rigid group of all the markers.
+  const Bodies bodies = MakeBodies({4, 4, 4}, 600, 0.5, 0.0, 7, {0.0, 0.0, 0.0});
+  try {
+    FindSegments({&bodies.recording});
+    FAIL() << "no error";
+  } catch (const SolveError& e) {
+    EXPECT_EQ(e.kind(), SolveError::Kind::kTooLittleMotion);
+    EXPECT_THAT(e.what(), HasSubstr("no two segments move against each other"));
+  }
+  mocap::MarkerRecording flat = bodies.recording;
+  flat.dims = 2;
+  flat.samples.resize(flat.NumFrames() * flat.labels.size() * 2);
+  try {
+    FindSegments({&flat});
+    FAIL() << "no error";
+  } catch (const SolveError& e) {
+    EXPECT_EQ(e.kind(), SolveError::Kind::kBadInput);
+  }
+}
+
+TEST(FindSegments, ASessionPartsSegmentsThatOneOfItsTrialsHoldsLocked) {
+  int alone_merged = 0, session_exact = 0;
+  for (std::uint64_t seed = 11; seed <= 20; ++seed) {
+    // Trial 1: the second body held still against the first; trial 2: every joint moving.
+    const Bodies locked = MakeBodies({4, 4, 4}, 800, 0.5, 0.02, seed, {0.6, 0.0, 0.6});
+    Bodies moving = MakeBodies({4, 4, 4}, 800, 0.5, 0.02, seed);
+    const FoundSegments alone = FindSegments({&locked.recording});
+    alone_merged += alone.map.segments.size() == 2;
+    session_exact += Index(FindSegments({&locked.recording, &moving.recording}), moving) == 1.0;
+  }
+  EXPECT_EQ(alone_merged, 10);
+  EXPECT_EQ(session_exact, 10);
+}
+
+TEST(FindSegments, AGivenCountSplitsIntoThatMany) {
+  const Bodies bodies = MakeBodies({4, 4, 4, 4}, 800, 0.5, 0.0, 9);
+  SegmentFindingOptions options;
+  options.segments_count = 3;
+  EXPECT_EQ(FindSegments({&bodies.recording}, options).map.segments.size(), 3u);
+  options.segments_count = 1;
+  EXPECT_THROW(FindSegments({&bodies.recording}, options), SolveError);
+}
+
+// The CMU trial's markers with their labels ignored, against the cmu41 marker set's segments
+// (the markers on one segment only: the set puts its joint markers on two).
+TEST(FindSegmentsOnSharedData, Cmu0101AgainstTheCmu41Segments) {
+  REQUIRE_SHARED_DATA(shared);
+  const mocap::LoadedRecording loaded = mocap::LoadRecording((shared / "samples/cmu/01_01.c3d").string());
+  const mocap::ResolvedSegments truth = mocap::ResolveSegments(mocap::SegmentMapPreset("cmu41"), loaded.recording);
+  std::map<size_t, std::vector<std::string>> owners;
+  for (const auto& s : truth.segments) {
+    for (size_t p : s.points) owners[p].push_back(s.name);
+  }
+  const auto index = [&](const FoundSegments& found) {
+    std::map<std::string, std::string> group;
+    for (const auto& s : found.map.segments) {
+      for (const auto& label : s.labels) group[label] = s.name;
+    }
+    std::vector<std::string> a, b;
+    for (const auto& [point, names] : owners) {
+      if (names.size() != 1) continue;
+      const std::string& label = loaded.recording.labels[point];
+      a.push_back(names.front());
+      b.push_back(group.count(label) ? group[label] : "left out " + label);
+    }
+    return app::AdjustedRandIndex(a, b);
+  };
+  SegmentFindingOptions slack;
+  slack.rigidity = 2.0;
+  const FoundSegments tight = FindSegments({&loaded.recording}), loose = FindSegments({&loaded.recording}, slack);
+  for (const auto* found : {&tight, &loose}) {
+    std::cout << "01_01.c3d at rigidity " << found->rigidity << ": " << found->map.segments.size() << " segments, "
+              << found->left_out.size() << " markers left out; adjusted Rand index against cmu41's one-segment "
+              << "markers " << index(*found) << "\n";
+  }
+  // Skin markers slide: the default threshold, chosen on virtual markers, leaves many out, and the
+  // log says to raise it; at 2 most are placed. Measured (docs/method.md): 6 segments, 21 markers
+  // left out, index 0.65; and 10 segments, 4 left out, 0.77.
+  EXPECT_GT(tight.left_out.size(), 3 * loose.left_out.size());
+  EXPECT_GE(loose.map.segments.size(), 8u);
+  EXPECT_GE(index(loose), 0.7);
+}
+
+}  // namespace
+}  // namespace pipeline
