@@ -6,10 +6,12 @@ add_library(mocaptopo_app STATIC
   convert_command.cc
   eval_command.cc
   figures.cc
+  found_segments.cc
   graphviz_dot.cc
   info_command.cc
   skeleton_command.cc
   session_experiment.cc
+  segments_command.cc
   session_files.cc
   skeleton_report.cc
   solve_options.cc

@@ -21,6 +21,7 @@
 #include "mocap_io/io_error.h"
 #include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
+#include "found_segments.h"
 #include "session_files.h"
 #include "skeleton_report.h"
 #include "topology_json.h"
@@ -81,6 +82,14 @@ std::string OptionsText(const BatchOptions& o) {
        << "; weights " << pipeline::ToString(s.weights) << "; root " << s.root << "; view " << static_cast<int>(s.view)
        << "; min_rotation " << s.min_rotation << "; min_frames " << s.joint_fit.min_frames << "; rotation_cap "
        << s.joint_fit.rotation_cap << "; huber " << s.joint_fit.huber_scale;
+  return text.str();
+}
+
+// What --segments auto finds the segments with, for the resume key.
+std::string FindingText(const pipeline::SegmentFindingOptions& f) {
+  std::ostringstream text;
+  text << "auto min_markers " << f.min_markers << " count " << f.segments_count << " rigidity " << f.rigidity << " mm "
+       << f.rigidity_mm << " common " << f.min_common_frames;
   return text.str();
 }
 
@@ -206,6 +215,7 @@ class SessionRunner {
     std::vector<std::string> read_errors(plan_.trials.size());
     try {
       key_text += "; map " + (!plan_.map_file.empty()   ? HashFile(plan_.map_file)
+                              : AutoSegments()            ? FindingText(options_.finding)
                               : !options_.segments.empty() ? HashFile(options_.segments)
                                                            : "preset " + options_.markerset);
     } catch (const mocap::IoError& e) {
@@ -229,6 +239,8 @@ class SessionRunner {
       if (!plan_.map_file.empty()) {
         map = mocap::ReadSegmentMap(plan_.map_file);
         Log("segment map " + plan_.map_file);
+      } else if (AutoSegments()) {
+        // Found once the trials are read.
       } else if (!options_.segments.empty()) {
         map = mocap::ReadSegmentMap(options_.segments);
       } else if (!options_.markerset.empty()) {
@@ -269,6 +281,19 @@ class SessionRunner {
       if (!row.error.empty()) Log("trial " + row.trial + " failed: " + row.error);
     }
     if (trials.empty()) return Failed(std::move(outcome), names, "no trial of the session could be read", started);
+    if (plan_.map_file.empty() && AutoSegments()) {
+      try {
+        const pipeline::FoundSegments found = FindTrialSegments(trials, options_.finding);
+        map = found.map;
+        std::vector<std::string> inputs;
+        for (const size_t i : trial_plan) inputs.push_back(plan_.trials[i]);
+        found_json_ = nlohmann::json::parse(FoundSegmentsJson(found, options_.finding, inputs).dump());
+        Log("segments found from the motion: " + std::to_string(map.segments.size()) + ", " +
+            std::to_string(found.left_out.size()) + " markers left out");
+      } catch (const pipeline::SolveError& e) {
+        return Failed(std::move(outcome), names, std::string("--segments auto: ") + e.what(), started);
+      }
+    }
     pipeline::SkeletonSolveOptions solve = options_.solve;
     solve.threads = threads_;
     std::vector<std::string> outputs;
@@ -357,11 +382,11 @@ class SessionRunner {
       const mocap::Skeleton bvh = solution.TrialBvh(k);
       mocap::WriteFileAtomically((out_ / (t.name + ".bvh")).string(), [&](std::ostream& out) { mocap::WriteBvh(out, bvh); });
       outputs.push_back(t.name + ".bvh");
-      WriteJson((out_ / (t.name + ".json")).string(), session_files ? figures : SkeletonReport(solution));
+      WriteJson((out_ / (t.name + ".json")).string(), session_files ? figures : Report(solution));
       outputs.push_back(t.name + ".json");
     }
     if (session_files) {
-      WriteJson((out_ / "skeleton.json").string(), SkeletonReport(solution));
+      WriteJson((out_ / "skeleton.json").string(), Report(solution));
       outputs.push_back("skeleton.json");
     }
   }
@@ -400,6 +425,15 @@ class SessionRunner {
     }
   }
 
+  bool AutoSegments() const { return options_.segments == "auto"; }
+
+  // The solution's report, with the segments found from the motion where they were.
+  nlohmann::json Report(const pipeline::SkeletonSolution& solution) const {
+    nlohmann::json report = SkeletonReport(solution);
+    if (!found_json_.is_null()) report["segments_found"] = found_json_;
+    return report;
+  }
+
   static std::string TreeText(const std::vector<std::pair<std::string, std::string>>& tree) {
     std::string text;
     for (const auto& [parent, child] : tree) text += (text.empty() ? "" : ", ") + parent + "-" + child;
@@ -412,6 +446,7 @@ class SessionRunner {
   fs::path out_;
   std::string log_;
   std::map<std::string, std::string> notes_;  // trial -> the reader's first warning
+  nlohmann::json found_json_;  // with --segments auto: the map found and how
 };
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/segments_from_motion.h"
 #include "pipeline/skeleton_solve.h"
 
 namespace app {
@@ -42,8 +43,10 @@ struct BatchOptions {
   std::string root;    // the archive
   std::string output;  // mirrors root
   // The map of sessions that have no segments.json in their folder or above it inside root: a
-  // map file, or a built-in marker set; neither: such a session fails alone.
+  // map file ("auto": the segments found from the motion of each session's trials), or a built-in
+  // marker set; neither: such a session fails alone.
   std::string segments, markerset;
+  pipeline::SegmentFindingOptions finding;  // with segments == "auto"
   pipeline::SkeletonSolveOptions solve;  // `threads` is set by the batch from `jobs`
   int jobs = 0;            // threads in all, sessions and the threads inside them (0: the cores)
   bool per_trial = false;  // solve each trial alone instead of the session

@@ -110,6 +110,7 @@ int RunBatchCommand(BatchArgs& args) {
   StopOnSignals(stop);
   options.segments = args.solve.segments;
   options.markerset = args.solve.markerset;
+  options.finding = args.solve.finding;
   options.solve = ToSolveOptions(args.solve);
   if (const std::string fault = options.solve.Validate(); !fault.empty()) {
     spdlog::error("{}", fault);

@@ -22,5 +22,6 @@ void AddSkeletonCommand(CLI::App& cli, int* exit_code);
 void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code);
 void AddBatchCommand(CLI::App& cli, int* exit_code);
 void AddConvertCommand(CLI::App& cli, int* exit_code);
+void AddSegmentsCommand(CLI::App& cli, int* exit_code);
 
 }  // namespace app

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   app::AddInfoCommand(cli, &exit_code);
   app::AddSkeletonCommand(cli, &exit_code);
   app::AddBatchCommand(cli, &exit_code);
+  app::AddSegmentsCommand(cli, &exit_code);
   app::AddConvertCommand(cli, &exit_code);
   app::AddSynthCommand(cli, &exit_code);
   app::AddVirtualMarkersCommand(cli, &exit_code);

@@ -3,12 +3,14 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "commands.h"
 #include "figures.h"
+#include "found_segments.h"
 #include "mocap_io/assimp_bridge.h"
 #include "mocap_io/atomic_file.h"
 #include "mocap_io/bvh.h"
@@ -115,7 +117,7 @@ int RunSkeleton(const SkeletonArgs& args) {
     }
     if (!args.exported.empty()) mocap::CheckExportable(args.exported);
     if (!args.figures.empty()) CheckFiguresDirectory(args.figures);
-    map = ReadSegmentMapArgs(args.solve);
+    if (!args.solve.AutoSegments()) map = ReadSegmentMapArgs(args.solve);
     const std::vector<std::string> names = TrialNames(args.inputs);
     for (size_t i = 0; i < args.inputs.size(); ++i) {
       std::vector<std::string> warnings;
@@ -128,6 +130,18 @@ int RunSkeleton(const SkeletonArgs& args) {
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;
+  }
+  std::optional<nlohmann::ordered_json> found_json;
+  if (args.solve.AutoSegments()) {
+    try {
+      const pipeline::FoundSegments found = FindTrialSegments(trials, args.solve.finding);
+      LogFoundSegments(found, args.solve.finding);
+      map = found.map;
+      found_json = FoundSegmentsJson(found, args.solve.finding, args.inputs);
+    } catch (const pipeline::SolveError& e) {
+      spdlog::error("--segments auto: {}", e.what());
+      return e.kind() == pipeline::SolveError::Kind::kTooLittleMotion ? kExitTooLittle : kExitBadInput;
+    }
   }
   const pipeline::SkeletonSolveOptions options = ToSolveOptions(args.solve);
   if (const std::string fault = options.Validate(); !fault.empty()) {
@@ -149,7 +163,9 @@ int RunSkeleton(const SkeletonArgs& args) {
   }
   LogSolution(solution, options.model == pipeline::PoseModel::kRigid);
   const topo::Topology& topology = solution.topology;
-  const nlohmann::json report = SkeletonReport(solution);
+  nlohmann::json report = SkeletonReport(solution);
+  // The map found, in the report: what the segments S1, S2, ... hold, and what was left out.
+  if (found_json) report["segments_found"] = nlohmann::json::parse(found_json->dump());
   size_t first_used = 0;
   while (!solution.trials[first_used].rejected.empty()) ++first_used;
   try {
@@ -203,7 +219,8 @@ void AddSkeletonCommand(CLI::App& cli, int* exit_code) {
       "skeleton is solved from all of them, each pair's evidence pooled over every trial, and "
       "each trial's motion is put on it; -o is then a folder that receives skeleton.json and one "
       "<trial>.bvh per input. A trial too short or static is left out with a warning."
-      "\n\nExample:\n  mocaptopo skeleton trial.c3d --markerset cmu41 -o trial.bvh --export trial.glb\n  mocaptopo skeleton walk.trc rom.trc --segments segments.json -o session/");
+      "\n\nExample:\n  mocaptopo skeleton trial.c3d --markerset cmu41 -o trial.bvh --export trial.glb\n  mocaptopo skeleton walk.trc rom.trc --segments segments.json -o session/"
+      "\n  mocaptopo skeleton Dance.c3d --segments auto -o dance.bvh   (unlabelled markers: segments from the motion)");
   cmd->add_option("INPUT", args->inputs, "C3D or TRC recordings of labelled markers: one trial, or a session's trials")
       ->required()
       ->check(CLI::ExistingFile);

@@ -2,18 +2,22 @@
 
 #include <stdexcept>
 
+#include "found_segments.h"
 #include "mocap_io/io_error.h"
 
 namespace app {
 
 void AddSegmentMapOptions(CLI::App* cmd, SolveArgs& args) {
   auto* segments = cmd->add_option("--segments", args.segments,
-                                   R"(Segment map JSON: {"segments": {"SEGMENT": ["LABEL", ...]}})")
-                       ->check(CLI::ExistingFile);
+                                   R"(Segment map JSON: {"segments": {"SEGMENT": ["LABEL", ...]}}, or auto: )"
+                                   "the segments found from the markers' motion, as 'segments' finds them "
+                                   "(for a session, from all its trials)")
+                       ->check(CLI::ExistingFile | CLI::IsMember({"auto"}));
   auto* markerset = cmd->add_option("--markerset", args.markerset,
                                     "Built-in marker set: cmu41 (CMU / Vicon 41 markers) or plugin-gait")
                         ->check(CLI::IsMember(mocap::SegmentMapPresetNames()));
   segments->excludes(markerset);
+  AddSegmentFindingOptions(cmd, args.finding, " (with --segments auto)");
 }
 
 void AddSolveOptions(CLI::App* cmd, SolveArgs& args) {
@@ -67,6 +71,7 @@ mocap::SegmentMap ReadSegmentMapArgs(const SolveArgs& args) {
 }
 
 std::string SegmentMapSource(const SolveArgs& args) {
+  if (args.AutoSegments()) return "the segments found from the motion";
   return args.segments.empty() ? "--markerset " + args.markerset : args.segments;
 }
 

@@ -6,25 +6,30 @@
 #include <CLI/CLI.hpp>
 
 #include "mocap_io/segment_map.h"
+#include "pipeline/segments_from_motion.h"
 #include "pipeline/skeleton_solve.h"
 
 namespace app {
 
 struct SolveArgs {
-  std::string segments, markerset;  // a map file, or a built-in marker set
+  // A map file ("auto": the segments found from the motion), or a built-in marker set.
+  std::string segments, markerset;
+  pipeline::SegmentFindingOptions finding;  // with segments == "auto"
   std::string model = "auto", weights, root, view = "auto";
+  bool AutoSegments() const { return segments == "auto"; }
 };
 
-// --segments and --markerset (one excludes the other).
+// --segments and --markerset (one excludes the other), and the options of --segments auto.
 void AddSegmentMapOptions(CLI::App* cmd, SolveArgs& args);
 // --model, --weights, --root, --view.
 void AddSolveOptions(CLI::App* cmd, SolveArgs& args);
 
 pipeline::SkeletonSolveOptions ToSolveOptions(const SolveArgs& args);
 
-// The map --segments or --markerset names. Throws mocap::IoError.
+// The map --segments (not auto) or --markerset names. Throws mocap::IoError.
 mocap::SegmentMap ReadSegmentMapArgs(const SolveArgs& args);
-// What names the map, for messages: "--markerset cmu41" or the map's path.
+// What names the map, for messages: "--markerset cmu41", the map's path, or "the segments found
+// from the motion".
 std::string SegmentMapSource(const SolveArgs& args);
 
 }  // namespace app

@@ -32,6 +32,8 @@ struct VirtualArgs {
   std::string clip, json;
   std::string markers_out;  // one clip: the first seed's markers, as C3D or TRC
   bool alone = false;
+  bool find_segments = false;  // sessions: labels shuffled, segments found from the motion
+  pipeline::SegmentFindingOptions finding;
   int seeds = 20;
   int first_seed = 1;
   std::string weights = "joint";
@@ -137,6 +139,9 @@ int RunVirtualSession(const VirtualArgs& args) {
   size_t edges_right = 0, edges_total = 0;
   std::map<std::string, int> missed_count;
   std::map<std::string, std::vector<double>> joint_errors, hinge_axial;
+  std::vector<double> aris;
+  int count_right = 0, eigengap_right = 0;
+  std::map<std::string, std::vector<double>> unfound;  // true segment -> its joint's turning / noise, each miss
   nlohmann::json per_seed = nlohmann::json::array();
   for (int seed = 1; seed <= args.seeds; ++seed) {
     std::vector<VirtualMarkerSet> sets;
@@ -148,10 +153,23 @@ int RunVirtualSession(const VirtualArgs& args) {
     }
     SessionScore score;
     try {
-      score = ScoreSession(sets, names, options, args.alone);
+      score = ScoreSession(sets, names, options, args.alone, args.find_segments ? &args.finding : nullptr,
+                           static_cast<std::uint64_t>(args.first_seed + seed - 1));
     } catch (const pipeline::SolveError& e) {
       spdlog::error("seed {}: {}", seed, e.what());
       return kExitTooLittle;
+    }
+    nlohmann::json segments_json = nullptr;
+    if (score.segments) {
+      const FoundSegmentsScore& f = *score.segments;
+      aris.push_back(f.ari);
+      count_right += f.found == f.truth;
+      eigengap_right += f.eigengap == f.truth;
+      segments_json = {{"ari", f.ari}, {"found", f.found}, {"truth", f.truth}, {"eigengap", f.eigengap},
+                       {"left_out", f.left_out}, {"unfound", f.unfound}};
+      for (const auto& [segment, turning] : f.unfound) unfound[segment].push_back(turning);
+      spdlog::info("session {}: {} segments found ({} true, eigengap {}), adjusted Rand index {:.3f}",
+                   args.first_seed + seed - 1, f.found, f.truth, f.eigengap, f.ari);
     }
     exact += score.session.Exact();
     edges_right += score.session.right;
@@ -183,7 +201,7 @@ int RunVirtualSession(const VirtualArgs& args) {
     spdlog::info("session {}: {} of {} edges{}{}", args.first_seed + seed - 1, score.session.right, score.session.total,
                  score.session.missed.empty() ? "" : "; missed " + Join(score.session.missed),
                  score.session.took.empty() ? "" : "; took " + Join(score.session.took));
-    per_seed.push_back({{"seed", args.first_seed + seed - 1}, {"edges_right", score.session.right},
+    per_seed.push_back({{"seed", args.first_seed + seed - 1}, {"segments", segments_json}, {"edges_right", score.session.right},
                         {"missed", score.session.missed}, {"took", score.session.took}, {"alone_edges_right", alone},
                         // [alone, right, turning / noise, best alternative's share] a tree edge
                         {"edge_evidence", evidence}});
@@ -201,6 +219,18 @@ int RunVirtualSession(const VirtualArgs& args) {
   std::cout << "session of " << Join(names) << ": " << args.options.markers_per_segment << " markers a segment, noise "
             << args.options.noise_mm << " mm, " << args.options.missing * 100 << " % missing: exact tree " << exact
             << " / " << args.seeds << ", edges " << edges_right << " / " << edges_total << "\n";
+  const auto at_least = [&](double bar) { return std::count_if(aris.begin(), aris.end(), [&](double a) { return a >= bar; }); };
+  if (args.find_segments) {
+    std::cout << "segments found from the motion (labels shuffled): adjusted Rand index >= 0.95 in " << at_least(0.95)
+              << " / " << args.seeds << " sessions (median " << Percentile(aris, 0.5) << ", lowest "
+              << Percentile(aris, 0.0) << "); count right " << count_right << " / " << args.seeds
+              << " by the rigidity test, " << eigengap_right << " / " << args.seeds << " by the eigengap\n";
+    for (const auto& [segment, turnings] : unfound) {
+      std::cout << "  " << segment << " not found in " << turnings.size() << " sessions; its joint turns (true map) "
+                << Percentile(turnings, 0.5) << " times what noise alone turns it (median; 2 is where an edge is "
+                   "undetermined)\n";
+    }
+  }
   std::cout << "session trees: silent errors (wrong edges without alternatives, not undetermined) " << silent
             << " of " << edges_total << " edges; right edges flagged " << flagged_right << " of " << edges_right << "\n";
   if (args.alone) {
@@ -224,7 +254,7 @@ int RunVirtualSession(const VirtualArgs& args) {
     std::cout << "\n";
   }
   if (!args.json.empty()) {
-    const nlohmann::json report = {{"trials", names},       {"weights", args.weights},
+    nlohmann::json report = {{"trials", names},       {"weights", args.weights},
                                    {"markers_per_segment", args.options.markers_per_segment},
                                    {"noise_mm", args.options.noise_mm}, {"missing", args.options.missing},
                                    {"sessions", args.seeds}, {"first_seed", args.first_seed},
@@ -238,6 +268,12 @@ int RunVirtualSession(const VirtualArgs& args) {
                                                        {"p90", Percentile(all_errors, 0.9)},
                                                        {"per_joint", per_joint}}},
                                    {"per_seed", per_seed}};
+    if (args.find_segments) {
+      report["find_segments"] = {{"ari_at_least_0_95", at_least(0.95)}, {"ari_median", Percentile(aris, 0.5)},
+                                 {"ari_lowest", Percentile(aris, 0.0)}, {"count_right", count_right},
+                                 {"eigengap_count_right", eigengap_right},
+                                 {"rigidity", args.finding.rigidity}};
+    }
     return WriteReport(args.json, report);
   }
   return kExitOk;
@@ -364,6 +400,13 @@ void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code) {
                   "CLIP:standing (hips and legs held still), CLIP:arms-still, and CLIP@FIRST-LAST (those frames)")
       ->required();
   cmd->add_flag("--alone", args->alone, "Sessions: also solve each trial alone and count its exact trees");
+  cmd->add_flag("--find-segments", args->find_segments,
+                "Sessions: shuffle the labels (one shuffle a session), find the segments from the motion as "
+                "'segments' does, score them (adjusted Rand index) and solve with them");
+  cmd->add_option("--rigidity", args->finding.rigidity,
+                  "With --find-segments: the rigidity threshold in noise floors, as 'segments' takes it")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--first-seed", args->first_seed, "The first seed (held-out seeds: measure on others than you tuned on)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

@@ -1,0 +1,89 @@
+#include "found_segments.h"
+
+#include <spdlog/spdlog.h>
+
+namespace app {
+namespace {
+
+const char* SpreadUnit(const pipeline::SegmentFindingOptions& options) {
+  return options.rigidity_mm > 0.0 ? "mm" : "noise floors";
+}
+
+}  // namespace
+
+void AddSegmentFindingOptions(CLI::App* cmd, pipeline::SegmentFindingOptions& options, const std::string& context) {
+  cmd->add_option("--min-markers", options.min_markers,
+                  "Fewest markers a segment may have: smaller rigid groups are left out and listed" + context)
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--segments-count", options.segments_count,
+                  "Split into exactly this many groups (before those under --min-markers are left out) instead "
+                  "of as many as the rigidity test finds" + context)
+      ->check(CLI::Range(2, 100000));
+  auto* rigidity = cmd->add_option(
+      "--rigidity", options.rigidity,
+      "How far a rigid group's pairs may vary their distance, in noise floors: the 90th percentile of "
+      "its pairs' spreads (the standard deviation of a pair's distance over time), each pair measured "
+      "in its markers' own floor (a marker's third-smallest spread to another). Larger merges more: "
+      "skin markers that slide may want 1.5-2" + context);
+  rigidity->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--rigidity-mm", options.rigidity_mm,
+                  "The same threshold in millimetres, for every pair alike, instead of --rigidity" + context)
+      ->check(CLI::PositiveNumber)
+      ->excludes(rigidity);
+}
+
+pipeline::FoundSegments FindTrialSegments(const std::vector<pipeline::Trial>& trials,
+                                          const pipeline::SegmentFindingOptions& options) {
+  std::vector<const mocap::MarkerRecording*> recordings;
+  for (const pipeline::Trial& trial : trials) recordings.push_back(&trial.recording);
+  return pipeline::FindSegments(recordings, options);
+}
+
+nlohmann::ordered_json FoundSegmentsJson(const pipeline::FoundSegments& found,
+                                         const pipeline::SegmentFindingOptions& options,
+                                         const std::vector<std::string>& inputs) {
+  nlohmann::ordered_json segments = nlohmann::ordered_json::object(), spread = nlohmann::ordered_json::object();
+  for (size_t s = 0; s < found.map.segments.size(); ++s) {
+    segments[found.map.segments[s].name] = found.map.segments[s].labels;
+    spread[found.map.segments[s].name] = found.spread[s];
+  }
+  nlohmann::ordered_json left_out = nlohmann::ordered_json::array();
+  for (const auto& m : found.left_out) left_out.push_back({{"label", m.label}, {"reason", m.reason}});
+  return {{"segments", segments},
+          {"left_out", left_out},
+          {"found",
+           {{"from", inputs},
+            {"frames", found.frames},
+            {"count_from", options.segments_count > 0 ? "--segments-count" : "rigidity test"},
+            {"rigidity", found.rigidity},
+            {"spread_unit", SpreadUnit(options)},
+            {"noise_floor_mm", found.noise_floor_mm},
+            {"spread", spread},
+            {"eigengap_segments", found.eigengap_segments},
+            {"min_markers", options.min_markers}}}};
+}
+
+void LogFoundSegments(const pipeline::FoundSegments& found, const pipeline::SegmentFindingOptions& options) {
+  spdlog::info("{} segments found from the motion of {} frames (rigidity {:.3g} {}, noise floor {:.2f} mm; the "
+               "eigengap would give {})",
+               found.map.segments.size(), found.frames, found.rigidity, SpreadUnit(options), found.noise_floor_mm,
+               found.eigengap_segments);
+  for (size_t s = 0; s < found.map.segments.size(); ++s) {
+    std::string labels;
+    for (const auto& label : found.map.segments[s].labels) labels += (labels.empty() ? "" : " ") + label;
+    spdlog::info("  {}: {} markers, spread {:.3g}: {}", found.map.segments[s].name, found.map.segments[s].labels.size(),
+                 found.spread[s], labels);
+  }
+  for (const auto& m : found.left_out) spdlog::warn("marker {} left out: {}", m.label, m.reason);
+  size_t placed = 0;
+  for (const auto& s : found.map.segments) placed += s.labels.size();
+  // Measured on 01_01.c3d: at the default 1.1, 21 of its 42 skin markers are left out; at 2, 4.
+  if (options.rigidity_mm <= 0.0 && 4 * found.left_out.size() > placed + found.left_out.size()) {
+    spdlog::warn("{} of {} markers are left out: markers on skin slide against each other more than the noise "
+                 "floors allow at --rigidity {:.3g}; try --rigidity 2",
+                 found.left_out.size(), placed + found.left_out.size(), options.rigidity);
+  }
+}
+
+}  // namespace app
