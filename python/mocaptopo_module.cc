@@ -22,6 +22,8 @@
 #include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
 #include "mocap_io/trc.h"
+#include "found_segments.h"
+#include "pipeline/segments_from_motion.h"
 #include "pipeline/skeleton_solve.h"
 #include "skeleton_report.h"
 #include "solve_options.h"
@@ -172,25 +174,65 @@ struct Solution {
 // JSON to Python through its text: the same dict json.loads gives of the CLI's file.
 py::object ToPython(const nlohmann::json& json) { return py::module_::import("json").attr("loads")(json.dump()); }
 
-std::shared_ptr<Solution> Solve(const py::object& recordings, const py::object& segments, const py::kwargs& kwargs) {
+// One recording, or a list of them (a session's trials).
+std::vector<std::shared_ptr<Recording>> RecordingList(const py::object& recordings, const char* function) {
   std::vector<std::shared_ptr<Recording>> list;
   if (py::isinstance<Recording>(recordings)) {
     list.push_back(recordings.cast<std::shared_ptr<Recording>>());
   } else {
     for (const auto& r : recordings) list.push_back(r.cast<std::shared_ptr<Recording>>());
   }
-  if (list.empty()) throw py::value_error("solve() needs at least one recording");
-  const mocap::SegmentMap map = ToSegmentMap(segments);
-  const pipeline::SkeletonSolveOptions options = ToOptions(kwargs);
+  if (list.empty()) throw py::value_error(std::string(function) + "() needs at least one recording");
+  return list;
+}
+
+std::vector<pipeline::Trial> Trials(const std::vector<std::shared_ptr<Recording>>& list) {
   std::vector<pipeline::Trial> trials;
   for (const auto& r : list) trials.push_back({r->name.empty() ? "trial" + std::to_string(trials.size() + 1) : r->name, r->markers});
+  return trials;
+}
+
+std::shared_ptr<Solution> Solve(const py::object& recordings, const py::object& segments, const py::kwargs& kwargs) {
+  const std::vector<std::shared_ptr<Recording>> list = RecordingList(recordings, "solve");
+  const bool found = py::isinstance<py::str>(segments) && segments.cast<std::string>() == "auto";
+  mocap::SegmentMap map = found ? mocap::SegmentMap{} : ToSegmentMap(segments);
+  const pipeline::SkeletonSolveOptions options = ToOptions(kwargs);
+  const std::vector<pipeline::Trial> trials = Trials(list);
   auto result = std::make_shared<Solution>();
   {
     py::gil_scoped_release release;
+    const pipeline::SegmentFindingOptions finding;
+    std::optional<pipeline::FoundSegments> segments_found;
+    if (found) {
+      segments_found = app::FindTrialSegments(trials, finding);
+      map = segments_found->map;
+    }
     result->solution = pipeline::SolveSkeleton(trials, map, options);
     result->report = app::SkeletonReport(result->solution);
+    if (segments_found) {
+      result->report["segments_found"] = nlohmann::json::parse(app::FoundSegmentsJson(*segments_found, finding, {}).dump());
+    }
   }
   return result;
+}
+
+// The segments found from the recordings' motion, as `mocaptopo segments` writes them.
+py::object Segments(const py::object& recordings, size_t min_markers, size_t segments_count, double rigidity,
+                    double rigidity_mm) {
+  pipeline::SegmentFindingOptions finding;
+  finding.min_markers = min_markers;
+  finding.segments_count = segments_count;
+  finding.rigidity = rigidity;
+  finding.rigidity_mm = rigidity_mm;
+  const std::vector<pipeline::Trial> trials = Trials(RecordingList(recordings, "segments"));
+  std::vector<std::string> names;
+  for (const auto& t : trials) names.push_back(t.name);
+  std::string json;
+  {
+    py::gil_scoped_release release;
+    json = app::FoundSegmentsJson(app::FindTrialSegments(trials, finding), finding, names).dump();
+  }
+  return py::module_::import("json").attr("loads")(json);
 }
 
 void WriteRecording(const Recording& r, const std::string& path, bool c3d) {
@@ -309,9 +351,18 @@ PYBIND11_MODULE(mocaptopo, m) {
         "the place and the reason.");
   m.def("solve", &Solve, py::arg("recordings"), py::arg("segments"),
         "Solves one skeleton from one recording or a session's list of them. segments: a dict {segment: "
-        "[labels]}, a marker set's name ('cmu41', 'plugin-gait') or a segment map's path. Options: model "
+        "[labels]}, a marker set's name ('cmu41', 'plugin-gait'), a segment map's path, or 'auto' (the "
+        "segments found from the motion, as segments() finds them; the report's 'segments_found' holds "
+        "them). Options: model "
         "(auto|rigid|spm), weights (default|joint|mi), root, view (auto|xy|xz|yz), threads, fit_motion, "
         "bootstrap_replicas. Raises SolveError (with .kind) when it cannot be solved.");
+  m.def("segments", &Segments, py::arg("recordings"), py::arg("min_markers") = 3, py::arg("segments_count") = 0,
+        py::arg("rigidity") = pipeline::SegmentFindingOptions{}.rigidity, py::arg("rigidity_mm") = 0.0,
+        "Finds the rigid segments of one recording's markers, or of a session's list of recordings (the same "
+        "markers), from their motion alone: no labels needed. Returns the dict `mocaptopo segments` writes: "
+        "'segments' {S1: [labels], ...} (largest first; pass it to solve()), 'left_out' [{label, reason}] and "
+        "'found' (the threshold, noise floor, each segment's spread). Raises SolveError (kind "
+        "'too_little_motion') when fewer than two segments move against each other.");
   m.def("write_trc", [](const Recording& r, const std::string& path) { WriteRecording(r, path, false); },
         py::arg("recording"), py::arg("path"), "Writes a 3-D recording as TRC, atomically");
   m.def("write_c3d", [](const Recording& r, const std::string& path) { WriteRecording(r, path, true); },

@@ -132,6 +132,25 @@ def test_segments_as_a_dict_or_a_preset(tmp_path):
     assert len(from_dict.tree) == 14
 
 
+def test_segments_found_in_python_equal_the_command_lines(tmp_path):
+    session = tmp_path / "session"
+    cli("synth", "session", "--seed", "4", "--frames", "150", "-o", session)
+    trials = [session / f"{t}.trc" for t in ("rom", "reach", "wave", "steps")]
+    found = mocaptopo.segments([mocaptopo.read(str(t)) for t in trials])
+    cli("segments", *trials, "-o", tmp_path / "found.json")
+    written = json.loads((tmp_path / "found.json").read_text())
+    assert found["segments"] == written["segments"]
+    assert found["left_out"] == written["left_out"]
+    groups = lambda m: sorted(sorted(labels) for labels in m.values())
+    assert groups(found["segments"]) == groups(json.loads((session / "segments.json").read_text())["segments"])
+    recordings = [mocaptopo.read(str(t)) for t in trials]
+    by_map = mocaptopo.solve(recordings, found["segments"])
+    by_auto = mocaptopo.solve(recordings, "auto")
+    assert sorted(by_map.tree) == sorted(by_auto.tree) and len(by_auto.tree) == 14
+    assert by_auto.report()["segments_found"]["segments"] == found["segments"]
+    assert len(mocaptopo.segments(recordings[0], segments_count=5)["segments"]) <= 5
+
+
 def test_errors_are_typed(tmp_path):
     with pytest.raises(mocaptopo.FormatError) as error:
         mocaptopo.read(str(tmp_path / "absent.c3d"))
