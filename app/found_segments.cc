@@ -76,6 +76,14 @@ void LogFoundSegments(const pipeline::FoundSegments& found, const pipeline::Segm
                  found.spread[s], labels);
   }
   for (const auto& m : found.left_out) spdlog::warn("marker {} left out: {}", m.label, m.reason);
+  // Measured on virtual-marker sessions at 1 mm noise (docs/method.md): from 141 frames, the
+  // chest and shoulders, which turn little against each other, were told apart in 4 of 30; from
+  // 1 200 frames or more, in all but one of 90.
+  if (found.frames < 500) {
+    spdlog::warn("segments found from only {} frames: segments that turn little against each other may be merged "
+                 "or mixed; give more trials of the session",
+                 found.frames);
+  }
   size_t placed = 0;
   for (const auto& s : found.map.segments) placed += s.labels.size();
   // Measured on 01_01.c3d: at the default 1.1, 21 of its 42 skin markers are left out; at 2, 4.
