@@ -33,7 +33,15 @@ pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 target_link_libraries(mocaptopo_app
   PUBLIC mocaptopo_pipeline libtopo mocap_io CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog
-  PRIVATE OpenMP::OpenMP_CXX PkgConfig::RSVG PkgConfig::XXHASH Boost::headers mocaptopo_warnings)
+  PRIVATE OpenMP::OpenMP_CXX PkgConfig::XXHASH Boost::headers mocaptopo_warnings ${CMAKE_DL_LIBS})
+
+# The PNG renderer (librsvg, Cairo) is a module the figures load when they write a PNG, so that
+# no other run loads its many libraries; it sits beside the executables in build/bin.
+add_library(mocaptopo_png MODULE png_render.cc)
+target_link_libraries(mocaptopo_png PRIVATE PkgConfig::RSVG mocaptopo_warnings)
+set_target_properties(mocaptopo_png PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_compile_definitions(mocaptopo_app PRIVATE MOCAPTOPO_PNG_MODULE="$<TARGET_FILE:mocaptopo_png>")
+add_dependencies(mocaptopo_app mocaptopo_png)
 
 add_executable(mocaptopo main.cc)
 target_link_libraries(mocaptopo PRIVATE mocaptopo_app mocaptopo_warnings)

@@ -1,17 +1,19 @@
 #include "figures.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
 #include <iomanip>
 #include <sstream>
-
-#include <cairo.h>
-#include <librsvg/rsvg.h>
+#include <string>
+#include <vector>
 
 #include "mocap_io/atomic_file.h"
 #include "mocap_io/io_error.h"
+#include "png_render.h"
 
 namespace app {
 namespace {
@@ -210,44 +212,44 @@ std::string FramesSvg(const std::vector<StickFrame>& frames) {
   return s.str();
 }
 
-void WritePng(const std::string& svg, const std::string& path) {
-  GError* error = nullptr;
-  RsvgHandle* handle = rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg.data()), svg.size(), &error);
-  if (!handle) {
-    const std::string reason = error ? error->message : "unknown";
-    if (error) g_error_free(error);
-    throw mocap::IoError(path, "", "the SVG did not parse: " + reason);
-  }
-  gdouble width = 0, height = 0;
-  rsvg_handle_get_intrinsic_size_in_pixels(handle, &width, &height);
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(std::ceil(width)),
-                                                        static_cast<int>(std::ceil(height)));
-  cairo_t* cr = cairo_create(surface);
-  const RsvgRectangle viewport{0, 0, width, height};
-  const bool drawn = rsvg_handle_render_document(handle, cr, &viewport, &error);
-  cairo_destroy(cr);
-  g_object_unref(handle);
-  if (!drawn) {
-    cairo_surface_destroy(surface);
-    const std::string reason = error ? error->message : "unknown";
-    if (error) g_error_free(error);
-    throw mocap::IoError(path, "", "rendering failed: " + reason);
-  }
-  try {
-    mocap::WriteFileAtomically(path, [&](std::ostream& out) {
-      const auto sink = [](void* closure, const unsigned char* data, unsigned int length) {
-        static_cast<std::ostream*>(closure)->write(reinterpret_cast<const char*>(data), length);
-        return CAIRO_STATUS_SUCCESS;
-      };
-      if (cairo_surface_write_to_png_stream(surface, sink, &out) != CAIRO_STATUS_SUCCESS) {
-        throw mocap::IoError(path, "", "PNG encoding failed");
+namespace {
+
+// The renderer module: beside the running program (build/bin holds both), else where the build put
+// it. Loaded once; NULL with the reason in `why` when it cannot be.
+decltype(&mocaptopo_svg_to_png) PngRenderer(std::string& why) {
+  static std::string reason;
+  static const auto render = [] {
+    std::vector<std::string> places;
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) places.push_back((self.parent_path() / std::filesystem::path(MOCAPTOPO_PNG_MODULE).filename()).string());
+    places.emplace_back(MOCAPTOPO_PNG_MODULE);
+    for (const std::string& place : places) {
+      if (void* module = dlopen(place.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+        return reinterpret_cast<decltype(&mocaptopo_svg_to_png)>(dlsym(module, "mocaptopo_svg_to_png"));
       }
-    });
-  } catch (...) {
-    cairo_surface_destroy(surface);
-    throw;
-  }
-  cairo_surface_destroy(surface);
+      reason += (reason.empty() ? "" : "; ") + std::string(dlerror());
+    }
+    return static_cast<decltype(&mocaptopo_svg_to_png)>(nullptr);
+  }();
+  why = reason;
+  return render;
+}
+
+}  // namespace
+
+void WritePng(const std::string& svg, const std::string& path) {
+  std::string why;
+  const auto render = PngRenderer(why);
+  if (!render) throw mocap::IoError(path, "", "cannot load the PNG renderer: " + why);
+  mocap::WriteFileAtomically(path, [&](std::ostream& out) {
+    const PngSink sink = [](void* closure, const unsigned char* data, unsigned int length) {
+      static_cast<std::ostream*>(closure)->write(reinterpret_cast<const char*>(data), length);
+      return 0;
+    };
+    char error[512] = "";
+    if (render(svg.data(), svg.size(), sink, &out, error, sizeof error) != 0) throw mocap::IoError(path, "", error);
+  });
 }
 
 void CheckFiguresDirectory(const std::string& directory) {
