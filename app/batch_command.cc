@@ -177,7 +177,8 @@ void AddBatchCommand(CLI::App& cli, int* exit_code) {
       "extensions in any case) is a trial; the trials in one folder are a session (one marker "
       "placement), solved as one skeleton as 'skeleton' solves several inputs. A session's segment "
       "map is segments.json in its folder or the nearest folder above it inside ROOT, else "
-      "--segments / --markerset. OUT mirrors ROOT: OUT/<session>/skeleton.json, <trial>.bvh (the "
+      "--segments / --markerset (--segments auto: the segments found from the motion of the "
+      "session's own trials, written into its skeleton.json as segments_found). OUT mirrors ROOT: OUT/<session>/skeleton.json, <trial>.bvh (the "
       "session's skeleton with that trial's motion), <trial>.json (its fit figures) and batch.log; "
       "OUT/summary.json and summary.csv list every trial with its status: ok (solved now), reused "
       "(unchanged since a run that solved it: same files, map, options and program version, "
@@ -188,7 +189,8 @@ void AddBatchCommand(CLI::App& cli, int* exit_code) {
       "could run (ROOT unreadable, OUT unwritable), 2 a usage error; SIGTERM or SIGINT stops it between "
       "writes (no file half-written) with 128 + the signal, and a rerun resumes. On a cluster, --shard I/N "
       "solves one shard and --merge writes the summary from all of them (scripts/slurm/submit.sh)."
-      "\n\nExample:\n  mocaptopo batch archive/ -o solved/ --markerset cmu41 -j 8");
+      "\n\nExamples:\n  mocaptopo batch archive/ -o solved/ --markerset cmu41 -j 8"
+      "\n  mocaptopo batch unlabelled/ -o solved/ --segments auto");
   cmd->add_option("ROOT", args->batch.root, "The archive: a folder of session folders")->required();
   cmd->add_option("-o,--output", args->batch.output, "Folder for the outputs (created if needed)")->required();
   AddSegmentMapOptions(cmd, args->solve);

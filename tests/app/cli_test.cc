@@ -29,7 +29,7 @@ nlohmann::json ReadJson(const std::string& path) {
 TEST(Cli, HelpNamesEverySubcommand) {
   const CliRun run = Cli("--help");
   EXPECT_EQ(run.exit_code, 0);
-  for (const char* sub : {"info", "skeleton", "batch", "convert", "synth", "virtual-markers", "topology", "eval"}) {
+  for (const char* sub : {"info", "skeleton", "batch", "segments", "convert", "synth", "virtual-markers", "topology", "eval"}) {
     SCOPED_TRACE(sub);
     const size_t at = run.out.find(std::string("\n  ") + sub + " ");
     ASSERT_NE(at, std::string::npos);
