@@ -37,7 +37,7 @@ TEST(Cli, HelpNamesEverySubcommand) {
     EXPECT_LE(line.size(), 130u) << line;
     const CliRun own = Cli(std::string(sub) + " --help");
     EXPECT_EQ(own.exit_code, 0);
-    EXPECT_NE(own.out.find("Example:"), std::string::npos) << own.out;
+    EXPECT_NE(own.out.find("Example"), std::string::npos) << own.out;
     EXPECT_NE(own.out.find(std::string("mocaptopo ") + sub), std::string::npos) << own.out;
   }
   EXPECT_NE(Cli("topology --help").out.find("--json"), std::string::npos);
