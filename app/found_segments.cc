@@ -11,15 +11,17 @@ const char* SpreadUnit(const pipeline::SegmentFindingOptions& options) {
 
 }  // namespace
 
-void AddSegmentFindingOptions(CLI::App* cmd, pipeline::SegmentFindingOptions& options, const std::string& context) {
-  cmd->add_option("--min-markers", options.min_markers,
+std::vector<CLI::Option*> AddSegmentFindingOptions(CLI::App* cmd, pipeline::SegmentFindingOptions& options,
+                                                   const std::string& context) {
+  std::vector<CLI::Option*> added;
+  added.push_back(cmd->add_option("--min-markers", options.min_markers,
                   "Fewest markers a segment may have: smaller rigid groups are left out and listed" + context)
       ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--segments-count", options.segments_count,
+      ->check(CLI::Range(1, 1000)));
+  added.push_back(cmd->add_option("--segments-count", options.segments_count,
                   "Split into exactly this many groups (before those under --min-markers are left out) instead "
                   "of as many as the rigidity test finds" + context)
-      ->check(CLI::Range(2, 100000));
+      ->check(CLI::Range(2, 100000)));
   auto* rigidity = cmd->add_option(
       "--rigidity", options.rigidity,
       "How far a rigid group's pairs may vary their distance, in noise floors: the 90th percentile of "
@@ -27,10 +29,12 @@ void AddSegmentFindingOptions(CLI::App* cmd, pipeline::SegmentFindingOptions& op
       "in its markers' own floor (a marker's third-smallest spread to another). Larger merges more: "
       "skin markers that slide may want 1.5-2" + context);
   rigidity->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--rigidity-mm", options.rigidity_mm,
-                  "The same threshold in millimetres, for every pair alike, instead of --rigidity" + context)
-      ->check(CLI::PositiveNumber)
-      ->excludes(rigidity);
+  added.push_back(rigidity);
+  added.push_back(cmd->add_option("--rigidity-mm", options.rigidity_mm,
+                                  "The same threshold in millimetres, for every pair alike, instead of --rigidity" + context)
+                      ->check(CLI::PositiveNumber)
+                      ->excludes(rigidity));
+  return added;
 }
 
 pipeline::FoundSegments FindTrialSegments(const std::vector<pipeline::Trial>& trials,

@@ -14,8 +14,9 @@
 namespace app {
 
 // --min-markers, --segments-count, --rigidity, --rigidity-mm; `context` ends each one's help
-// (for skeleton and batch: that they apply with --segments auto).
-void AddSegmentFindingOptions(CLI::App* cmd, pipeline::SegmentFindingOptions& options, const std::string& context = "");
+// (for skeleton and batch: that they apply with --segments auto). Returns the options.
+std::vector<CLI::Option*> AddSegmentFindingOptions(CLI::App* cmd, pipeline::SegmentFindingOptions& options,
+                                                   const std::string& context = "");
 
 // The segments of a trial or of a session's trials. Throws pipeline::SolveError.
 pipeline::FoundSegments FindTrialSegments(const std::vector<pipeline::Trial>& trials,

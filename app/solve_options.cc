@@ -17,7 +17,7 @@ void AddSegmentMapOptions(CLI::App* cmd, SolveArgs& args) {
                                     "Built-in marker set: cmu41 (CMU / Vicon 41 markers) or plugin-gait")
                         ->check(CLI::IsMember(mocap::SegmentMapPresetNames()));
   segments->excludes(markerset);
-  AddSegmentFindingOptions(cmd, args.finding, " (with --segments auto)");
+  for (CLI::Option* option : AddSegmentFindingOptions(cmd, args.finding, " (with --segments auto)")) option->needs(segments);
 }
 
 void AddSolveOptions(CLI::App* cmd, SolveArgs& args) {

@@ -112,6 +112,8 @@ TEST(CliSegments, NothingMovingExitsThreeAndWritesNothing) {
   EXPECT_EQ(Cli("segments " + still + " -o /nonexistent-dir/m.json").exit_code, 1);
   EXPECT_EQ(Cli("segments -o " + dir.File("m.json")).exit_code, 2);
   EXPECT_EQ(Cli("segments " + still + " -o m.json --rigidity 1.5 --rigidity-mm 3").exit_code, 2);
+  // The finding options belong to --segments auto: without --segments they are a usage error.
+  EXPECT_EQ(Cli("skeleton " + still + " --markerset cmu41 --rigidity 2 -o " + dir.File("x.bvh")).exit_code, 2);
   EXPECT_NE(Cli("segments --help").out.find("Example"), std::string::npos);
 }
 
