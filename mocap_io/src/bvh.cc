@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "mocap_io/io_error.h"
+#include "whole_file.h"
 
 namespace mocap {
 namespace {
@@ -214,11 +215,7 @@ Skeleton ParseBvh(const std::string& text, const std::string& name) {
 }
 
 Skeleton ReadBvh(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path, "", "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseBvh(text.str(), path);
+  return ParseBvh(ReadWholeFile<std::string>(path), path);
 }
 
 void WriteBvh(std::ostream& out, const Skeleton& skeleton) {

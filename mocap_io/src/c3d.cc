@@ -11,6 +11,7 @@
 #include <set>
 
 #include "mocap_io/io_error.h"
+#include "whole_file.h"
 #include "mocap_io/units.h"
 
 namespace mocap {
@@ -521,10 +522,7 @@ C3dFile ParseC3d(std::span<const std::uint8_t> data, const std::string& name) {
 }
 
 C3dFile ReadC3d(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path, "", "cannot open the file");
-  std::vector<std::uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return ParseC3d(data, path);
+  return ParseC3d(ReadWholeFile<std::vector<std::uint8_t>>(path), path);
 }
 
 size_t C3dDeclaredFrames(const std::string& path) {

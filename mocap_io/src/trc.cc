@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "mocap_io/io_error.h"
+#include "whole_file.h"
 #include "mocap_io/units.h"
 
 namespace mocap {
@@ -242,11 +243,7 @@ void WriteTrc(std::ostream& out, const MarkerRecording& rec, const std::string& 
 }
 
 TrcFile ReadTrc(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path, "", "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseTrc(text.str(), path);
+  return ParseTrc(ReadWholeFile<std::string>(path), path);
 }
 
 }  // namespace mocap
