@@ -257,7 +257,7 @@ FoundSegments FindSegments(const std::vector<const mocap::MarkerRecording*>& rec
   for (const mocap::MarkerRecording* rec : recordings) found.frames += rec->NumFrames();
   PairSpreads spreads(recordings, index, labels.size(), options.min_common_frames);
 
-  Group markers;  // those with any spread known
+  Group markers;  // those with a floor: two spreads or more known
   for (size_t i = 0; i < labels.size(); ++i) {
     if (spreads.Floor(i) > 0.0) markers.push_back(i);
   }
