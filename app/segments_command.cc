@@ -21,13 +21,7 @@ int RunSegments(const SegmentsArgs& args) {
   std::vector<pipeline::Trial> trials;
   try {
     mocap::CheckWritable(args.output);
-    for (const std::string& path : args.inputs) {
-      std::vector<std::string> warnings;
-      trials.push_back(ReadTrial(path, &warnings));
-      for (const auto& w : warnings) spdlog::warn("{}: {}", path, w);
-      spdlog::info("{}: {} frames, {} markers", path, trials.back().recording.NumFrames(),
-                   trials.back().recording.NumPoints());
-    }
+    trials = ReadTrials(args.inputs);
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;

@@ -164,7 +164,6 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
   mocap::SegmentMap map = sets.front().map;
   if (find_segments) {
     score.segments.emplace();
-    const std::vector<pipeline::Trial> labelled = trials;
     map = FoundMap(trials, map, *find_segments, shuffle_seed, *score.segments);
     // The oracle for what was not found: its joint's turning in the session with the true map.
     std::set<std::string> named;
@@ -172,7 +171,11 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
     std::optional<pipeline::SkeletonSolution> truth;
     for (const auto& s : sets.front().map.segments) {
       if (named.count(s.name)) continue;
-      if (!truth) truth = pipeline::SolveSkeleton(labelled, sets.front().map, options);
+      if (!truth) {
+        std::vector<pipeline::Trial> labelled;  // the sets still hold the true labels
+        for (size_t k = 0; k < sets.size(); ++k) labelled.push_back({names[k], sets[k].recording});
+        truth = pipeline::SolveSkeleton(labelled, sets.front().map, options);
+      }
       double turning = NAN;
       const topo::Topology& t = truth->topology;
       for (size_t e = 0; e < t.edges.size(); ++e) {

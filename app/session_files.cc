@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <map>
 
+#include <spdlog/spdlog.h>
+
 #include "mocap_io/atomic_file.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
@@ -20,6 +22,20 @@ pipeline::Trial ReadTrial(const std::string& path, std::vector<std::string>* war
   }
   if (warnings) *warnings = std::move(loaded.warnings);
   return {std::filesystem::path(path).stem().string(), std::move(loaded.recording)};
+}
+
+std::vector<pipeline::Trial> ReadTrials(const std::vector<std::string>& paths) {
+  const std::vector<std::string> names = TrialNames(paths);
+  std::vector<pipeline::Trial> trials;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    std::vector<std::string> warnings;
+    trials.push_back(ReadTrial(paths[i], &warnings));
+    trials.back().name = names[i];
+    for (const auto& w : warnings) spdlog::warn("{}: {}", paths[i], w);
+    spdlog::info("{}: {} frames, {} markers", paths[i], trials.back().recording.NumFrames(),
+                 trials.back().recording.NumPoints());
+  }
+  return trials;
 }
 
 std::vector<std::string> TrialNames(const std::vector<std::string>& paths, const std::vector<std::string>& reserved) {

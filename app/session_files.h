@@ -15,6 +15,10 @@ namespace app {
 // that cannot be read or is not 3-D markers (a BVH, a points2d CSV).
 pipeline::Trial ReadTrial(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
+// The trials at `paths`, each named as TrialNames names it, logging each one's size and what its
+// reader noticed. Throws mocap::IoError for the first that cannot be read.
+std::vector<pipeline::Trial> ReadTrials(const std::vector<std::string>& paths);
+
 // Output names for the trials at `paths`: each file's name without its extension, made unique
 // with "_2", "_3", ... where two would clash (case aside, as on case-insensitive disks) or where
 // one is `reserved` (the names of a session's own files).

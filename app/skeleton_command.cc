@@ -118,15 +118,7 @@ int RunSkeleton(const SkeletonArgs& args) {
     if (!args.exported.empty()) mocap::CheckExportable(args.exported);
     if (!args.figures.empty()) CheckFiguresDirectory(args.figures);
     if (!args.solve.AutoSegments()) map = ReadSegmentMapArgs(args.solve);
-    const std::vector<std::string> names = TrialNames(args.inputs);
-    for (size_t i = 0; i < args.inputs.size(); ++i) {
-      std::vector<std::string> warnings;
-      trials.push_back(ReadTrial(args.inputs[i], &warnings));
-      trials.back().name = names[i];
-      for (const auto& w : warnings) spdlog::warn("{}: {}", args.inputs[i], w);
-      spdlog::info("{}: {} frames, {} markers", args.inputs[i], trials.back().recording.NumFrames(),
-                   trials.back().recording.NumPoints());
-    }
+    trials = ReadTrials(args.inputs);
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;

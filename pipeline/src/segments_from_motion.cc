@@ -142,6 +142,18 @@ Eigen::MatrixXd Affinity(const PairSpreads& spreads, const Group& g, double thre
   return w;
 }
 
+// 1 / sqrt(degree), 0 for a node with no links.
+Eigen::VectorXd InverseRoot(const Eigen::VectorXd& degree) {
+  Eigen::VectorXd inv_sqrt(degree.size());
+  for (Eigen::Index a = 0; a < degree.size(); ++a) inv_sqrt(a) = degree(a) > 0.0 ? 1.0 / std::sqrt(degree(a)) : 0.0;
+  return inv_sqrt;
+}
+
+// The normalised Laplacian I - D^-1/2 W D^-1/2 of affinity `w`, given D^-1/2.
+Eigen::MatrixXd NormalisedLaplacian(const Eigen::MatrixXd& w, const Eigen::VectorXd& inv_sqrt) {
+  return Eigen::MatrixXd::Identity(w.rows(), w.cols()) - inv_sqrt.asDiagonal() * w * inv_sqrt.asDiagonal();
+}
+
 // Splits `g` in two: apart along its affinity graph's components when it has several, else at
 // the normalised cut (Shi & Malik) along the Fiedler vector of the normalised Laplacian.
 std::pair<Group, Group> Bisect(const PairSpreads& spreads, const Group& g, double threshold) {
@@ -166,10 +178,8 @@ std::pair<Group, Group> Bisect(const PairSpreads& spreads, const Group& g, doubl
     return {first, second};
   }
   const Eigen::VectorXd degree = w.rowwise().sum();
-  const Eigen::VectorXd inv_sqrt = degree.cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd laplacian =
-      Eigen::MatrixXd::Identity(n, n) - inv_sqrt.asDiagonal() * w * inv_sqrt.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(laplacian);
+  const Eigen::VectorXd inv_sqrt = InverseRoot(degree);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(NormalisedLaplacian(w, inv_sqrt));
   const Eigen::VectorXd fiedler = inv_sqrt.cwiseProduct(eigen.eigenvectors().col(1));
   std::vector<Eigen::Index> order(static_cast<size_t>(n));
   std::iota(order.begin(), order.end(), 0);
@@ -205,11 +215,7 @@ size_t EigengapCount(const PairSpreads& spreads, const Group& markers, double th
   if (markers.size() < 3) return markers.size();
   const Eigen::MatrixXd w = Affinity(spreads, markers, threshold);
   const auto n = w.rows();
-  const Eigen::VectorXd degree = w.rowwise().sum();
-  Eigen::VectorXd inv_sqrt(n);
-  for (Eigen::Index a = 0; a < n; ++a) inv_sqrt(a) = degree(a) > 0.0 ? 1.0 / std::sqrt(degree(a)) : 0.0;
-  const Eigen::MatrixXd laplacian =
-      Eigen::MatrixXd::Identity(n, n) - inv_sqrt.asDiagonal() * w * inv_sqrt.asDiagonal();
+  const Eigen::MatrixXd laplacian = NormalisedLaplacian(w, InverseRoot(w.rowwise().sum()));
   const Eigen::VectorXd lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(laplacian, Eigen::EigenvaluesOnly).eigenvalues();
   size_t best = 1;
   double gap = -1.0;
