@@ -16,13 +16,18 @@ struct SolveArgs {
   std::string segments, markerset;
   pipeline::SegmentFindingOptions finding;  // with segments == "auto"
   std::string model = "auto", weights, root, view = "auto";
+  std::string mi = "sampled";  // with --weights mi
+  size_t mi_references = topo::RigidMutualInformationOptions{}.reference_frames;
   bool AutoSegments() const { return segments == "auto"; }
 };
 
 // --segments and --markerset (one excludes the other), and the options of --segments auto.
 void AddSegmentMapOptions(CLI::App* cmd, SolveArgs& args);
-// --model, --weights, --root, --view.
+// --model, --weights, --mi, --mi-references, --root, --view.
 void AddSolveOptions(CLI::App* cmd, SolveArgs& args);
+// --mi and --mi-references: how the 3-D MI's kernel sums run over the frames.
+void AddRigidMiOptions(CLI::App* cmd, std::string& method, size_t& references);
+topo::RigidMutualInformationOptions ToRigidMiOptions(const std::string& method, size_t references);
 
 pipeline::SkeletonSolveOptions ToSolveOptions(const SolveArgs& args);
 

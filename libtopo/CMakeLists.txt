@@ -2,6 +2,7 @@
 add_library(libtopo
   src/motion_entropy.cc
   src/joint_centre.cc
+  src/kernel_rows.cc
   src/edge_alternatives.cc
   src/known_motion.cc
   src/mutual_information.cc
@@ -18,6 +19,8 @@ add_library(libtopo
   src/topology.cc
 )
 set_target_properties(libtopo PROPERTIES OUTPUT_NAME topo)
+# The kernel loops vectorise only when their selects need not keep floating-point traps.
+set_source_files_properties(src/kernel_rows.cc PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(libtopo PUBLIC include)
 target_link_libraries(libtopo
   PUBLIC Eigen3::Eigen

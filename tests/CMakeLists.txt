@@ -23,10 +23,13 @@ mocaptopo_test(libtopo_tests
   libtopo/spm_fit_test.cc
   libtopo/rigid_fit_test.cc
   libtopo/joint_centre_test.cc
+  libtopo/kernel_rows_test.cc
   libtopo/rigid_mutual_information_test.cc
   libtopo/synthetic_topology_test.cc
 )
 target_link_libraries(libtopo_tests PRIVATE libtopo)
+# kernel_rows_test reaches the private loops the MI is built on.
+target_include_directories(libtopo_tests PRIVATE ${PROJECT_SOURCE_DIR}/libtopo/src)
 
 mocaptopo_test(mocap_io_tests
   mocap_io/assimp_bridge_test.cc

@@ -1,12 +1,16 @@
 #include "libtopo/rigid_mutual_information.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <iterator>
 #include <numbers>
+#include <random>
 
 #include <Eigen/Dense>
 
+#include "kernel_rows.h"
 #include "pairwise.h"
 
 namespace topo {
@@ -20,44 +24,170 @@ std::vector<size_t> Spread(const std::vector<size_t>& frames, size_t max_frames)
   return picked;
 }
 
-double Median(std::vector<double> values) {
+std::vector<size_t> AllOf(size_t n) {
+  std::vector<size_t> all(n);
+  for (size_t k = 0; k < n; ++k) all[k] = k;
+  return all;
+}
+
+float Median(std::vector<float> values) {
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
   return values[values.size() / 2];
 }
 
-// Leave-one-out log densities of one kind's samples from their pairwise squared distances, each
-// counted against all n samples (Eq. 13 with alpha = 1 / (n - 1)); a sample alone in its
-// neighbourhood is bounded by its own weight K(0) / n, as in the 2-D estimator.
-double SumLogDensity(const Eigen::MatrixXd& d2, double h, int dims, size_t n) {
-  const auto m = static_cast<size_t>(d2.rows());
-  const double log_self = -0.5 * dims * std::log(2.0 * std::numbers::pi * h * h);
-  const double nd = static_cast<double>(n);
-  double sum = 0.0;
-  for (size_t t = 0; t < m; ++t) {
-    double acc = 0.0;
-    for (size_t s = 0; s < m; ++s) {
-      if (s != t) acc += std::exp(-d2(t, s) / (2.0 * h * h));
+// A kind of motion's samples as the kernel sees them, one feature a column so that the squared
+// distances d² of one sample from a set of others are one vectorised pass over those columns.
+// Each kind provides Subset(indices) and RowSquaredDistances(k, others, d2), d² in single
+// precision: the kernel exp(-d² / 2h²) needs d² to a relative 1e-7, not to an absolute one.
+
+// Rotations: each axis as a line (unit direction w, the axis point p nearest the origin, moment
+// m = p x w) and its slide term (slide / s)², s = 2 sin(theta / 2).
+class AxisLines {
+ public:
+  explicit AxisLines(const std::vector<Eigen::Isometry3d>& rotations) : f_(rotations.size(), kAxisLineFeatures) {
+    // Lines are compared wherever the origin is: put it at the axes' mean nearest point, so that
+    // moments and |p|² are no larger than the axes' spread and lose the least to rounding.
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& g : rotations) centre += NearestAxisPoint(g) / static_cast<double>(rotations.size());
+    for (size_t k = 0; k < rotations.size(); ++k) {
+      const Eigen::AngleAxisd turn(rotations[k].linear());
+      const Eigen::Vector3d w = turn.axis();
+      const double slide = w.dot(rotations[k].translation());
+      // The axis point nearest the new origin.
+      const Eigen::Vector3d q = NearestAxisPoint(rotations[k]) - centre;
+      const Eigen::Vector3d p = q - w.dot(q) * w;
+      const Eigen::Vector3d m = p.cross(w);
+      f_.row(k) << Eigen::Vector<double, kAxisLineFeatures>(w.x(), w.y(), w.z(), m.x(), m.y(), m.z(), p.x(), p.y(), p.z(),
+                                                    p.squaredNorm(), std::pow(slide / (2.0 * std::sin(0.5 * turn.angle())), 2))
+                       .transpose();
     }
-    sum += log_self + std::log(std::max(acc / (nd - 1.0), 1.0 / nd));
+  }
+  size_t size() const { return static_cast<size_t>(f_.rows()); }
+  AxisLines Subset(const std::vector<size_t>& indices) const { return AxisLines(f_(indices, Eigen::all)); }
+  void RowSquaredDistances(size_t k, const AxisLines& o, Eigen::ArrayXf& d2) const {
+    std::array<double, kAxisLineFeatures> row;
+    std::array<const double*, kAxisLineFeatures> columns;
+    for (int c = 0; c < kAxisLineFeatures; ++c) {
+      row[c] = f_(static_cast<Eigen::Index>(k), c);
+      columns[c] = o.f_.col(c).data();
+    }
+    d2.resize(o.f_.rows());
+    AxisLineSquaredDistances(columns.data(), row.data(), o.size(), kParallelSin2, d2.data());
+  }
+
+ private:
+  // Below this sin² of the angle between two axes, w1.m2 + w2.m1 over |w1 x w2| is all rounding.
+  static constexpr double kParallelSin2 = 1e-9;
+  // g x = R (x - p) + p + slide w; in the plane normal to w, (I - R) p = t_perp is solved by
+  // p = (t_perp + cot(theta / 2) w x t_perp) / 2.
+  static Eigen::Vector3d NearestAxisPoint(const Eigen::Isometry3d& g) {
+    const Eigen::AngleAxisd turn(g.linear());
+    const Eigen::Vector3d w = turn.axis(), t_perp = g.translation() - w.dot(g.translation()) * w;
+    const double half = 0.5 * turn.angle();
+    return 0.5 * (t_perp + std::cos(half) / std::sin(half) * w.cross(t_perp));
+  }
+  explicit AxisLines(Eigen::ArrayXXd features) : f_(std::move(features)) {}
+  Eigen::ArrayXXd f_;
+};
+
+// Translations: K_T compares their axes by the angle between them, both ways one axis.
+class ShiftAxes {
+ public:
+  explicit ShiftAxes(const std::vector<Eigen::Vector3d>& directions) : u_(directions.size(), 3) {
+    for (size_t k = 0; k < directions.size(); ++k) u_.row(k) = directions[k].transpose().cast<float>();
+  }
+  size_t size() const { return static_cast<size_t>(u_.rows()); }
+  ShiftAxes Subset(const std::vector<size_t>& indices) const { return ShiftAxes(u_(indices, Eigen::all)); }
+  void RowSquaredDistances(size_t k, const ShiftAxes& o, Eigen::ArrayXf& d2) const {
+    const std::array<float, 3> u{u_(static_cast<Eigen::Index>(k), 0), u_(static_cast<Eigen::Index>(k), 1),
+                                 u_(static_cast<Eigen::Index>(k), 2)};
+    const std::array<const float*, 3> columns{o.u_.col(0).data(), o.u_.col(1).data(), o.u_.col(2).data()};
+    d2.resize(o.u_.rows());
+    AxisAngleSquared(columns.data(), u.data(), o.size(), d2.data());
+  }
+
+ private:
+  explicit ShiftAxes(Eigen::ArrayXXf directions) : u_(std::move(directions)) {}
+  Eigen::ArrayXXf u_;
+};
+
+// Silverman's rule in `dims` dimensions for m samples, on the scale of the pairwise squared
+// distances among up to kScaleSamples of them, evenly spread: for a Gaussian of per-axis sigma,
+// the distance between two samples has median sigma * sqrt(2 * median chi²_dims).
+template <typename Samples>
+double Bandwidth(const Samples& samples, int dims, double floor) {
+  constexpr size_t kScaleSamples = 1024;  // half a million pairs: the median's scatter ~0.2 %
+  const size_t m = samples.size();
+  if (m < 2) return floor;
+  const Samples picked = samples.Subset(Spread(AllOf(m), kScaleSamples));
+  std::vector<float> upper;
+  upper.reserve(picked.size() * (picked.size() - 1) / 2);
+  Eigen::ArrayXf d2;
+  for (size_t t = 0; t + 1 < picked.size(); ++t) {
+    picked.RowSquaredDistances(t, picked, d2);
+    upper.insert(upper.end(), d2.begin() + static_cast<Eigen::Index>(t) + 1, d2.end());
+  }
+  const double chi2_median = dims == 3 ? 2.366 : 0.455;
+  const double sigma = std::sqrt(Median(std::move(upper)) / (2.0 * chi2_median));
+  return std::max(floor, sigma * std::pow(4.0 / (static_cast<double>(m) * (dims + 2.0)), 1.0 / (dims + 4.0)));
+}
+
+// Sum over the samples of the leave-one-out log density (Eq. 13 with alpha = 1 / (n - 1)), each
+// counted against all n motions: sum_s!=t K(t, s) / (n - 1). A sample alone in its neighbourhood
+// is bounded by its own weight K(0) / n, as in the 2-D estimator. With kSampled the sum over s
+// runs over the references and is scaled to all m - 1 others of its kind; the self term is left
+// out inside that sum, never subtracted afterwards.
+template <typename Samples>
+double SumLogDensity(const Samples& samples, int dims, double floor, size_t n,
+                     const RigidMutualInformationOptions& options) {
+  const size_t m = samples.size();
+  if (m == 0) return 0.0;
+  const double h = Bandwidth(samples, dims, floor);
+  std::vector<size_t> drawn = AllOf(m);
+  if (options.method == MiMethod::kSampled && m > options.reference_frames) {
+    std::mt19937_64 rng(m);
+    std::vector<size_t> picked;
+    std::sample(drawn.begin(), drawn.end(), std::back_inserter(picked), options.reference_frames, rng);
+    drawn = std::move(picked);
+  }
+  const Samples references = samples.Subset(drawn);
+  std::vector<Eigen::Index> as_reference(m, -1);
+  for (size_t r = 0; r < drawn.size(); ++r) as_reference[drawn[r]] = static_cast<Eigen::Index>(r);
+  const double log_self = -0.5 * dims * std::log(2.0 * std::numbers::pi * h * h);
+  const double nd = static_cast<double>(n), others = static_cast<double>(m) - 1.0;
+  double sum = 0.0;
+  const auto scale = static_cast<float>(-1.0 / (2.0 * h * h));
+  const auto m_drawn = static_cast<size_t>(references.size());
+  Eigen::ArrayXf kernel;
+  for (size_t t = 0; t < m; ++t) {
+    samples.RowSquaredDistances(t, references, kernel);
+    // A term that underflows (below e^-88) is far below the 1 / n bound.
+    ExpScaled(kernel.data(), m_drawn, scale);
+    if (as_reference[t] >= 0) kernel(as_reference[t]) = 0.0F;
+    const double summed = static_cast<double>(drawn.size()) - (as_reference[t] >= 0 ? 1.0 : 0.0);
+    if (summed <= 0.0) {
+      sum += log_self + std::log(1.0 / nd);
+      continue;
+    }
+    const double mean = static_cast<double>(kernel.sum()) / summed;
+    const double density = mean * others / (nd - 1.0);
+    double log_density = std::log(std::max(density, 1.0 / nd));
+    if (summed < others && density > 1.0 / nd && summed > 1.0) {
+      // The log of a sampled mean is biased low by about var(mean) / (2 mean²) (delta method);
+      // var(mean) from the drawn values, with the finite-population factor of drawing without
+      // replacement. This leaves a bias of order 1 / reference_frames².
+      const double mean_sq = static_cast<double>(kernel.square().sum()) / summed;
+      const double var_mean = std::max(0.0, mean_sq - mean * mean) / (summed - 1.0) * (1.0 - summed / others);
+      log_density += 0.5 * var_mean / (mean * mean);
+    }
+    sum += log_self + log_density;
   }
   return sum;
 }
 
-// Silverman's rule in `dims` dimensions from pairwise squared distances: for a Gaussian of
-// per-axis sigma, the distance between two samples has median sigma * sqrt(2 * median chi²_dims).
-double Bandwidth(const Eigen::MatrixXd& d2, int dims, double floor) {
-  const auto m = static_cast<size_t>(d2.rows());
-  if (m < 2) return floor;
-  std::vector<double> upper;
-  for (size_t t = 0; t < m; ++t) {
-    for (size_t s = t + 1; s < m; ++s) upper.push_back(d2(t, s));
-  }
-  const double chi2_median = dims == 3 ? 2.366 : 0.455;
-  const double sigma = std::sqrt(Median(upper) / (2.0 * chi2_median));
-  return std::max(floor, sigma * std::pow(4.0 / (static_cast<double>(m) * (dims + 2.0)), 1.0 / (dims + 4.0)));
-}
-
 }  // namespace
+
+const char* ToString(MiMethod method) { return method == MiMethod::kExact ? "exact" : "sampled"; }
 
 PoseNoise RigidPoseNoise(const RigidTrack& track) {
   const auto n = static_cast<double>(track.model_points.size());
@@ -75,17 +205,10 @@ PoseNoise RigidPoseNoise(const RigidTrack& track) {
 }
 
 double SharedCentreDistanceSq(const Eigen::Isometry3d& g1, const Eigen::Isometry3d& g2) {
-  // Least squares in x of [(R1 - I) / s1; (R2 - I) / s2] x = -[t1 / s1; t2 / s2].
-  const double s1 = 2.0 * std::sin(0.5 * Eigen::AngleAxisd(g1.linear()).angle());
-  const double s2 = 2.0 * std::sin(0.5 * Eigen::AngleAxisd(g2.linear()).angle());
-  const Eigen::Matrix3d a1 = (g1.linear() - Eigen::Matrix3d::Identity()) / s1;
-  const Eigen::Matrix3d a2 = (g2.linear() - Eigen::Matrix3d::Identity()) / s2;
-  const Eigen::Vector3d b1 = -g1.translation() / s1, b2 = -g2.translation() / s2;
-  Eigen::Matrix3d normal = a1.transpose() * a1 + a2.transpose() * a2;
-  // Parallel axes leave x free along a line: a tiny ridge picks one point of it.
-  normal += 1e-12 * Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d x = normal.ldlt().solve(a1.transpose() * b1 + a2.transpose() * b2);
-  return (a1 * x - b1).squaredNorm() + (a2 * x - b2).squaredNorm();
+  const AxisLines lines(std::vector<Eigen::Isometry3d>{g1, g2});
+  Eigen::ArrayXf d2;
+  lines.RowSquaredDistances(0, lines, d2);
+  return d2(1);
 }
 
 double RigidMotionEntropy(const std::vector<Eigen::Isometry3d>& motions, const PoseNoise& noise,
@@ -106,29 +229,14 @@ double RigidMotionEntropy(const std::vector<Eigen::Isometry3d>& motions, const P
       ++identities;
     }
   }
-  Eigen::MatrixXd centre_d2(rotations.size(), rotations.size());
-  for (size_t t = 0; t < rotations.size(); ++t) {
-    centre_d2(t, t) = 0.0;
-    for (size_t s = t + 1; s < rotations.size(); ++s) {
-      centre_d2(t, s) = centre_d2(s, t) = SharedCentreDistanceSq(rotations[t], rotations[s]);
-    }
-  }
-  // K_T compares axes of translation: the angle between them, both ways one axis.
-  Eigen::MatrixXd axis_d2(shifts.size(), shifts.size());
-  for (size_t t = 0; t < shifts.size(); ++t) {
-    for (size_t s = 0; s < shifts.size(); ++s) {
-      const double angle = std::acos(std::clamp(std::abs(shifts[t].dot(shifts[s])), 0.0, 1.0));
-      axis_d2(t, s) = angle * angle;
-    }
-  }
   // Condition 4: the identities are one atom of unit weight, leave-one-out (n_I - 1) / (n - 1).
   const double nd = static_cast<double>(n);
   double log_density_sum = 0.0;
   for (size_t k = 0; k < identities; ++k) {
     log_density_sum += std::log(std::max((static_cast<double>(identities) - 1.0) / (nd - 1.0), 1.0 / nd));
   }
-  log_density_sum += SumLogDensity(centre_d2, Bandwidth(centre_d2, 3, options.min_centre_bandwidth), 3, n);
-  log_density_sum += SumLogDensity(axis_d2, Bandwidth(axis_d2, 1, options.min_direction_bandwidth), 1, n);
+  log_density_sum += SumLogDensity(AxisLines(rotations), 3, options.min_centre_bandwidth, n, options);
+  log_density_sum += SumLogDensity(ShiftAxes(shifts), 1, options.min_direction_bandwidth, n, options);
   const double jacobian = options.jacobian ? 5.0 * log_theta_sum / nd : 0.0;
   return -log_density_sum / nd + jacobian;
 }
@@ -149,7 +257,7 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
     if (posed.size() < 2) continue;
     const Eigen::Isometry3d first_inverse = tracks[s].poses[posed[0]]->inverse();
     std::vector<Eigen::Isometry3d> motions;
-    for (const size_t t : Spread(posed, options.max_frames)) motions.push_back(*tracks[s].poses[t] * first_inverse);
+    for (const size_t t : posed) motions.push_back(*tracks[s].poses[t] * first_inverse);
     // A motion against the first frame carries the noise of two poses.
     marginal[s] = RigidMotionEntropy(motions, {std::sqrt(2.0) * noise[s].angle, std::sqrt(2.0) * noise[s].shift}, options);
   }
@@ -167,7 +275,7 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
     auto relative = [&](size_t t) { return tracks[i].poses[t]->inverse() * *tracks[j].poses[t]; };
     const Eigen::Isometry3d first_inverse = relative(common[0]).inverse();
     std::vector<Eigen::Isometry3d> motions;
-    for (const size_t t : Spread(common, options.max_frames)) motions.push_back(relative(t) * first_inverse);
+    for (const size_t t : common) motions.push_back(relative(t) * first_inverse);
     // A relative motion since the first frame carries the noise of four poses: two segments in
     // two frames, so its standard deviation is sqrt(2) hypot(sigma_i, sigma_j).
     const PoseNoise pair{2.0 * std::hypot(noise[i].angle, noise[j].angle) / std::sqrt(2.0),

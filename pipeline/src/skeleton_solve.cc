@@ -314,7 +314,7 @@ void ThrowUnlessSomeTrialIsUsed(const std::vector<Trial>& trials, const Skeleton
 Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, const SkeletonSolveOptions& options,
                                  SkeletonSolution& solution) {
   if (options.model != PoseModel::kSpm) {
-    return solution.weights == EdgeWeights::kMi ? topo::RigidMutualInformationMatrix(solution.tracks)
+    return solution.weights == EdgeWeights::kMi ? topo::RigidMutualInformationMatrix(solution.tracks, options.rigid_mi)
                                                 : topo::JointWeights(solution.tracks, options.joint_fit).weight;
   }
   const auto [u, v] = solution.view_axes;

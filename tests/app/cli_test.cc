@@ -531,6 +531,35 @@ TEST(CliTopology, BvhClipGivesItsHierarchyWithoutTheGroundRoot) {
   EXPECT_EQ(ReadJson(json)["weights"], "joint");
 }
 
+// The dance clip's 1901 frames are more than --mi sampled's 1 024 references, so the two ways
+// differ, by little: the same tree, every MI within 0.1 nat.
+TEST(CliTopology, SampledMiGivesTheExactTreeOnEveryFrame) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::string clip = (shared / "samples/bvh/bandai/dataset-1_dance-short_normal_001.bvh").string();
+  ASSERT_EQ(Cli("-q topology " + clip + " --mi exact --json " + dir.File("exact.json")).exit_code, 0);
+  ASSERT_EQ(Cli("-q topology " + clip + " --json " + dir.File("sampled.json")).exit_code, 0);
+  const nlohmann::json exact = ReadJson(dir.File("exact.json")), sampled = ReadJson(dir.File("sampled.json"));
+  EXPECT_EQ(exact["mi_method"], "exact");
+  EXPECT_EQ(sampled["mi_method"], "sampled");
+  EXPECT_EQ(exact["edges"].size(), 20u);
+  std::set<std::set<std::string>> exact_edges, sampled_edges;
+  for (const auto& [edges, from] : {std::pair{&exact_edges, &exact}, std::pair{&sampled_edges, &sampled}}) {
+    for (const auto& e : (*from)["edges"]) edges->insert({e["parent"].get<std::string>(), e["child"].get<std::string>()});
+  }
+  EXPECT_EQ(sampled_edges, exact_edges);
+  double worst = 0.0;
+  for (size_t i = 0; i < exact["mi"].size(); ++i) {
+    for (size_t j = 0; j < exact["mi"].size(); ++j) {
+      worst = std::max(worst, std::abs(exact["mi"][i][j].get<double>() - sampled["mi"][i][j].get<double>()));
+    }
+  }
+  EXPECT_GT(worst, 0.0);
+  EXPECT_LT(worst, 0.1);
+  EXPECT_EQ(Cli("-q topology " + clip + " --mi fast").exit_code, 2);
+  EXPECT_EQ(Cli("-q topology " + clip + " --mi-references 8").exit_code, 2);
+}
+
 }  // namespace
 
 namespace {

@@ -5,12 +5,15 @@
 #include <benchmark/benchmark.h>
 
 #include "libtopo/joint_centre.h"
+#include "libtopo/known_motion.h"
 #include "libtopo/recovered_skeleton.h"
 #include "libtopo/rigid_mutual_information.h"
 #include "pipeline/marker_topology.h"
 #include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
+#include "pipeline/rigid_bodies.h"
 #include "pipeline/segment_points.h"
+#include "synthetic_humanoid.h"
 #include "shared_samples.h"
 
 namespace {
@@ -60,11 +63,29 @@ void BM_RigidMutualInformation(benchmark::State& state) {
   if (!data) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
   const auto tracks = FitAll(*data);
   topo::RigidMutualInformationOptions options;
-  options.max_frames = static_cast<size_t>(state.range(0));
+  options.method = state.range(0) ? topo::MiMethod::kSampled : topo::MiMethod::kExact;
   for (auto _ : state) benchmark::DoNotOptimize(topo::RigidMutualInformationMatrix(tracks, options));
-  state.counters["frames"] = static_cast<double>(state.range(0));
+  state.SetLabel(state.range(0) ? "sampled" : "exact");
 }
-BENCHMARK(BM_RigidMutualInformation)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RigidMutualInformation)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The 3-D MI of the 15 segments of `synth humanoid`'s clip over 4 000 and 100 000 frames (120 Hz:
+// half a minute and a quarter of an hour), exact (4 000 only: it is quadratic) and sampled.
+void BM_RigidMutualInformationHumanoid(benchmark::State& state) {
+  const auto frames = static_cast<size_t>(state.range(0));
+  const mocap::Skeleton clip = app::SyntheticHumanoid(1, {frames, 120.0, {}});
+  const topo::PreparedBodies bodies = topo::PrepareKnownMotion(pipeline::KnownBodies(clip));
+  topo::RigidMutualInformationOptions options;
+  options.method = state.range(1) ? topo::MiMethod::kSampled : topo::MiMethod::kExact;
+  for (auto _ : state) benchmark::DoNotOptimize(topo::RigidMutualInformationMatrix(bodies.tracks, options));
+  state.SetLabel(std::to_string(bodies.tracks.size()) + " segments, " + topo::ToString(options.method));
+}
+BENCHMARK(BM_RigidMutualInformationHumanoid)
+    ->Args({4000, 0})
+    ->Args({4000, 1})
+    ->Args({100000, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_RecoverMarkerTopology(benchmark::State& state) {
   const Cmu0101* data = LoadCmu0101();

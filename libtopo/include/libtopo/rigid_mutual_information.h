@@ -15,6 +15,14 @@
 // rule in 3 dimensions on a robust scale. The Eq. 12 correction carried to 3-D: a twist
 // xi = theta (omega, v) has |det d xi / d tau| = theta^5, so H(xi) = H(tau) + 5 E[log theta]
 // over the rotations.
+//
+// Every frame counts. d² has a closed form: |g x - x|² / s² is x's squared distance from g's axis
+// plus (slide / s)², and the least summed squared distance of a point from two lines is half the
+// squared distance D between them. So d² = D²/2 + (slide1 / s1)² + (slide2 / s2)², and D² comes
+// from dot products of the axes' directions w and moments m = p x w (Plücker coordinates): D =
+// |w1.m2 + w2.m1| / |w1 x w2|. The kernel sums are then taken a block of frames at a time as
+// matrix products and vectorised exponentials (MiMethod::kExact, quadratic in frames), or against
+// a fixed random sample of reference frames (kSampled, linear).
 #pragma once
 
 #include <vector>
@@ -26,9 +34,19 @@
 
 namespace topo {
 
+// How each frame's leave-one-out density (Eq. 13) sums the kernel over the other frames.
+enum class MiMethod {
+  kExact,    // over every other frame: quadratic in frames
+  kSampled,  // over reference_frames of them drawn at random (fixed seed), scaled to all: an
+             // unbiased estimate of the exact sum, linear in frames; exact when a kind of motion
+             // has no more frames than that
+};
+
+const char* ToString(MiMethod method);  // "exact", "sampled"
+
 struct RigidMutualInformationOptions {
-  // Frames used, evenly spread: the estimator is quadratic in them.
-  size_t max_frames = 400;
+  MiMethod method = MiMethod::kSampled;
+  size_t reference_frames = 1024;
   size_t min_common_frames = 10;
   double rotation_sigmas = 2.0;  // as the 2-D estimator's defaults
   double shift_sigmas = 0.6;

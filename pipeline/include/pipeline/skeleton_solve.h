@@ -13,6 +13,7 @@
 
 #include "libtopo/edge_alternatives.h"
 #include "libtopo/joint_centre.h"
+#include "libtopo/rigid_mutual_information.h"
 #include "libtopo/pose_track.h"
 #include "libtopo/recovered_skeleton.h"
 #include "libtopo/rigid_fit.h"
@@ -52,6 +53,8 @@ struct SkeletonSolveOptions {
   // motion recording turns some pair far more.
   double min_rotation = 0.1;
   topo::JointFitOptions joint_fit;
+  // With EdgeWeights::kMi on 3-D poses: how the kernel sums run over the frames.
+  topo::RigidMutualInformationOptions rigid_mi;
   // What the data cannot decide, with the joint weights: each tree edge's alternatives are the
   // replacements that outweigh it in at least `alternative_share` of the bootstrap replicas of
   // the weights (replicas 0: none are looked for).

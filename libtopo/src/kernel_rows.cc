@@ -1,0 +1,75 @@
+#include "kernel_rows.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+// Built with -fno-trapping-math (CMakeLists.txt): without it GCC keeps the selects below as
+// branches and vectorises neither loop.
+
+namespace topo {
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void AxisLineSquaredDistances(const double* const* columns, const double* features, std::size_t n,
+                              double parallel_sin2, float* __restrict out) {
+  const double* const* c = columns;
+  const double* f = features;
+  for (std::size_t r = 0; r < n; ++r) {
+    const double cosine = f[0] * c[0][r] + f[1] * c[1][r] + f[2] * c[2][r];
+    const double reciprocal = f[0] * c[3][r] + f[1] * c[4][r] + f[2] * c[5][r] +
+                              f[3] * c[0][r] + f[4] * c[1][r] + f[5] * c[2][r];
+    const double sin2 = 1.0 - cosine * cosine;
+    const double w_dot_p = f[0] * c[6][r] + f[1] * c[7][r] + f[2] * c[8][r];
+    const double parallel =
+        std::max(f[9] + c[9][r] - 2.0 * (f[6] * c[6][r] + f[7] * c[7][r] + f[8] * c[8][r]) - w_dot_p * w_dot_p, 0.0);
+    const double crossing = reciprocal * reciprocal / std::max(sin2, parallel_sin2);
+    out[r] = static_cast<float>(0.5 * (sin2 > parallel_sin2 ? crossing : parallel) + f[10] + c[10][r]);
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void AxisAngleSquared(const float* const* columns, const float* u, std::size_t n, float* __restrict out) {
+  // asin(x) for 0 <= x <= 1/2 as x + x z P(z), z = x², P the minimax polynomial of Cephes' asinf
+  // (relative error about 2.5e-7); above 1/2 from asin(x) = pi/2 - 2 asin(sqrt((1 - x) / 2)).
+  const auto asin_small = [](float x) {
+    const float z = x * x;
+    return x + x * z * ((((4.2163199048e-2F * z + 2.4181311049e-2F) * z + 4.5470025998e-2F) * z + 7.4953002686e-2F) * z +
+                        1.6666752422e-1F);
+  };
+  constexpr float kHalfPi = 1.57079632679F;
+  for (std::size_t r = 0; r < n; ++r) {
+    const float dx = u[0] - columns[0][r], dy = u[1] - columns[1][r], dz = u[2] - columns[2][r];
+    const float sx = u[0] + columns[0][r], sy = u[1] + columns[1][r], sz = u[2] + columns[2][r];
+    const float half_chord = 0.5F * std::sqrt(std::min(dx * dx + dy * dy + dz * dz, sx * sx + sy * sy + sz * sz));
+    const float x = std::min(half_chord, 1.0F);
+    const float far = kHalfPi - 2.0F * asin_small(std::sqrt(0.5F * (1.0F - x)));
+    const float angle = 2.0F * (x > 0.5F ? far : asin_small(x));
+    out[r] = angle * angle;
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void ExpScaled(float* __restrict x, std::size_t n, float scale) {
+  // e^a = 2^y, y = a log2(e) = k + g with k = round(y), |g| <= 1/2; 2^g = e^(g ln 2) by its Taylor
+  // series to degree 6 (remainder below 1.3e-7), 2^k by building the float's exponent bits.
+  constexpr float kLog2e = 1.44269504F, kLn2 = 0.693147181F;
+  constexpr float kRound = 12582912.0F;  // 1.5 * 2^23: adding it rounds to an integer, held in
+  constexpr std::int32_t kRoundBits = 0x4B400000;  // the low mantissa bits of these bits
+  const float log2_scale = scale * kLog2e;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float y = std::max(x[i] * log2_scale, -127.0F);  // 2^-127 builds as 0
+    const float rounded = y + kRound;
+    const float z = (y - (rounded - kRound)) * kLn2;
+    const float two_g =
+        1.0F + z * (1.0F + z * (0.5F + z * (1.0F / 6 + z * (1.0F / 24 + z * (1.0F / 120 + z * (1.0F / 720))))));
+    std::int32_t bits;
+    std::memcpy(&bits, &rounded, sizeof bits);
+    bits = (bits - kRoundBits + 127) << 23;
+    float two_k;
+    std::memcpy(&two_k, &bits, sizeof two_k);
+    x[i] = two_g * two_k;
+  }
+}
+
+}  // namespace topo

@@ -1,0 +1,31 @@
+// The 3-D MI's innermost loops: one sample against a row of others. They are plain loops so that
+// the compiler vectorises them, built for x86-64-v3 (AVX2, FMA) beside the baseline and picked at
+// run time (GCC target_clones). Eigen's float exp is scalar without SSE4.1 and glibc's expf is
+// scalar: measured, 2.9 ns an element against 0.4 here; glibc's acos is scalar too.
+#pragma once
+
+#include <cstddef>
+
+namespace topo {
+
+// An axis line's features, as AxisLines stores them: unit direction w, moment m = p x w, the
+// nearest point p, |p|², and the slide term (slide / s)².
+inline constexpr int kAxisLineFeatures = 11;
+
+// out[r] = d² of the line with `features` from line r of `columns` (kAxisLineFeatures arrays of
+// n): D²/2 + both slide terms, where D² = (w1.m2 + w2.m1)² / sin² of the axes' angle, or for axes
+// within parallel_sin2 of parallel, |p1 - p2|² - (w1.p2)² (p2.w2 = 0).
+// Double precision inside: exact motion puts axes through a joint to within 1e-10 of a metre-sized
+// scene, which single precision would blur to 1e-4 and a bandwidth of 1e-6 would then see as far.
+void AxisLineSquaredDistances(const double* const* columns, const double* features, std::size_t n,
+                              double parallel_sin2, float* __restrict out);
+
+// out[r] = the squared angle between the axes (both ways one axis) of unit vector u and of unit
+// vector r of `columns` (3 arrays of n): 2 asin(min(|u - v|, |u + v|) / 2), from the chord so
+// that small angles keep their precision, where acos(|u.v|) would lose it near 1.
+void AxisAngleSquared(const float* const* columns, const float* u, std::size_t n, float* __restrict out);
+
+// x[i] <- exp(a), a = scale * x[i] <= 0, to 6e-8 |a| + 3e-7 relative; 0 below e^-88.
+void ExpScaled(float* __restrict x, std::size_t n, float scale);
+
+}  // namespace topo
