@@ -169,18 +169,11 @@ double SumLogDensity(const Samples& samples, int dims, double floor, size_t n,
       sum += log_self + std::log(1.0 / nd);
       continue;
     }
-    const double mean = static_cast<double>(kernel.sum()) / summed;
-    const double density = mean * others / (nd - 1.0);
-    double log_density = std::log(std::max(density, 1.0 / nd));
-    if (summed < others && density > 1.0 / nd && summed > 1.0) {
-      // The log of a sampled mean is biased low by about var(mean) / (2 mean²) (delta method);
-      // var(mean) from the drawn values, with the finite-population factor of drawing without
-      // replacement. This leaves a bias of order 1 / reference_frames².
-      const double mean_sq = static_cast<double>(kernel.square().sum()) / summed;
-      const double var_mean = std::max(0.0, mean_sq - mean * mean) / (summed - 1.0) * (1.0 - summed / others);
-      log_density += 0.5 * var_mean / (mean * mean);
-    }
-    sum += log_self + log_density;
+    // The log of a sampled mean is biased low by about var(mean) / (2 mean²). Correcting it from
+    // the drawn values' variance moved no MI of 01_01.c3d by more than 0.001 nat, against 0.06 of
+    // sampling error: the biases cancel in H(xi_j) - H(xi_j|i).
+    const double others_sum = static_cast<double>(kernel.sum()) * others / summed;
+    sum += log_self + std::log(std::max(others_sum / (nd - 1.0), 1.0 / nd));
   }
   return sum;
 }
