@@ -21,13 +21,15 @@ done
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# The median wall time in seconds of N runs of a command.
+# The median wall time in seconds of N runs of a command, to the microsecond (bash's clock).
 median_seconds() {
-  local runs=$1
+  local runs=$1 start end
   shift
   for _ in $(seq "$runs"); do
-    /usr/bin/time -f %e -o "$work/time" "$@" >/dev/null 2>&1
-    cat "$work/time"
+    start=$EPOCHREALTIME
+    "$@" >/dev/null 2>&1
+    end=$EPOCHREALTIME
+    awk -v a="$start" -v b="$end" 'BEGIN {printf "%.4f\n", b - a}'
   done | sort -g | awk '{t[NR] = $1} END {print t[int((NR + 1) / 2)]}'
 }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.1f", a / b}'; }
