@@ -69,8 +69,9 @@ void BM_RigidMutualInformation(benchmark::State& state) {
 }
 BENCHMARK(BM_RigidMutualInformation)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The 3-D MI of the 15 segments of `synth humanoid`'s clip over 4 000 and 100 000 frames (120 Hz:
-// half a minute and a quarter of an hour), exact (4 000 only: it is quadratic) and sampled.
+// The 3-D MI of the 15 segments of `synth humanoid`'s clip, from its known motion (exact poses),
+// over 4 000 and 100 000 frames (120 Hz: half a minute and a quarter of an hour), exact (4 000
+// only: it is quadratic) and sampled.
 void BM_RigidMutualInformationHumanoid(benchmark::State& state) {
   const auto frames = static_cast<size_t>(state.range(0));
   const mocap::Skeleton clip = app::SyntheticHumanoid(1, {frames, 120.0, {}});

@@ -20,9 +20,9 @@
 // plus (slide / s)², and the least summed squared distance of a point from two lines is half the
 // squared distance D between them. So d² = D²/2 + (slide1 / s1)² + (slide2 / s2)², and D² comes
 // from dot products of the axes' directions w and moments m = p x w (Plücker coordinates): D =
-// |w1.m2 + w2.m1| / |w1 x w2|. The kernel sums are then taken a block of frames at a time as
-// matrix products and vectorised exponentials (MiMethod::kExact, quadratic in frames), or against
-// a fixed random sample of reference frames (kSampled, linear).
+// |w1.m2 + w2.m1| / |w1 x w2|. Each frame's kernel sum is then one vectorised pass over the
+// other frames (MiMethod::kExact, quadratic in frames) or over a fixed random sample of them
+// (kSampled, linear).
 #pragma once
 
 #include <vector>
