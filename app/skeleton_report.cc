@@ -64,6 +64,10 @@ nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution) {
   const topo::RecoveredSkeleton& skeleton = solution.skeleton;
   nlohmann::json report = TopologyToJson(topology);
   report["weights"] = pipeline::ToString(solution.weights);
+  if (solution.rigid_mi) {
+    report["mi_method"] = topo::ToString(solution.rigid_mi->method);
+    if (solution.rigid_mi->method == topo::MiMethod::kSampled) report["mi_references"] = solution.rigid_mi->reference_frames;
+  }
   report["model"] = pipeline::ToString(solution.model);
   const topo::JointChainSummary chain = topo::SummariseJointChain(skeleton, solution.tracks);
   for (size_t e = 0; e < topology.edges.size(); ++e) {

@@ -314,8 +314,9 @@ void ThrowUnlessSomeTrialIsUsed(const std::vector<Trial>& trials, const Skeleton
 Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, const SkeletonSolveOptions& options,
                                  SkeletonSolution& solution) {
   if (options.model != PoseModel::kSpm) {
-    return solution.weights == EdgeWeights::kMi ? topo::RigidMutualInformationMatrix(solution.tracks, options.rigid_mi)
-                                                : topo::JointWeights(solution.tracks, options.joint_fit).weight;
+    if (solution.weights != EdgeWeights::kMi) return topo::JointWeights(solution.tracks, options.joint_fit).weight;
+    solution.rigid_mi = options.rigid_mi;
+    return topo::RigidMutualInformationMatrix(solution.tracks, options.rigid_mi);
   }
   const auto [u, v] = solution.view_axes;
   solution.spm_tracks.resize(segments.size());

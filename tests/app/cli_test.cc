@@ -457,8 +457,15 @@ TEST(CliSkeleton, ModelsAndWeights) {
   json = ReadJson(report);
   EXPECT_EQ(json["model"], "auto");
   EXPECT_EQ(json["weights"], "mi");
+  EXPECT_EQ(json["mi_method"], "sampled");
+  EXPECT_EQ(json["mi_references"], 1024);
   EXPECT_EQ(json["segment_fits"]["Shank_L"]["model"], "rigid");
   EXPECT_EQ(json["mi"].size(), 15u);
+  run = Cli("-q skeleton " + trc + " --markerset cmu41 --weights mi --mi exact -o " + bvh + " --json " + report);
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  json = ReadJson(report);
+  EXPECT_EQ(json["mi_method"], "exact");
+  EXPECT_FALSE(json.contains("mi_references"));
 }
 
 // skeleton on a shared recording that it must refuse: the exit code, the messages, no output.

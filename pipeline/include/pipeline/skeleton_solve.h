@@ -5,6 +5,7 @@
 #pragma once
 
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -104,6 +105,8 @@ struct SkeletonSolution {
   std::vector<topo::PoseTrack> spm_tracks;  // with PoseModel::kSpm: the poses the tree came from
   PoseModel model = PoseModel::kAuto;
   EdgeWeights weights = EdgeWeights::kJoint;  // as used (never kDefault)
+  // With kMi on 3-D poses: how its kernel sums ran (SkeletonSolveOptions::rigid_mi).
+  std::optional<topo::RigidMutualInformationOptions> rigid_mi;
   topo::Topology topology;                  // the tree; `topology.mi` holds the weight matrix
   std::vector<double> margins;              // per tree edge: its weight's margin over the best replacement
   // Per tree edge (in topology.edges' order): the replacements the data cannot tell from it; how
