@@ -38,7 +38,7 @@ void AddSolveOptions(CLI::App* cmd, SolveArgs& args) {
                   "kernel comparing how far two motions are from sharing a fixed point, or of "
                   "2-D SPM poses with --model spm)")
       ->check(CLI::IsMember({"joint", "mi"}));
-  AddRigidMiOptions(cmd, args.mi, args.mi_references);
+  AddRigidMiOptions(cmd, args.mi);
   cmd->add_option("--view", args.view,
                   "Projection plane for --model spm and the figures: xy, xz, yz, or auto "
                   "(default: the plane of the two coordinate axes along which the markers spread "
@@ -47,8 +47,8 @@ void AddSolveOptions(CLI::App* cmd, SolveArgs& args) {
       ->capture_default_str();
 }
 
-void AddRigidMiOptions(CLI::App* cmd, std::string& method, size_t& references) {
-  cmd->add_option("--mi", method,
+void AddRigidMiOptions(CLI::App* cmd, RigidMiArgs& args) {
+  cmd->add_option("--mi", args.method,
                   "How the 3-D MI's density at each frame sums the kernel over the other frames "
                   "(every frame is used either way): sampled (default: over --mi-references of "
                   "them drawn at random with a fixed seed, scaled to all; linear in frames, each "
@@ -56,15 +56,15 @@ void AddRigidMiOptions(CLI::App* cmd, std::string& method, size_t& references) {
                   "quadratic in frames, for small data and checks)")
       ->check(CLI::IsMember({"sampled", "exact"}))
       ->capture_default_str();
-  cmd->add_option("--mi-references", references, "Frames each density sums over with --mi sampled")
+  cmd->add_option("--mi-references", args.references, "Frames each density sums over with --mi sampled")
       ->check(CLI::Range(size_t{16}, size_t{1} << 24))
       ->capture_default_str();
 }
 
-topo::RigidMutualInformationOptions ToRigidMiOptions(const std::string& method, size_t references) {
+topo::RigidMutualInformationOptions ToRigidMiOptions(const RigidMiArgs& args) {
   topo::RigidMutualInformationOptions options;
-  options.method = method == "exact" ? topo::MiMethod::kExact : topo::MiMethod::kSampled;
-  options.reference_frames = references;
+  options.method = args.method == "exact" ? topo::MiMethod::kExact : topo::MiMethod::kSampled;
+  options.reference_frames = args.references;
   return options;
 }
 
@@ -80,7 +80,7 @@ pipeline::SkeletonSolveOptions ToSolveOptions(const SolveArgs& args) {
                  : args.view == "yz" ? View::kYz
                                      : View::kAuto;
   options.root = args.root;
-  options.rigid_mi = ToRigidMiOptions(args.mi, args.mi_references);
+  options.rigid_mi = ToRigidMiOptions(args.mi);
   return options;
 }
 

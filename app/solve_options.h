@@ -11,13 +11,18 @@
 
 namespace app {
 
+// --mi and --mi-references: how the 3-D MI's kernel sums run over the frames.
+struct RigidMiArgs {
+  std::string method = "sampled";
+  size_t references = topo::RigidMutualInformationOptions{}.reference_frames;
+};
+
 struct SolveArgs {
   // A map file ("auto": the segments found from the motion), or a built-in marker set.
   std::string segments, markerset;
   pipeline::SegmentFindingOptions finding;  // with segments == "auto"
   std::string model = "auto", weights, root, view = "auto";
-  std::string mi = "sampled";  // with --weights mi
-  size_t mi_references = topo::RigidMutualInformationOptions{}.reference_frames;
+  RigidMiArgs mi;  // with --weights mi
   bool AutoSegments() const { return segments == "auto"; }
 };
 
@@ -25,9 +30,8 @@ struct SolveArgs {
 void AddSegmentMapOptions(CLI::App* cmd, SolveArgs& args);
 // --model, --weights, --mi, --mi-references, --root, --view.
 void AddSolveOptions(CLI::App* cmd, SolveArgs& args);
-// --mi and --mi-references: how the 3-D MI's kernel sums run over the frames.
-void AddRigidMiOptions(CLI::App* cmd, std::string& method, size_t& references);
-topo::RigidMutualInformationOptions ToRigidMiOptions(const std::string& method, size_t references);
+void AddRigidMiOptions(CLI::App* cmd, RigidMiArgs& args);
+topo::RigidMutualInformationOptions ToRigidMiOptions(const RigidMiArgs& args);
 
 pipeline::SkeletonSolveOptions ToSolveOptions(const SolveArgs& args);
 

@@ -28,8 +28,7 @@ namespace {
 struct TopologyArgs {
   std::string input, json, root, figures, dot;
   std::string weights = "mi";  // BVH input only
-  std::string rigid_mi = "sampled";
-  size_t rigid_mi_references = topo::RigidMutualInformationOptions{}.reference_frames;
+  RigidMiArgs rigid_mi;
   topo::MutualInformationOptions mi;
   topo::SpmFitOptions fit;
 };
@@ -90,12 +89,12 @@ int RunBvhTopology(const TopologyArgs& args) {
   spdlog::info("{} over {} segment pairs", args.weights == "mi" ? "3-D MI" : "joint fits",
                names.size() * (names.size() - 1) / 2);
   const Eigen::MatrixXd weights = args.weights == "mi" ? topo::RigidMutualInformationMatrix(
-                                                             bodies.tracks, ToRigidMiOptions(args.rigid_mi, args.rigid_mi_references))
+                                                             bodies.tracks, ToRigidMiOptions(args.rigid_mi))
                                                        : topo::JointWeights(bodies.tracks).weight;
   const topo::Topology topology = topo::TreeFromWeights(names, weights, root);
   nlohmann::json json = TopologyToJson(topology);
   json["weights"] = args.weights;
-  if (args.weights == "mi") json["mi_method"] = args.rigid_mi;
+  if (args.weights == "mi") json["mi_method"] = args.rigid_mi.method;
   json["notes"] = bodies.notes;
   // Seen from the front (BVH's x and y): bone ends as markers, segment origins as joints.
   std::vector<StickFrame> frames;
@@ -232,7 +231,7 @@ void AddTopologyCommand(CLI::App& cli, int* exit_code) {
                   "input always uses the paper's 2-D MI")
       ->check(CLI::IsMember({"joint", "mi"}))
       ->capture_default_str();
-  AddRigidMiOptions(cmd, args->rigid_mi, args->rigid_mi_references);
+  AddRigidMiOptions(cmd, args->rigid_mi);
   cmd->add_option("--rotation-sigmas", args->mi.rotation_sigmas,
                   "A motion whose rotation is within this many noise standard deviations of none "
                   "counts as a translation (the noise is measured from the pose-fit residuals)")

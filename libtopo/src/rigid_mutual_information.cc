@@ -6,6 +6,7 @@
 #include <limits>
 #include <iterator>
 #include <numbers>
+#include <numeric>
 #include <random>
 
 #include <Eigen/Dense>
@@ -26,7 +27,7 @@ std::vector<size_t> Spread(const std::vector<size_t>& frames, size_t max_frames)
 
 std::vector<size_t> AllOf(size_t n) {
   std::vector<size_t> all(n);
-  for (size_t k = 0; k < n; ++k) all[k] = k;
+  std::iota(all.begin(), all.end(), size_t{0});
   return all;
 }
 
@@ -47,14 +48,20 @@ class AxisLines {
   explicit AxisLines(const std::vector<Eigen::Isometry3d>& rotations) : f_(rotations.size(), kAxisLineFeatures) {
     // Lines are compared wherever the origin is: put it at the axes' mean nearest point, so that
     // moments and |p|² are no larger than the axes' spread and lose the least to rounding.
+    std::vector<Eigen::AngleAxisd> turns;
+    std::vector<Eigen::Vector3d> nearest;
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (const auto& g : rotations) centre += NearestAxisPoint(g) / static_cast<double>(rotations.size());
+    for (const auto& g : rotations) {
+      turns.emplace_back(g.linear());
+      nearest.push_back(NearestAxisPoint(turns.back(), g.translation()));
+      centre += nearest.back() / static_cast<double>(rotations.size());
+    }
     for (size_t k = 0; k < rotations.size(); ++k) {
-      const Eigen::AngleAxisd turn(rotations[k].linear());
+      const Eigen::AngleAxisd& turn = turns[k];
       const Eigen::Vector3d w = turn.axis();
       const double slide = w.dot(rotations[k].translation());
       // The axis point nearest the new origin.
-      const Eigen::Vector3d q = NearestAxisPoint(rotations[k]) - centre;
+      const Eigen::Vector3d q = nearest[k] - centre;
       const Eigen::Vector3d p = q - w.dot(q) * w;
       const Eigen::Vector3d m = p.cross(w);
       f_.row(k) << Eigen::Vector<double, kAxisLineFeatures>(w.x(), w.y(), w.z(), m.x(), m.y(), m.z(), p.x(), p.y(), p.z(),
@@ -80,9 +87,8 @@ class AxisLines {
   static constexpr double kParallelSin2 = 1e-9;
   // g x = R (x - p) + p + slide w; in the plane normal to w, (I - R) p = t_perp is solved by
   // p = (t_perp + cot(theta / 2) w x t_perp) / 2.
-  static Eigen::Vector3d NearestAxisPoint(const Eigen::Isometry3d& g) {
-    const Eigen::AngleAxisd turn(g.linear());
-    const Eigen::Vector3d w = turn.axis(), t_perp = g.translation() - w.dot(g.translation()) * w;
+  static Eigen::Vector3d NearestAxisPoint(const Eigen::AngleAxisd& turn, const Eigen::Vector3d& t) {
+    const Eigen::Vector3d w = turn.axis(), t_perp = t - w.dot(t) * w;
     const double half = 0.5 * turn.angle();
     return 0.5 * (t_perp + std::cos(half) / std::sin(half) * w.cross(t_perp));
   }
