@@ -49,11 +49,11 @@ void AddSolveOptions(CLI::App* cmd, SolveArgs& args) {
 
 void AddRigidMiOptions(CLI::App* cmd, RigidMiArgs& args) {
   cmd->add_option("--mi", args.method,
-                  "How the 3-D MI's density at each frame sums the kernel over the other frames "
-                  "(every frame is used either way): sampled (default: over --mi-references of "
-                  "them drawn at random with a fixed seed, scaled to all; linear in frames, each "
-                  "MI within 0.1 nat of exact on 4 000 frames) or exact (over all of them: "
-                  "quadratic in frames, for small data and checks)")
+                  "How the MI's density at each frame (3-D, or the paper's 2-D) sums the kernel "
+                  "over the other frames (every frame is used either way): sampled (default: over "
+                  "--mi-references of them drawn at random with a fixed seed, scaled to all; "
+                  "linear in frames, each MI within 0.1 nat of exact on 4 000 frames) or exact "
+                  "(over all of them: quadratic in frames, for small data and checks)")
       ->check(CLI::IsMember({"sampled", "exact"}))
       ->capture_default_str();
   cmd->add_option("--mi-references", args.references, "Frames each density sums over with --mi sampled")

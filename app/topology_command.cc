@@ -164,6 +164,8 @@ int RunTopology(const TopologyArgs& args) {
 
   topo::TopologyOptions options;
   options.mutual_information = args.mi;
+  options.mutual_information.entropy.method = ToRigidMiOptions(args.rigid_mi).method;
+  options.mutual_information.entropy.reference_frames = args.rigid_mi.references;
   if (!args.root.empty()) {
     std::vector<std::string> names;
     for (const auto& t : tracks) names.push_back(t.name);
@@ -176,6 +178,7 @@ int RunTopology(const TopologyArgs& args) {
   const topo::Topology topology = topo::RecoverTopology(tracks, options);
   nlohmann::json json = TopologyToJson(topology);
   json["weights"] = "mi";
+  json["mi_method"] = args.rigid_mi.method;
   // The points, and each segment's centroid joined along the recovered tree.
   std::vector<StickFrame> frames;
   const mocap::MarkerRecording& rec = points.recording;

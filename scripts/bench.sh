@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Speed as ratios measured side by side in one run, on this machine (issue #14):
-#   1. the 3-D MI: --mi exact against --mi sampled on 4 000 frames, and sampled on 100 000;
+#   1. the 3-D MI: --mi exact against --mi sampled on 4 000 frames, and sampled on 100 000; the
+#      paper's 2-D MI the same way on 4 000 frames, and sampled on 20 000;
 #   2. `info` on a 42 MB float C3D against `cat` of the same file, and its peak memory against
 #      the point data's size;
 #   3. `info` on the largest shared BVH clip against `assimp info` (Debian's assimp-utils);
@@ -45,6 +46,18 @@ runs = {b["name"].split("/real_time")[0]: b["real_time"] / 1000.0 for b in json.
 exact, sampled, big = (runs[f"BM_RigidMutualInformationHumanoid/{a}"] for a in ("4000/0", "4000/1", "100000/1"))
 print(f"  4 000 frames: exact {exact:.2f} s, sampled {sampled:.2f} s: sampled is {exact / sampled:.1f}x faster")
 print(f"  100 000 frames: sampled {big:.1f} s ({big / sampled:.1f}x its time on 4 000: linear is 25x)")
+EOF
+
+echo "== 1b. the paper's 2-D MI, 15 segments (synth random)"
+"$bin/mocaptopo_bench" --benchmark_filter='BM_MutualInformationMatrix/segments:15' --benchmark_format=json \
+  >"$work/mi2.json" 2>/dev/null
+python3 - "$work/mi2.json" <<'EOF'
+import json, sys
+runs = {b["name"].split("/real_time")[0]: b["real_time"] / 1000.0 for b in json.load(open(sys.argv[1]))["benchmarks"]}
+name = "BM_MutualInformationMatrix/segments:15/frames:{}/sampled:{}"
+exact, sampled, big = runs[name.format(4000, 0)], runs[name.format(4000, 1)], runs[name.format(20000, 1)]
+print(f"  4 000 frames: exact {exact:.2f} s, sampled {sampled:.2f} s: sampled is {exact / sampled:.1f}x faster")
+print(f"  20 000 frames: sampled {big:.1f} s ({big / sampled:.1f}x its time on 4 000: linear is 5x)")
 EOF
 
 echo "== 2. info on a float C3D"

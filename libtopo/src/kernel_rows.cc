@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <cstdint>
 #include <cstring>
 
@@ -46,6 +47,25 @@ void AxisAngleSquared(const float* const* columns, const float* u, std::size_t n
     const float far = kHalfPi - 2.0F * asin_small(std::sqrt(0.5F * (1.0F - x)));
     const float angle = 2.0F * (x > 0.5F ? far : asin_small(x));
     out[r] = angle * angle;
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void PlaneSquaredDistances(const double* x, const double* y, double x0, double y0, std::size_t n,
+                           float* __restrict out) {
+  for (std::size_t r = 0; r < n; ++r) {
+    const double dx = x[r] - x0, dy = y[r] - y0;
+    out[r] = static_cast<float>(dx * dx + dy * dy);
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void WrappedAngleSquared(const double* a, double a0, std::size_t n, float* __restrict out) {
+  constexpr double kTurn = 2.0 * std::numbers::pi, kPerTurn = 1.0 / kTurn;
+  for (std::size_t r = 0; r < n; ++r) {
+    double d = a[r] - a0;
+    d -= kTurn * std::rint(d * kPerTurn);
+    out[r] = static_cast<float>(d * d);
   }
 }
 

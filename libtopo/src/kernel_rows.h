@@ -1,4 +1,4 @@
-// The 3-D MI's innermost loops: one sample against a row of others. They are plain loops so that
+// The MI estimators' innermost loops: one sample against a row of others. They are plain loops so that
 // the compiler vectorises them, built for x86-64-v3 (AVX2, FMA) beside the baseline and picked at
 // run time (GCC target_clones). Eigen's float exp is scalar without SSE4.1 and glibc's expf is
 // scalar: measured, 2.9 ns an element against 0.4 here; glibc's acos is scalar too.
@@ -24,6 +24,15 @@ void AxisLineSquaredDistances(const double* const* columns, const double* featur
 // vector r of `columns` (3 arrays of n): 2 asin(min(|u - v|, |u + v|) / 2), from the chord so
 // that small angles keep their precision, where acos(|u.v|) would lose it near 1.
 void AxisAngleSquared(const float* const* columns, const float* u, std::size_t n, float* __restrict out);
+
+// out[r] = (x[r] - x0)² + (y[r] - y0)², differenced in double precision (an exact joint's centres
+// agree to rounding, and the 2-D bandwidth's floor is 1e-6).
+void PlaneSquaredDistances(const double* x, const double* y, double x0, double y0, std::size_t n,
+                           float* __restrict out);
+
+// out[r] = the square of a[r] - a0 wrapped into [-pi, pi]: angles in double precision, whose
+// difference is taken before it is rounded to single.
+void WrappedAngleSquared(const double* a, double a0, std::size_t n, float* __restrict out);
 
 // x[i] <- exp(a), a = scale * x[i] <= 0, to 6e-8 |a| + 3e-7 relative; 0 below e^-88.
 void ExpScaled(float* __restrict x, std::size_t n, float scale);

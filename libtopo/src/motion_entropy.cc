@@ -5,6 +5,11 @@
 #include <numbers>
 #include <vector>
 
+#include <Eigen/Core>
+
+#include "kernel_density.h"
+#include "kernel_rows.h"
+
 namespace topo {
 namespace {
 
@@ -16,23 +21,45 @@ double Quantile(std::vector<double> sorted, double q) {
   return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
 }
 
-double WrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
-
-// The log of the leave-one-out density at each sample of one kind, from that kind's kernel
-// matrix sums. `kernel_sum[i]` holds sum_{k != i} K(x_i, x_k) and `self` is K(x_i, x_i).
-// Each density counts against all n samples (Eq. 13 with alpha = 1 / (n - 1)), so the mixture
-// of kinds needs no separate weights. A sample alone in its neighbourhood is bounded by its own
-// resubstitution weight K(0) / n rather than scored as impossible.
-double SumLogDensity(const std::vector<double>& kernel_sum, double self, size_t n,
-                     bool leave_one_out) {
-  double sum = 0.0;
-  const double nd = static_cast<double>(n);
-  for (const double s : kernel_sum) {
-    const double density =
-        leave_one_out ? std::max(s / (nd - 1.0), self / nd) : (s + self) / nd;
-    sum += std::log(density);
+// K_R's samples: the centres (u_x, u_y) divided by the per-axis bandwidths, so that the product
+// Gaussian is exp(-d² / 2) in the scaled plane.
+class ScaledCentres {
+ public:
+  ScaledCentres(const std::vector<Eigen::Vector2d>& centres, double hx, double hy) : xy_(centres.size(), 2) {
+    for (size_t k = 0; k < centres.size(); ++k) xy_.row(k) << centres[k].x() / hx, centres[k].y() / hy;
   }
-  return sum;
+  size_t size() const { return static_cast<size_t>(xy_.rows()); }
+  ScaledCentres Subset(const std::vector<size_t>& indices) const { return ScaledCentres(xy_(indices, Eigen::all)); }
+  void RowSquaredDistances(size_t k, const ScaledCentres& o, Eigen::ArrayXf& d2) const {
+    d2.resize(o.xy_.rows());
+    const auto row = static_cast<Eigen::Index>(k);
+    PlaneSquaredDistances(o.xy_.col(0).data(), o.xy_.col(1).data(), xy_(row, 0), xy_(row, 1), o.size(), d2.data());
+  }
+
+ private:
+  explicit ScaledCentres(Eigen::ArrayX2d xy) : xy_(std::move(xy)) {}
+  Eigen::ArrayX2d xy_;
+};
+
+// K_T's samples: the doubled angles 2 psi of the directions of translation, so that both ways
+// along an axis are one direction.
+class DoubledAngles {
+ public:
+  explicit DoubledAngles(const std::vector<double>& angles) : a_(Eigen::Map<const Eigen::ArrayXd>(angles.data(), static_cast<Eigen::Index>(angles.size()))) {}
+  size_t size() const { return static_cast<size_t>(a_.size()); }
+  DoubledAngles Subset(const std::vector<size_t>& indices) const { return DoubledAngles(Eigen::ArrayXd(a_(indices))); }
+  void RowSquaredDistances(size_t k, const DoubledAngles& o, Eigen::ArrayXf& d2) const {
+    d2.resize(o.a_.size());
+    WrappedAngleSquared(o.a_.data(), a_(static_cast<Eigen::Index>(k)), o.size(), d2.data());
+  }
+
+ private:
+  explicit DoubledAngles(Eigen::ArrayXd angles) : a_(std::move(angles)) {}
+  Eigen::ArrayXd a_;
+};
+
+KernelSumOptions SumOptions(const EntropyOptions& options) {
+  return {options.method, options.reference_frames, options.leave_one_out};
 }
 
 // K_R: a product Gaussian on the centres (u_x, u_y), bandwidth per axis by Silverman's rule.
@@ -49,18 +76,8 @@ double CentreLogDensitySum(const std::vector<Eigen::Vector2d>& centres, size_t n
     hx = std::max(hx, SilvermanBandwidth(xs, 2));
     hy = std::max(hy, SilvermanBandwidth(ys, 2));
   }
-  const double self = 1.0 / (2.0 * std::numbers::pi * hx * hy);
-  std::vector<double> kernel_sum(m, 0.0);
-  for (size_t i = 0; i < m; ++i) {
-    for (size_t k = i + 1; k < m; ++k) {
-      const double dx = (centres[i].x() - centres[k].x()) / hx;
-      const double dy = (centres[i].y() - centres[k].y()) / hy;
-      const double kernel = self * std::exp(-0.5 * (dx * dx + dy * dy));
-      kernel_sum[i] += kernel;
-      kernel_sum[k] += kernel;
-    }
-  }
-  return SumLogDensity(kernel_sum, self, n, options.leave_one_out);
+  return SumLogDensity(ScaledCentres(centres, hx, hy), -std::log(2.0 * std::numbers::pi * hx * hy), -0.5F, n,
+                       SumOptions(options));
 }
 
 // K_T: a Gaussian on the direction of translation. A prismatic joint slides both ways along its
@@ -81,17 +98,8 @@ double DirectionLogDensitySum(const std::vector<double>& axis_angles, size_t n,
     const double sigma = std::sqrt(-2.0 * std::log(r));
     h = std::clamp(1.06 * sigma * std::pow(static_cast<double>(m), -0.2), h, std::numbers::pi);
   }
-  const double self = 1.0 / (std::sqrt(2.0 * std::numbers::pi) * h);
-  std::vector<double> kernel_sum(m, 0.0);
-  for (size_t i = 0; i < m; ++i) {
-    for (size_t k = i + 1; k < m; ++k) {
-      const double d = WrapAngle(axis_angles[i] - axis_angles[k]) / h;
-      const double kernel = self * std::exp(-0.5 * d * d);
-      kernel_sum[i] += kernel;
-      kernel_sum[k] += kernel;
-    }
-  }
-  return SumLogDensity(kernel_sum, self, n, options.leave_one_out);
+  return SumLogDensity(DoubledAngles(axis_angles), -std::log(std::sqrt(2.0 * std::numbers::pi) * h),
+                       static_cast<float>(-0.5 / (h * h)), n, SumOptions(options));
 }
 
 }  // namespace
@@ -131,8 +139,10 @@ double ScaledTwistEntropy(std::span<const ScaledTwist> taus, const EntropyOption
   }
   // Condition 4: an identity is the same distance from everything, so the identities form one
   // atom of unit kernel weight, whose leave-one-out density is (n_I - 1) / (n - 1).
-  const std::vector<double> identity_sums(identities, static_cast<double>(identities) - 1.0);
-  const double log_density_sum = SumLogDensity(identity_sums, 1.0, n, options.leave_one_out) +
+  const double nd = static_cast<double>(n), atom = static_cast<double>(identities);
+  const double identity_density =
+      options.leave_one_out ? std::max((atom - 1.0) / (nd - 1.0), 1.0 / nd) : atom / nd;
+  const double log_density_sum = (identities > 0 ? atom * std::log(identity_density) : 0.0) +
                                  CentreLogDensitySum(centres, n, options) +
                                  DirectionLogDensitySum(axis_angles, n, options);
   return -log_density_sum / static_cast<double>(n);

@@ -4,13 +4,11 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <iterator>
 #include <numbers>
-#include <numeric>
-#include <random>
 
 #include <Eigen/Dense>
 
+#include "kernel_density.h"
 #include "kernel_rows.h"
 #include "pairwise.h"
 
@@ -23,12 +21,6 @@ std::vector<size_t> Spread(const std::vector<size_t>& frames, size_t max_frames)
   std::vector<size_t> picked;
   for (size_t k = 0; k < max_frames; ++k) picked.push_back(frames[k * (frames.size() - 1) / (max_frames - 1)]);
   return picked;
-}
-
-std::vector<size_t> AllOf(size_t n) {
-  std::vector<size_t> all(n);
-  std::iota(all.begin(), all.end(), size_t{0});
-  return all;
 }
 
 float Median(std::vector<float> values) {
@@ -138,55 +130,17 @@ double Bandwidth(const Samples& samples, int dims, double floor) {
   return std::max(floor, sigma * std::pow(4.0 / (static_cast<double>(m) * (dims + 2.0)), 1.0 / (dims + 4.0)));
 }
 
-// Sum over the samples of the leave-one-out log density (Eq. 13 with alpha = 1 / (n - 1)), each
-// counted against all n motions: sum_s!=t K(t, s) / (n - 1). A sample alone in its neighbourhood
-// is bounded by its own weight K(0) / n, as in the 2-D estimator. With kSampled the sum over s
-// runs over the references and is scaled to all m - 1 others of its kind; the self term is left
-// out inside that sum, never subtracted afterwards.
+// The kernel exp(-d² / 2h²) / (2 pi h²)^(dims / 2) of one kind of motion, summed.
 template <typename Samples>
-double SumLogDensity(const Samples& samples, int dims, double floor, size_t n,
-                     const RigidMutualInformationOptions& options) {
-  const size_t m = samples.size();
-  if (m == 0) return 0.0;
+double KindLogDensitySum(const Samples& samples, int dims, double floor, size_t n,
+                         const RigidMutualInformationOptions& options) {
+  if (samples.size() == 0) return 0.0;
   const double h = Bandwidth(samples, dims, floor);
-  std::vector<size_t> drawn = AllOf(m);
-  if (options.method == MiMethod::kSampled && m > options.reference_frames) {
-    std::mt19937_64 rng(m);
-    std::vector<size_t> picked;
-    std::sample(drawn.begin(), drawn.end(), std::back_inserter(picked), options.reference_frames, rng);
-    drawn = std::move(picked);
-  }
-  const Samples references = samples.Subset(drawn);
-  std::vector<Eigen::Index> as_reference(m, -1);
-  for (size_t r = 0; r < drawn.size(); ++r) as_reference[drawn[r]] = static_cast<Eigen::Index>(r);
-  const double log_self = -0.5 * dims * std::log(2.0 * std::numbers::pi * h * h);
-  const double nd = static_cast<double>(n), others = static_cast<double>(m) - 1.0;
-  double sum = 0.0;
-  const auto scale = static_cast<float>(-1.0 / (2.0 * h * h));
-  const auto m_drawn = static_cast<size_t>(references.size());
-  Eigen::ArrayXf kernel;
-  for (size_t t = 0; t < m; ++t) {
-    samples.RowSquaredDistances(t, references, kernel);
-    // A term that underflows (below e^-88) is far below the 1 / n bound.
-    ExpScaled(kernel.data(), m_drawn, scale);
-    if (as_reference[t] >= 0) kernel(as_reference[t]) = 0.0F;
-    const double summed = static_cast<double>(drawn.size()) - (as_reference[t] >= 0 ? 1.0 : 0.0);
-    if (summed <= 0.0) {
-      sum += log_self + std::log(1.0 / nd);
-      continue;
-    }
-    // The log of a sampled mean is biased low by about var(mean) / (2 mean²). Correcting it from
-    // the drawn values' variance moved no MI of 01_01.c3d by more than 0.001 nat, against 0.06 of
-    // sampling error: the biases cancel in H(xi_j) - H(xi_j|i).
-    const double others_sum = static_cast<double>(kernel.sum()) * others / summed;
-    sum += log_self + std::log(std::max(others_sum / (nd - 1.0), 1.0 / nd));
-  }
-  return sum;
+  return SumLogDensity(samples, -0.5 * dims * std::log(2.0 * std::numbers::pi * h * h),
+                       static_cast<float>(-1.0 / (2.0 * h * h)), n, {options.method, options.reference_frames});
 }
 
 }  // namespace
-
-const char* ToString(MiMethod method) { return method == MiMethod::kExact ? "exact" : "sampled"; }
 
 PoseNoise RigidPoseNoise(const RigidTrack& track) {
   const auto n = static_cast<double>(track.model_points.size());
@@ -234,8 +188,8 @@ double RigidMotionEntropy(const std::vector<Eigen::Isometry3d>& motions, const P
   for (size_t k = 0; k < identities; ++k) {
     log_density_sum += std::log(std::max((static_cast<double>(identities) - 1.0) / (nd - 1.0), 1.0 / nd));
   }
-  log_density_sum += SumLogDensity(AxisLines(rotations), 3, options.min_centre_bandwidth, n, options);
-  log_density_sum += SumLogDensity(ShiftAxes(shifts), 1, options.min_direction_bandwidth, n, options);
+  log_density_sum += KindLogDensitySum(AxisLines(rotations), 3, options.min_centre_bandwidth, n, options);
+  log_density_sum += KindLogDensitySum(ShiftAxes(shifts), 1, options.min_direction_bandwidth, n, options);
   const double jacobian = options.jacobian ? 5.0 * log_theta_sum / nd : 0.0;
   return -log_density_sum / nd + jacobian;
 }

@@ -331,7 +331,11 @@ Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, co
     }
     solution.spm_tracks[s] = topo::FitPoseTrack(plane, {2.0 * 5.0, 50});
   }
-  return topo::MutualInformationMatrix(solution.spm_tracks);
+  solution.rigid_mi = options.rigid_mi;
+  topo::MutualInformationOptions mi;
+  mi.entropy.method = options.rigid_mi.method;
+  mi.entropy.reference_frames = options.rigid_mi.reference_frames;
+  return topo::MutualInformationMatrix(solution.spm_tracks, mi);
 }
 
 // What the data cannot decide about each tree edge: how far its pair turns against how far noise

@@ -567,6 +567,34 @@ TEST(CliTopology, SampledMiGivesTheExactTreeOnEveryFrame) {
   EXPECT_EQ(Cli("-q topology " + clip + " --mi-references 8").exit_code, 2);
 }
 
+// The paper's 2-D MI sums the same two ways: a random 8-segment body over 3 000 frames, three
+// times the references.
+TEST(CliTopology, SampledMiOnPoints2dKeepsTheTrueTree) {
+  testing_files::ScratchDir dir;
+  const std::string points = dir.File("r.csv"), truth = dir.File("truth.json");
+  ASSERT_EQ(Cli("synth random --segments 8 --frames 3000 --seed 41 -o " + points + " --truth " + truth).exit_code, 0);
+  ASSERT_EQ(Cli("-q topology " + points + " --mi exact --json " + dir.File("exact.json")).exit_code, 0);
+  ASSERT_EQ(Cli("-q topology " + points + " --json " + dir.File("sampled.json")).exit_code, 0);
+  const nlohmann::json exact = ReadJson(dir.File("exact.json")), sampled = ReadJson(dir.File("sampled.json"));
+  EXPECT_EQ(exact["mi_method"], "exact");
+  EXPECT_EQ(sampled["mi_method"], "sampled");
+  const auto edges = [](const nlohmann::json& j) {
+    std::set<std::set<std::string>> e;
+    for (const auto& edge : j["edges"]) e.insert({edge["parent"].get<std::string>(), edge["child"].get<std::string>()});
+    return e;
+  };
+  EXPECT_EQ(edges(exact), edges(ReadJson(truth)));
+  EXPECT_EQ(edges(sampled), edges(exact));
+  double worst = 0.0;
+  for (size_t i = 0; i < exact["mi"].size(); ++i) {
+    for (size_t j = 0; j < exact["mi"].size(); ++j) {
+      worst = std::max(worst, std::abs(exact["mi"][i][j].get<double>() - sampled["mi"][i][j].get<double>()));
+    }
+  }
+  EXPECT_GT(worst, 0.0);
+  EXPECT_LT(worst, 0.1);
+}
+
 }  // namespace
 
 namespace {

@@ -1,5 +1,5 @@
-// The MI matrix (all pairs of segments, Eqs. 10-16) for N segments over F frames, and the pose
-// fits that feed it.
+// The paper's 2-D MI matrix (all pairs of segments, Eqs. 10-16) for N segments over F frames, its
+// sums exact or sampled, and the pose fits that feed it.
 #include <benchmark/benchmark.h>
 
 #include "libtopo/mutual_information.h"
@@ -16,12 +16,19 @@ void BM_MutualInformationMatrix(benchmark::State& state) {
   const auto rec = Body(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   std::vector<topo::PoseTrack> tracks;
   for (const auto& segment : rec.points) tracks.push_back(topo::FitPoseTrack(segment));
-  for (auto _ : state) benchmark::DoNotOptimize(topo::MutualInformationMatrix(tracks));
-  state.counters["segments"] = static_cast<double>(state.range(0));
-  state.counters["frames"] = static_cast<double>(state.range(1));
+  topo::MutualInformationOptions options;
+  options.entropy.method = state.range(2) ? topo::MiMethod::kSampled : topo::MiMethod::kExact;
+  for (auto _ : state) benchmark::DoNotOptimize(topo::MutualInformationMatrix(tracks, options));
+  state.SetLabel(std::to_string(state.range(0)) + " segments, " + std::to_string(state.range(1)) + " frames, " +
+                 topo::ToString(options.entropy.method));
 }
 BENCHMARK(BM_MutualInformationMatrix)
-    ->ArgsProduct({{10, 20}, {200, 1000}})
+    ->ArgNames({"segments", "frames", "sampled"})
+    ->Args({10, 200, 0})
+    ->Args({20, 1000, 0})
+    ->Args({15, 4000, 0})
+    ->Args({15, 4000, 1})
+    ->Args({15, 20000, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

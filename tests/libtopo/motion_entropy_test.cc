@@ -1,5 +1,6 @@
 #include "libtopo/motion_entropy.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -135,6 +136,101 @@ TEST(MotionEntropy, ExactJointIsFiniteAndVeryLow) {
   const double h = ScaledTwistEntropy(taus);
   EXPECT_TRUE(std::isfinite(h));
   EXPECT_LT(h, -20.0);
+}
+
+// The estimator before its sums were vectorised, as a scalar double-precision oracle: each pair's
+// kernel once, the doubled angles wrapped by remainder.
+double ScalarScaledTwistEntropy(const std::vector<ScaledTwist>& taus, const EntropyOptions& options) {
+  std::vector<Eigen::Vector2d> centres;
+  std::vector<double> angles;
+  double identities = 0.0;
+  for (const auto& tau : taus) {
+    if (tau.kind == MotionKind::kIdentity) identities += 1.0;
+    if (tau.kind == MotionKind::kRotationScale) centres.push_back(tau.u);
+    if (tau.kind == MotionKind::kTranslation) angles.push_back(2.0 * std::atan2(tau.u.y(), tau.u.x()));
+  }
+  const double n = static_cast<double>(taus.size());
+  const auto log_density = [&](double others, double self) {
+    return std::log(options.leave_one_out ? std::max(others / (n - 1.0), self / n) : (others + self) / n);
+  };
+  double sum = 0.0;
+  for (double k = 0; k < identities; ++k) sum += log_density(identities - 1.0, 1.0);
+  std::vector<double> xs, ys;
+  for (const auto& c : centres) {
+    xs.push_back(c.x());
+    ys.push_back(c.y());
+  }
+  const double hx = std::max(options.min_centre_bandwidth, SilvermanBandwidth(xs, 2));
+  const double hy = std::max(options.min_centre_bandwidth, SilvermanBandwidth(ys, 2));
+  const double self_r = 1.0 / (2.0 * std::numbers::pi * hx * hy);
+  for (size_t i = 0; i < centres.size(); ++i) {
+    double others = 0.0;
+    for (size_t k = 0; k < centres.size(); ++k) {
+      const double dx = (centres[i].x() - centres[k].x()) / hx, dy = (centres[i].y() - centres[k].y()) / hy;
+      if (k != i) others += self_r * std::exp(-0.5 * (dx * dx + dy * dy));
+    }
+    sum += log_density(others, self_r);
+  }
+  double cs = 0.0, sn = 0.0;
+  for (const double a : angles) {
+    cs += std::cos(a);
+    sn += std::sin(a);
+  }
+  const double m = static_cast<double>(angles.size());
+  const double sigma = std::sqrt(-2.0 * std::log(std::clamp(std::hypot(cs, sn) / m, 1e-12, 1.0)));
+  const double h = std::clamp(1.06 * sigma * std::pow(m, -0.2), options.min_direction_bandwidth, std::numbers::pi);
+  const double self_t = 1.0 / (std::sqrt(2.0 * std::numbers::pi) * h);
+  for (size_t i = 0; i < angles.size(); ++i) {
+    double others = 0.0;
+    for (size_t k = 0; k < angles.size(); ++k) {
+      const double d = std::remainder(angles[i] - angles[k], 2.0 * std::numbers::pi) / h;
+      if (k != i) others += self_t * std::exp(-0.5 * d * d);
+    }
+    sum += log_density(others, self_t);
+  }
+  return -sum / n;
+}
+
+// Rotations about scattered centres, translations along two axes both ways, and identities.
+std::vector<ScaledTwist> MixedTwists(std::uint64_t seed, int n) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> x(200.0, 30.0), y(-50.0, 5.0), axis(0.3, 0.1);
+  std::uniform_int_distribution<int> kind(0, 9);
+  std::vector<ScaledTwist> taus;
+  for (int i = 0; i < n; ++i) {
+    const int k = kind(rng);
+    if (k < 6) taus.push_back(Rotation(0.5, {x(rng), y(rng)}));
+    else if (k < 9) taus.push_back(Translation(2.0, axis(rng) + (k == 8 ? std::numbers::pi : 0.0) + (i % 3 == 0 ? 1.5 : 0.0)));
+    else taus.emplace_back();
+  }
+  return taus;
+}
+
+TEST(MotionEntropy, ExactSumsEqualTheScalarEstimator) {
+  for (std::uint64_t seed = 21; seed <= 24; ++seed) {
+    const auto taus = MixedTwists(seed, 700);
+    EntropyOptions exact;
+    exact.method = MiMethod::kExact;
+    EXPECT_NEAR(ScaledTwistEntropy(taus, exact), ScalarScaledTwistEntropy(taus, exact), 1e-4) << "seed " << seed;
+    exact.leave_one_out = false;
+    EXPECT_NEAR(ScaledTwistEntropy(taus, exact), ScalarScaledTwistEntropy(taus, exact), 1e-4) << "seed " << seed;
+  }
+  // An exact joint: every centre the same to rounding, on the bandwidth's 1e-6 floor.
+  std::vector<ScaledTwist> joint(300, Rotation(0.4, {321.5, -87.25}));
+  for (size_t k = 0; k < joint.size(); k += 2) joint[k].u.x() += 1e-7;
+  EXPECT_NEAR(ScaledTwistEntropy(joint, {.method = MiMethod::kExact}), ScalarScaledTwistEntropy(joint, {}), 1e-4);
+}
+
+TEST(MotionEntropy, SampledSumsAreExactUpToTheReferenceCountAndCloseBeyond) {
+  const auto small = MixedTwists(31, 900);  // no kind has more than 1 024 samples
+  EXPECT_DOUBLE_EQ(ScaledTwistEntropy(small, {.method = MiMethod::kSampled}),
+                   ScaledTwistEntropy(small, {.method = MiMethod::kExact}));
+  for (std::uint64_t seed = 32; seed <= 35; ++seed) {
+    const auto taus = MixedTwists(seed, 6000);
+    EXPECT_NEAR(ScaledTwistEntropy(taus, {.method = MiMethod::kSampled}),
+                ScaledTwistEntropy(taus, {.method = MiMethod::kExact}), 0.02)
+        << "seed " << seed;
+  }
 }
 
 }  // namespace

@@ -1,9 +1,12 @@
 #include "libtopo/mutual_information.h"
 
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "libtopo/spm_fit.h"
 #include "libtopo/synthetic_body.h"
+#include "libtopo/topology.h"
 
 namespace topo {
 namespace {
@@ -52,6 +55,30 @@ TEST(MutualInformation, UsesOnlyFramesBothSegmentsHave) {
   // Too few common frames: no evidence, weight 0.
   for (auto& pose : tracks[1].poses) pose.reset();
   EXPECT_EQ(MutualInformation(tracks[0], tracks[1]), 0.0);
+}
+
+// The sampled sums against the exact ones where the samples outnumber the references four to
+// one: random 10-segment bodies over 4 000 frames (seeds not used to choose the 1 024 references).
+TEST(MutualInformation, SampledSumsKeepTheExactTreeOn4000Frames) {
+  for (std::uint64_t seed = 301; seed <= 303; ++seed) {
+    const SyntheticRecording rec = SimulatePreset({"random", 10, 4000, 1.0}, seed);
+    std::vector<PoseTrack> tracks;
+    for (const auto& segment : rec.points) tracks.push_back(FitPoseTrack(segment));
+    MutualInformationOptions exact, sampled;
+    exact.entropy.method = MiMethod::kExact;
+    sampled.entropy.method = MiMethod::kSampled;
+    const Eigen::MatrixXd mi_exact = MutualInformationMatrix(tracks, exact);
+    const Eigen::MatrixXd mi_sampled = MutualInformationMatrix(tracks, sampled);
+    EXPECT_LT((mi_exact - mi_sampled).cwiseAbs().maxCoeff(), 0.1) << "seed " << seed;
+    std::vector<std::string> names;
+    for (const auto& t : tracks) names.push_back(t.name);
+    const auto edges = [](const Topology& t) {
+      std::set<std::pair<int, int>> e;
+      for (const auto& edge : t.edges) e.emplace(std::min(edge.parent, edge.child), std::max(edge.parent, edge.child));
+      return e;
+    };
+    EXPECT_EQ(edges(TreeFromWeights(names, mi_exact)), edges(TreeFromWeights(names, mi_sampled))) << "seed " << seed;
+  }
 }
 
 }  // namespace

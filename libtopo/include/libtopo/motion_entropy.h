@@ -3,6 +3,7 @@
 
 #include <span>
 
+#include "libtopo/mi_method.h"
 #include "libtopo/scaled_twist.h"
 
 namespace topo {
@@ -17,6 +18,9 @@ struct EntropyOptions {
   // Leave-one-out estimate; false evaluates each sample's density with itself included
   // (resubstitution), which is biased low.
   bool leave_one_out = true;
+  // How each density sums the kernel over the other samples (see mi_method.h).
+  MiMethod method = MiMethod::kSampled;
+  size_t reference_frames = kDefaultReferenceFrames;  // with kSampled
 };
 
 // Silverman's rule of thumb for a Gaussian kernel in `dims` dimensions (Silverman 1986,

@@ -30,23 +30,14 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "libtopo/mi_method.h"
 #include "libtopo/rigid_fit.h"
 
 namespace topo {
 
-// How each frame's leave-one-out density (Eq. 13) sums the kernel over the other frames.
-enum class MiMethod {
-  kExact,    // over every other frame: quadratic in frames
-  kSampled,  // over reference_frames of them drawn at random (fixed seed), scaled to all: an
-             // unbiased estimate of the exact sum, linear in frames; exact when a kind of motion
-             // has no more frames than that
-};
-
-const char* ToString(MiMethod method);  // "exact", "sampled"
-
 struct RigidMutualInformationOptions {
   MiMethod method = MiMethod::kSampled;
-  size_t reference_frames = 1024;
+  size_t reference_frames = kDefaultReferenceFrames;  // with kSampled
   size_t min_common_frames = 10;
   double rotation_sigmas = 2.0;  // as the 2-D estimator's defaults
   double shift_sigmas = 0.6;

@@ -54,7 +54,8 @@ struct SkeletonSolveOptions {
   // motion recording turns some pair far more.
   double min_rotation = 0.1;
   topo::JointFitOptions joint_fit;
-  // With EdgeWeights::kMi on 3-D poses: how the kernel sums run over the frames.
+  // With EdgeWeights::kMi: how the kernel sums run over the frames. Its method and
+  // reference_frames serve the SPM poses' 2-D MI as well.
   topo::RigidMutualInformationOptions rigid_mi;
   // What the data cannot decide, with the joint weights: each tree edge's alternatives are the
   // replacements that outweigh it in at least `alternative_share` of the bootstrap replicas of
@@ -105,7 +106,7 @@ struct SkeletonSolution {
   std::vector<topo::PoseTrack> spm_tracks;  // with PoseModel::kSpm: the poses the tree came from
   PoseModel model = PoseModel::kAuto;
   EdgeWeights weights = EdgeWeights::kJoint;  // as used (never kDefault)
-  // With kMi on 3-D poses: how its kernel sums ran (SkeletonSolveOptions::rigid_mi).
+  // With kMi: how its kernel sums ran (SkeletonSolveOptions::rigid_mi).
   std::optional<topo::RigidMutualInformationOptions> rigid_mi;
   topo::Topology topology;                  // the tree; `topology.mi` holds the weight matrix
   std::vector<double> margins;              // per tree edge: its weight's margin over the best replacement
