@@ -6,10 +6,12 @@ add_library(mocap_io
   src/c3d.cc
   src/c3d_writer.cc
   src/io_error.cc
+  src/marker_recording.cc
   src/points2d.cc
   src/segment_map.cc
   src/recording_file.cc
   src/skeleton.cc
+  src/file_bytes.cc
   src/trc.cc
   src/units.cc
 )

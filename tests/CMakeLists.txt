@@ -38,11 +38,15 @@ mocaptopo_test(mocap_io_tests
   mocap_io/c3d_reference_test.cc
   mocap_io/c3d_test.cc
   mocap_io/c3d_writer_test.cc
+  mocap_io/file_bytes_test.cc
+  mocap_io/marker_recording_test.cc
   mocap_io/points2d_test.cc
   mocap_io/segment_map_test.cc
   mocap_io/trc_test.cc
 )
 target_link_libraries(mocap_io_tests PRIVATE mocap_io nlohmann_json::nlohmann_json assimp::assimp)
+# file_bytes_test reaches the private FileBytes the readers parse from.
+target_include_directories(mocap_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/mocap_io/src)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FIGURE_CHECKS REQUIRED IMPORTED_TARGET tinyxml2 cairo)

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "mocap_io/io_error.h"
-#include "whole_file.h"
+#include "file_bytes.h"
 
 namespace mocap {
 namespace {
@@ -15,7 +15,7 @@ namespace {
 // Whitespace-separated tokens with the line each starts on.
 class Tokens {
  public:
-  Tokens(const std::string& text, const std::string& name) : text_(text), name_(name) {}
+  Tokens(std::string_view text, const std::string& name) : text_(text), name_(name) {}
 
   bool Done() {
     Skip();
@@ -32,7 +32,7 @@ class Tokens {
     last_token_line_ = line_;
     const size_t start = pos_;
     while (pos_ < text_.size() && !IsSpace(text_[pos_])) ++pos_;
-    return std::string_view(text_).substr(start, pos_ - start);
+    return text_.substr(start, pos_ - start);
   }
   void Expect(std::string_view word) {
     const std::string_view got = Next(std::string(word).c_str());
@@ -55,7 +55,7 @@ class Tokens {
     while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\t')) ++pos_;
     const size_t start = pos_;
     while (pos_ < text_.size() && text_[pos_] != '\n' && text_[pos_] != '\r') ++pos_;
-    std::string s = text_.substr(start, pos_ - start);
+    std::string s(text_.substr(start, pos_ - start));
     while (!s.empty() && IsSpace(s.back())) s.pop_back();
     return s;
   }
@@ -75,7 +75,7 @@ class Tokens {
     }
   }
 
-  const std::string& text_;
+  std::string_view text_;
   const std::string& name_;
   size_t pos_ = 0;
   size_t line_ = 1;
@@ -173,7 +173,7 @@ void WriteJoint(std::ostream& out, const Skeleton& skeleton,
 
 }  // namespace
 
-Skeleton ParseBvh(const std::string& text, const std::string& name) {
+Skeleton ParseBvh(std::string_view text, const std::string& name) {
   Tokens tokens(text, name);
   if (tokens.Done()) throw IoError(name, "", "the file is empty");
   tokens.Expect("HIERARCHY");
@@ -215,7 +215,8 @@ Skeleton ParseBvh(const std::string& text, const std::string& name) {
 }
 
 Skeleton ReadBvh(const std::string& path) {
-  return ParseBvh(ReadWholeFile<std::string>(path), path);
+  const FileBytes file(path);
+  return ParseBvh(file.text(), path);
 }
 
 void WriteBvh(std::ostream& out, const Skeleton& skeleton) {

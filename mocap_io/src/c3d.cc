@@ -11,7 +11,7 @@
 #include <set>
 
 #include "mocap_io/io_error.h"
-#include "whole_file.h"
+#include "file_bytes.h"
 #include "mocap_io/units.h"
 
 namespace mocap {
@@ -522,7 +522,8 @@ C3dFile ParseC3d(std::span<const std::uint8_t> data, const std::string& name) {
 }
 
 C3dFile ReadC3d(const std::string& path) {
-  return ParseC3d(ReadWholeFile<std::vector<std::uint8_t>>(path), path);
+  const FileBytes file(path);
+  return ParseC3d(file.bytes(), path);
 }
 
 size_t C3dDeclaredFrames(const std::string& path) {

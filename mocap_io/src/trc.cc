@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "mocap_io/io_error.h"
-#include "whole_file.h"
+#include "file_bytes.h"
 #include "mocap_io/units.h"
 
 namespace mocap {
@@ -85,15 +85,14 @@ size_t TrcDeclaredFrames(const std::string& path) {
   return rows;
 }
 
-TrcFile ParseTrc(const std::string& text, const std::string& name) {
+TrcFile ParseTrc(std::string_view text, const std::string& name) {
   std::vector<std::string> lines;
-  {
-    std::istringstream in(text);
-    std::string line;
-    while (std::getline(in, line)) {
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      lines.push_back(std::move(line));
-    }
+  for (size_t start = 0; start < text.size();) {
+    const size_t end = std::min(text.find('\n', start), text.size());
+    std::string_view line = text.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    lines.emplace_back(line);
+    start = end + 1;
   }
   const auto fail = [&](size_t line, const std::string& reason) -> IoError {
     return IoError(name, "line " + std::to_string(line), reason);
@@ -243,7 +242,8 @@ void WriteTrc(std::ostream& out, const MarkerRecording& rec, const std::string& 
 }
 
 TrcFile ReadTrc(const std::string& path) {
-  return ParseTrc(ReadWholeFile<std::string>(path), path);
+  const FileBytes file(path);
+  return ParseTrc(file.text(), path);
 }
 
 }  // namespace mocap

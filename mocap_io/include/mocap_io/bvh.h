@@ -3,6 +3,7 @@
 
 #include <ostream>
 #include <string>
+#include <string_view>
 
 #include "mocap_io/skeleton.h"
 
@@ -11,7 +12,7 @@ namespace mocap {
 // Any channel order, 3 or 6 channels (or any other count) on any joint, End Sites, several
 // roots, CRLF, tabs. Throws IoError naming the file, the line and the fault.
 Skeleton ReadBvh(const std::string& path);
-Skeleton ParseBvh(const std::string& text, const std::string& name);
+Skeleton ParseBvh(std::string_view text, const std::string& name);
 
 // Writes a BVH that Blender, MotionBuilder and assimp read: tab-indented hierarchy, an End
 // Site on every leaf (a zero one where the skeleton has none), and every value in its shortest

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <cmath>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,10 +31,10 @@ struct MarkerRecording {
     return samples[(frame * labels.size() + point) * dims + axis];
   }
   bool Present(size_t frame, size_t point) const { return !std::isnan(At(frame, point, 0)); }
-  // Resizes to `frames` frames with every sample missing.
-  void ResizeMissing(size_t frames) {
-    samples.assign(frames * labels.size() * dims, std::numeric_limits<double>::quiet_NaN());
-  }
+  // Resizes to `frames` frames with every sample missing. A large recording's samples are put on
+  // transparent huge pages where the system allows it: first touching a 65 MB recording a 4 KiB
+  // page at a time cost 16 000 page faults, most of `info`'s time on a 43 MB C3D.
+  void ResizeMissing(size_t frames);
 };
 
 }  // namespace mocap

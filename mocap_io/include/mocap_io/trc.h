@@ -10,6 +10,7 @@
 
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mocap_io/marker_recording.h"
@@ -24,7 +25,7 @@ struct TrcFile {
 // Tab- or space-separated cells, CRLF or LF. Throws IoError naming the file, the line and the
 // fault for an empty or truncated header, unknown units, or a malformed number.
 TrcFile ReadTrc(const std::string& path);
-TrcFile ParseTrc(const std::string& text, const std::string& name);
+TrcFile ParseTrc(std::string_view text, const std::string& name);
 
 // The number of frames the header's NumFrames declares (the data rows counted where it has
 // none), for planning work over many files without reading them. Throws IoError for a file that
