@@ -21,16 +21,39 @@ std::vector<size_t> CommonFrames(const RigidTrack& a, const RigidTrack& b) {
   return frames;
 }
 
-// The rms angle of b's rotation against a's away from the first of `frames`.
-double RotationRms(const RigidTrack& a, const RigidTrack& b, const std::vector<size_t>& frames) {
-  const Eigen::Matrix3d first = a.poses[frames[0]]->linear().transpose() * b.poses[frames[0]]->linear();
-  double angle_sq = 0.0;
+// The frames' relative rotations Q = R_a^T R_b and the joint equations in a's frame. Each
+// frame's R_a c_a + t_a = R_b c_b + t_b is, rotated by R_a^T (which keeps lengths),
+// c_a - Q c_b = u with u = R_a^T (t_b - t_a): least squares then needs per frame only Q, u and
+// Q^T u, since R_a^T R_a = R_b^T R_b = I.
+struct JointEquations {
+  std::vector<Eigen::Matrix3d> q;
+  std::vector<Eigen::Vector3d> u, qt_u;
+};
+
+JointEquations EquationsOf(const RigidTrack& a, const RigidTrack& b, const std::vector<size_t>& frames) {
+  JointEquations e;
+  e.q.reserve(frames.size());
+  e.u.reserve(frames.size());
+  e.qt_u.reserve(frames.size());
   for (const size_t t : frames) {
-    const Eigen::Matrix3d q = a.poses[t]->linear().transpose() * b.poses[t]->linear();
-    const double angle = Eigen::AngleAxisd(first.transpose() * q).angle();
+    const Eigen::Isometry3d& pa = *a.poses[t];
+    const Eigen::Isometry3d& pb = *b.poses[t];
+    e.q.push_back(pa.linear().transpose() * pb.linear());
+    e.u.push_back(pa.linear().transpose() * (pb.translation() - pa.translation()));
+    e.qt_u.push_back(e.q.back().transpose() * e.u.back());
+  }
+  return e;
+}
+
+// The rms angle of b's rotation against a's away from the first frame.
+double RotationRms(const std::vector<Eigen::Matrix3d>& q) {
+  const Eigen::Matrix3d first_inverse = q[0].transpose();
+  double angle_sq = 0.0;
+  for (const Eigen::Matrix3d& qt : q) {
+    const double angle = Eigen::AngleAxisd(first_inverse * qt).angle();
     angle_sq += angle * angle;
   }
-  return std::sqrt(angle_sq / static_cast<double>(frames.size()));
+  return std::sqrt(angle_sq / static_cast<double>(q.size()));
 }
 
 }  // namespace
@@ -39,30 +62,33 @@ std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack&
                                           const JointFitOptions& options) {
   const std::vector<size_t> frames = CommonFrames(a, b);
   if (frames.size() < options.min_frames) return std::nullopt;
-  // Each frame: [R_a  -R_b] (c_a; c_b) = t_b - t_a.
+  const JointEquations eq = EquationsOf(a, b, frames);
+  // Each frame: [I  -Q] (c_a; c_b) = u, so the normal equations are [[W I, -S], [-S^T, W I]]
+  // (c_a; c_b) = (sum w u; -sum w Q^T u) with W = sum w and S = sum w Q.
   std::vector<double> weights(frames.size(), 1.0);
   Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();
-  std::vector<double> residuals(frames.size());
+  std::vector<double> residuals(frames.size()), sorted(frames.size());
   for (int round = 0; round <= options.robust_iterations; ++round) {
-    Eigen::Matrix<double, 6, 6> normal = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
+    double total = 0.0;
+    Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs_a = Eigen::Vector3d::Zero(), rhs_b = Eigen::Vector3d::Zero();
     for (size_t k = 0; k < frames.size(); ++k) {
-      const Eigen::Isometry3d& pa = *a.poses[frames[k]];
-      const Eigen::Isometry3d& pb = *b.poses[frames[k]];
-      Eigen::Matrix<double, 3, 6> j;
-      j << pa.linear(), -pb.linear();
-      normal += weights[k] * j.transpose() * j;
-      rhs += weights[k] * j.transpose() * (pb.translation() - pa.translation());
+      total += weights[k];
+      s += weights[k] * eq.q[k];
+      rhs_a += weights[k] * eq.u[k];
+      rhs_b -= weights[k] * eq.qt_u[k];
     }
+    Eigen::Matrix<double, 6, 6> normal;
+    normal << total * Eigen::Matrix3d::Identity(), -s, -s.transpose(), total * Eigen::Matrix3d::Identity();
+    Eigen::Matrix<double, 6, 1> rhs;
+    rhs << rhs_a, rhs_b;
     // Segments that never move against each other leave the centre free along their common
     // motion: a little ridge picks the solution nearest their origins.
     normal += 1e-9 * std::max(1.0, normal.trace()) * Eigen::Matrix<double, 6, 6>::Identity();
     x = normal.ldlt().solve(rhs);
-    for (size_t k = 0; k < frames.size(); ++k) {
-      residuals[k] = ((*a.poses[frames[k]]) * Eigen::Vector3d(x.head<3>()) -
-                      (*b.poses[frames[k]]) * Eigen::Vector3d(x.tail<3>())).norm();
-    }
-    std::vector<double> sorted = residuals;
+    const Eigen::Vector3d ca = x.head<3>(), cb = x.tail<3>();
+    for (size_t k = 0; k < frames.size(); ++k) residuals[k] = (ca - eq.q[k] * cb - eq.u[k]).norm();
+    sorted = residuals;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double scale = std::max(options.huber_scale * sorted[sorted.size() / 2], 1e-9);
     for (size_t k = 0; k < frames.size(); ++k) {
@@ -81,7 +107,7 @@ std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack&
     sum_weights += weights[k];
   }
   joint.rms = std::sqrt(sum_sq / sum_weights);
-  joint.rotation_rms = RotationRms(a, b, frames);
+  joint.rotation_rms = RotationRms(eq.q);
   return joint;
 }
 
