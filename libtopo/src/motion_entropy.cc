@@ -45,7 +45,8 @@ class ScaledCentres {
 // along an axis are one direction.
 class DoubledAngles {
  public:
-  explicit DoubledAngles(const std::vector<double>& angles) : a_(Eigen::Map<const Eigen::ArrayXd>(angles.data(), static_cast<Eigen::Index>(angles.size()))) {}
+  explicit DoubledAngles(const std::vector<double>& angles)
+      : a_(Eigen::Map<const Eigen::ArrayXd>(angles.data(), static_cast<Eigen::Index>(angles.size()))) {}
   size_t size() const { return static_cast<size_t>(a_.size()); }
   DoubledAngles Subset(const std::vector<size_t>& indices) const { return DoubledAngles(Eigen::ArrayXd(a_(indices))); }
   void RowSquaredDistances(size_t k, const DoubledAngles& o, Eigen::ArrayXf& d2) const {
