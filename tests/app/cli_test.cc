@@ -538,6 +538,24 @@ TEST(CliTopology, BvhClipGivesItsHierarchyWithoutTheGroundRoot) {
   EXPECT_EQ(ReadJson(json)["weights"], "joint");
 }
 
+// A topology report's edges, each as the set of its two ends.
+std::set<std::set<std::string>> UndirectedEdges(const nlohmann::json& report) {
+  std::set<std::set<std::string>> edges;
+  for (const auto& e : report["edges"]) edges.insert({e["parent"].get<std::string>(), e["child"].get<std::string>()});
+  return edges;
+}
+
+// The largest difference between two reports' MI matrices.
+double LargestMiDifference(const nlohmann::json& a, const nlohmann::json& b) {
+  double worst = 0.0;
+  for (size_t i = 0; i < a["mi"].size(); ++i) {
+    for (size_t j = 0; j < a["mi"].size(); ++j) {
+      worst = std::max(worst, std::abs(a["mi"][i][j].get<double>() - b["mi"][i][j].get<double>()));
+    }
+  }
+  return worst;
+}
+
 // The dance clip's 1901 frames are more than --mi sampled's 1 024 references, so the two ways
 // differ, by little: the same tree, every MI within 0.1 nat.
 TEST(CliTopology, SampledMiGivesTheExactTreeOnEveryFrame) {
@@ -550,19 +568,9 @@ TEST(CliTopology, SampledMiGivesTheExactTreeOnEveryFrame) {
   EXPECT_EQ(exact["mi_method"], "exact");
   EXPECT_EQ(sampled["mi_method"], "sampled");
   EXPECT_EQ(exact["edges"].size(), 20u);
-  std::set<std::set<std::string>> exact_edges, sampled_edges;
-  for (const auto& [edges, from] : {std::pair{&exact_edges, &exact}, std::pair{&sampled_edges, &sampled}}) {
-    for (const auto& e : (*from)["edges"]) edges->insert({e["parent"].get<std::string>(), e["child"].get<std::string>()});
-  }
-  EXPECT_EQ(sampled_edges, exact_edges);
-  double worst = 0.0;
-  for (size_t i = 0; i < exact["mi"].size(); ++i) {
-    for (size_t j = 0; j < exact["mi"].size(); ++j) {
-      worst = std::max(worst, std::abs(exact["mi"][i][j].get<double>() - sampled["mi"][i][j].get<double>()));
-    }
-  }
-  EXPECT_GT(worst, 0.0);
-  EXPECT_LT(worst, 0.1);
+  EXPECT_EQ(UndirectedEdges(sampled), UndirectedEdges(exact));
+  EXPECT_GT(LargestMiDifference(exact, sampled), 0.0);
+  EXPECT_LT(LargestMiDifference(exact, sampled), 0.1);
   EXPECT_EQ(Cli("-q topology " + clip + " --mi fast").exit_code, 2);
   EXPECT_EQ(Cli("-q topology " + clip + " --mi-references 8").exit_code, 2);
 }
@@ -578,21 +586,10 @@ TEST(CliTopology, SampledMiOnPoints2dKeepsTheTrueTree) {
   const nlohmann::json exact = ReadJson(dir.File("exact.json")), sampled = ReadJson(dir.File("sampled.json"));
   EXPECT_EQ(exact["mi_method"], "exact");
   EXPECT_EQ(sampled["mi_method"], "sampled");
-  const auto edges = [](const nlohmann::json& j) {
-    std::set<std::set<std::string>> e;
-    for (const auto& edge : j["edges"]) e.insert({edge["parent"].get<std::string>(), edge["child"].get<std::string>()});
-    return e;
-  };
-  EXPECT_EQ(edges(exact), edges(ReadJson(truth)));
-  EXPECT_EQ(edges(sampled), edges(exact));
-  double worst = 0.0;
-  for (size_t i = 0; i < exact["mi"].size(); ++i) {
-    for (size_t j = 0; j < exact["mi"].size(); ++j) {
-      worst = std::max(worst, std::abs(exact["mi"][i][j].get<double>() - sampled["mi"][i][j].get<double>()));
-    }
-  }
-  EXPECT_GT(worst, 0.0);
-  EXPECT_LT(worst, 0.1);
+  EXPECT_EQ(UndirectedEdges(exact), UndirectedEdges(ReadJson(truth)));
+  EXPECT_EQ(UndirectedEdges(sampled), UndirectedEdges(exact));
+  EXPECT_GT(LargestMiDifference(exact, sampled), 0.0);
+  EXPECT_LT(LargestMiDifference(exact, sampled), 0.1);
 }
 
 }  // namespace
