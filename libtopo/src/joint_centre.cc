@@ -224,7 +224,7 @@ Eigen::MatrixXd RelativeRotationRms(const std::vector<RigidTrack>& tracks, size_
   ForEachPairInParallel(n, [&](int i, int j) {
     const std::vector<size_t> frames = CommonFrames(tracks[i], tracks[j]);
     if (frames.size() >= std::max<size_t>(min_frames, 1)) {
-      rotation(i, j) = rotation(j, i) = RotationRms(tracks[i], tracks[j], frames);
+      rotation(i, j) = rotation(j, i) = RotationRms(EquationsOf(tracks[i], tracks[j], frames).q);
     }
   });
   return rotation;
