@@ -82,13 +82,9 @@ void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
                    solution.turning[e] * 180.0 / M_PI);
     }
     if (solution.alternatives[e].empty()) continue;
-    std::string names;
-    for (const auto& alt : solution.alternatives[e]) {
-      names += (names.empty() ? "" : ", ") + topology.segments[alt.a] + "-" + topology.segments[alt.b] + " (" +
-               std::to_string(static_cast<int>(std::lround(100 * alt.share))) + " %)";
-    }
     spdlog::warn("edge {} -> {} is not decided by the data: in resampled frames these weigh as much: {}",
-                 topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child], names);
+                 topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child],
+                 AlternativesText(topology, solution.alternatives[e]));
   }
 }
 

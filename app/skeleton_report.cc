@@ -13,23 +13,6 @@ nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; 
 
 }  // namespace
 
-nlohmann::json AlternativesJson(const pipeline::SkeletonSolution& solution, size_t e) {
-  const topo::Topology& topology = solution.topology;
-  // The child's side of the cut: its subtree. A replacement's end there is the new child.
-  std::vector<bool> below(topology.segments.size(), false);
-  below[topology.edges[e].child] = true;
-  for (const auto& edge : topology.edges) {  // breadth first: parents come before children
-    if (below[edge.parent]) below[edge.child] = true;
-  }
-  nlohmann::json list = nlohmann::json::array();
-  for (const topo::EdgeAlternative& alt : solution.alternatives[e]) {
-    const int child = below[alt.a] ? alt.a : alt.b, parent = below[alt.a] ? alt.b : alt.a;
-    list.push_back({{"parent", topology.segments[parent]}, {"child", topology.segments[child]},
-                    {"weight", alt.weight}, {"share", alt.share}});
-  }
-  return list;
-}
-
 nlohmann::json TrialJson(const pipeline::SkeletonSolution& solution, size_t trial) {
   const pipeline::TrialResult& t = solution.trials.at(trial);
   nlohmann::json json = {{"name", t.name}, {"frames", t.frames}, {"rate", t.rate}};
@@ -80,7 +63,7 @@ nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution) {
     edge["joint_fit_rms_mm"] = skeleton.joint[s].rms;
     edge["bone_deviation_rms_mm"] = chain.deviation_rms[s];
     edge["confidence"] = Number(solution.margins[e]);
-    edge["alternatives"] = AlternativesJson(solution, e);
+    edge["alternatives"] = AlternativesJson(solution.topology, e, solution.alternatives[e]);
     edge["undetermined"] = static_cast<bool>(solution.undetermined[e]);
     edge["turning_rms_rad"] = solution.turning[e];
     edge["noise_turning_rms_rad"] = solution.noise_turning[e];

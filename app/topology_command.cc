@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.h"
+#include "libtopo/edge_alternatives.h"
 #include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
 #include "libtopo/rigid_mutual_information.h"
@@ -29,6 +30,7 @@ struct TopologyArgs {
   std::string input, json, root, figures, dot;
   std::string weights = "mi";  // BVH input only
   RigidMiArgs rigid_mi;
+  int replicas = topo::BootstrapOptions{}.replicas;  // points2d: half-samples for the alternatives
   topo::MutualInformationOptions mi;
   topo::SpmFitOptions fit;
 };
@@ -44,7 +46,7 @@ std::optional<int> FindRoot(const std::vector<std::string>& names, const std::st
 std::vector<size_t> ShownFrames(size_t frames) { return {0, frames / 2, frames - 1}; }
 
 int Report(const TopologyArgs& args, const topo::Topology& topology, nlohmann::json json,
-           const std::vector<StickFrame>& frames) {
+           const std::vector<StickFrame>& frames, const std::vector<bool>& flagged = {}) {
   for (const topo::TopologyEdge& e : topology.edges) {
     std::cout << topology.segments[e.parent] << " -> " << topology.segments[e.child]
               << "  (weight " << e.weight << ")\n";
@@ -53,7 +55,8 @@ int Report(const TopologyArgs& args, const topo::Topology& topology, nlohmann::j
     if (!args.json.empty()) WriteJson(args.json, json);
     if (!args.dot.empty()) WriteDot(args.dot, topology);
     if (!args.figures.empty()) {
-      WriteFigures(args.figures, topology, json["weights"] == "mi" ? "mutual information" : "joint weight", frames);
+      WriteFigures(args.figures, topology, json["weights"] == "mi" ? "mutual information" : "joint weight", frames,
+                   flagged);
     }
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());
@@ -179,6 +182,25 @@ int RunTopology(const TopologyArgs& args) {
   nlohmann::json json = TopologyToJson(topology);
   json["weights"] = "mi";
   json["mi_method"] = args.rigid_mi.method;
+  // What the data cannot decide: each edge's replacements that weigh as much in half-samples of
+  // the frames.
+  std::vector<bool> flagged(topology.edges.size(), false);
+  if (args.replicas > 0) {
+    std::vector<topo::UndirectedEdge> tree;
+    for (const auto& e : topology.edges) tree.emplace_back(e.parent, e.child);
+    topo::BootstrapOptions half_samples;
+    half_samples.replicas = args.replicas;
+    const auto alternatives = topo::EdgeAlternatives(
+        topology.mi, tree, topo::HalfSampleMutualInformation(tracks, options.mutual_information, half_samples));
+    for (size_t e = 0; e < tree.size(); ++e) {
+      json["edges"][e]["alternatives"] = AlternativesJson(topology, e, alternatives[e]);
+      if (alternatives[e].empty()) continue;
+      flagged[e] = true;
+      spdlog::warn("edge {} -> {} is not decided by the data: in half the frames these weigh as much: {}",
+                   topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child],
+                   AlternativesText(topology, alternatives[e]));
+    }
+  }
   // The points, and each segment's centroid joined along the recovered tree.
   std::vector<StickFrame> frames;
   const mocap::MarkerRecording& rec = points.recording;
@@ -200,7 +222,7 @@ int RunTopology(const TopologyArgs& args) {
     for (const auto& e : topology.edges) frame.bones.emplace_back(e.parent, e.child);
     frames.push_back(std::move(frame));
   }
-  return Report(args, topology, std::move(json), frames);
+  return Report(args, topology, std::move(json), frames, flagged);
 }
 
 }  // namespace
@@ -235,6 +257,12 @@ void AddTopologyCommand(CLI::App& cli, int* exit_code) {
       ->check(CLI::IsMember({"joint", "mi"}))
       ->capture_default_str();
   AddRigidMiOptions(cmd, args->rigid_mi);
+  cmd->add_option("--replicas", args->replicas,
+                  "Points2d input: half-samples of the frames (blocks of 15, half of them) whose MI "
+                  "decides each edge's \"alternatives\": the edges that weigh as much as it in at "
+                  "least 10 % of them; they are warned of and drawn dashed. 0: none")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   cmd->add_option("--rotation-sigmas", args->mi.rotation_sigmas,
                   "A motion whose rotation is within this many noise standard deviations of none "
                   "counts as a translation (the noise is measured from the pose-fit residuals)")

@@ -1,5 +1,7 @@
 #include "topology_json.h"
 
+#include <cmath>
+
 #include <fstream>
 
 #include "mocap_io/atomic_file.h"
@@ -24,6 +26,32 @@ nlohmann::json TopologyToJson(const topo::Topology& topology) {
           {"mi", std::move(mi)},
           {"root", topology.segments[topology.root]},
           {"edges", std::move(edges)}};
+}
+
+nlohmann::json AlternativesJson(const topo::Topology& topology, size_t e,
+                                const std::vector<topo::EdgeAlternative>& alternatives) {
+  // The child's side of the cut: its subtree. A replacement's end there is the new child.
+  std::vector<bool> below(topology.segments.size(), false);
+  below[topology.edges[e].child] = true;
+  for (const auto& edge : topology.edges) {  // breadth first: parents come before children
+    if (below[edge.parent]) below[edge.child] = true;
+  }
+  nlohmann::json list = nlohmann::json::array();
+  for (const topo::EdgeAlternative& alt : alternatives) {
+    const int child = below[alt.a] ? alt.a : alt.b, parent = below[alt.a] ? alt.b : alt.a;
+    list.push_back({{"parent", topology.segments[parent]}, {"child", topology.segments[child]},
+                    {"weight", alt.weight}, {"share", alt.share}});
+  }
+  return list;
+}
+
+std::string AlternativesText(const topo::Topology& topology, const std::vector<topo::EdgeAlternative>& alternatives) {
+  std::string names;
+  for (const auto& alt : alternatives) {
+    names += (names.empty() ? "" : ", ") + topology.segments[alt.a] + "-" + topology.segments[alt.b] + " (" +
+             std::to_string(static_cast<int>(std::lround(100 * alt.share))) + " %)";
+  }
+  return names;
 }
 
 nlohmann::json EdgesToJson(const std::vector<NamedEdge>& edges) {

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "libtopo/edge_alternatives.h"
 #include "libtopo/topology.h"
 
 namespace app {
@@ -14,6 +15,14 @@ namespace app {
 using NamedEdge = std::pair<std::string, std::string>;  // (parent, child)
 
 nlohmann::json TopologyToJson(const topo::Topology& topology);
+
+// Tree edge e's alternatives as [{"parent", "child", "weight", "share"}], each replacing edge
+// directed as the tree would hang it: its end below the cut is the child.
+nlohmann::json AlternativesJson(const topo::Topology& topology, size_t e,
+                                const std::vector<topo::EdgeAlternative>& alternatives);
+
+// The alternatives for messages: "a-b (35 %), c-d (10 %)", each with its share of the replicas.
+std::string AlternativesText(const topo::Topology& topology, const std::vector<topo::EdgeAlternative>& alternatives);
 
 // `{"edges": [{"parent": a, "child": b}, ...]}`, as written for truth files.
 nlohmann::json EdgesToJson(const std::vector<NamedEdge>& edges);

@@ -1,6 +1,8 @@
 #include "libtopo/edge_alternatives.h"
 
 #include <algorithm>
+#include <iterator>
+#include <numeric>
 #include <random>
 
 namespace topo {
@@ -40,6 +42,30 @@ std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>
       for (const size_t t : sample) track.poses.push_back(tracks[s].poses[t]);
     }
     replicas.push_back(JointWeights(resampled, fit).weight);
+  }
+  return replicas;
+}
+
+std::vector<Eigen::MatrixXd> HalfSampleMutualInformation(const std::vector<PoseTrack>& tracks,
+                                                         const MutualInformationOptions& mi,
+                                                         const BootstrapOptions& options) {
+  if (tracks.empty()) return {};
+  const size_t frames = tracks.front().poses.size(), block = std::max<size_t>(options.block, 1);
+  std::vector<size_t> blocks((frames + block - 1) / block);
+  std::iota(blocks.begin(), blocks.end(), size_t{0});
+  std::mt19937_64 rng(options.seed);
+  std::vector<Eigen::MatrixXd> replicas;
+  for (int r = 0; r < options.replicas; ++r) {
+    std::vector<size_t> kept;
+    std::sample(blocks.begin(), blocks.end(), std::back_inserter(kept), std::max<size_t>(blocks.size() / 2, 1), rng);
+    std::vector<PoseTrack> half(tracks.size());
+    for (size_t s = 0; s < tracks.size(); ++s) {
+      half[s] = {tracks[s].name, {}, tracks[s].angle_sigma, tracks[s].shift_sigma, tracks[s].rms};
+      for (const size_t b : kept) {  // std::sample keeps the order: time order
+        for (size_t t = b * block; t < std::min(frames, (b + 1) * block); ++t) half[s].poses.push_back(tracks[s].poses[t]);
+      }
+    }
+    replicas.push_back(MutualInformationMatrix(half, mi));
   }
   return replicas;
 }

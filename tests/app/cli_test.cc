@@ -575,6 +575,37 @@ TEST(CliTopology, SampledMiGivesTheExactTreeOnEveryFrame) {
   EXPECT_EQ(Cli("-q topology " + clip + " --mi-references 8").exit_code, 2);
 }
 
+// The paper's 2-D path says which edges its data cannot decide: half-samples of the frames. A
+// torso of seed 1048 (not among the seeds the thresholds were chosen on) hangs S2 from S5; the
+// report lists S1-S2, the true edge, as its alternative, and draws it dashed. With a tenth of the
+// noise every edge is decided.
+TEST(CliTopology, Points2dEdgesTheDataCannotDecideListTheirAlternatives) {
+  testing_files::ScratchDir dir;
+  ASSERT_EQ(Cli("synth torso5 --seed 1048 -o " + dir.File("t.csv")).exit_code, 0);
+  const CliRun run = Cli("topology " + dir.File("t.csv") + " --json " + dir.File("t.json") + " --figures " + dir.File("fig"));
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  bool found = false;
+  const nlohmann::json report = ReadJson(dir.File("t.json"));
+  for (const auto& e : report["edges"]) {
+    ASSERT_TRUE(e.contains("alternatives"));
+    if (e["parent"] != "S5" || e["child"] != "S2") continue;
+    found = true;
+    std::set<std::set<std::string>> alternatives;
+    for (const auto& a : e["alternatives"]) alternatives.insert({a["parent"].get<std::string>(), a["child"].get<std::string>()});
+    EXPECT_TRUE(alternatives.count({"S1", "S2"})) << e.dump();
+  }
+  EXPECT_TRUE(found) << "the miss this test pins is gone: " << run.out;
+  EXPECT_NE(run.out.find("edge S5 -> S2 is not decided by the data"), std::string::npos) << run.out;
+  EXPECT_NE(testing_files::ReadAll(dir.File("fig") + "/tree.svg").find("stroke-dasharray"), std::string::npos);
+
+  ASSERT_EQ(Cli("synth torso5 --seed 1048 --noise 0.1 -o " + dir.File("quiet.csv")).exit_code, 0);
+  ASSERT_EQ(Cli("-q topology " + dir.File("quiet.csv") + " --json " + dir.File("quiet.json")).exit_code, 0);
+  const nlohmann::json quiet = ReadJson(dir.File("quiet.json"));
+  for (const auto& e : quiet["edges"]) EXPECT_TRUE(e["alternatives"].empty()) << e.dump();
+  ASSERT_EQ(Cli("-q topology " + dir.File("t.csv") + " --replicas 0 --json " + dir.File("none.json")).exit_code, 0);
+  EXPECT_FALSE(ReadJson(dir.File("none.json"))["edges"][0].contains("alternatives"));
+}
+
 // The paper's 2-D MI sums the same two ways: a random 8-segment body over 3 000 frames, three
 // times the references.
 TEST(CliTopology, SampledMiOnPoints2dKeepsTheTrueTree) {

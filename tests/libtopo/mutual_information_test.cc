@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "libtopo/edge_alternatives.h"
 #include "libtopo/spm_fit.h"
 #include "libtopo/synthetic_body.h"
 #include "libtopo/topology.h"
@@ -79,6 +80,28 @@ TEST(MutualInformation, SampledSumsKeepTheExactTreeOn4000Frames) {
     };
     EXPECT_EQ(edges(TreeFromWeights(names, mi_exact)), edges(TreeFromWeights(names, mi_sampled))) << "seed " << seed;
   }
+}
+
+// Half-samples of the frames for the 2-D MI's edge alternatives: as many replicas as asked, the
+// same for a seed, and in chain3 (seeds 1-20) the two joints outweigh the pair that is not one in
+// nearly every replica.
+TEST(MutualInformation, HalfSamplesKeepTheJointsAheadOfTheUnjointedPair) {
+  BootstrapOptions options;
+  options.replicas = 10;
+  EXPECT_EQ(HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, options).size(), 10u);
+  EXPECT_EQ(HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, options)[4],
+            HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, options)[4]);
+  options.seed = 2;
+  EXPECT_NE(HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, options)[4],
+            HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, {.replicas = 10})[4]);
+  int ordered = 0, replicas = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    for (const Eigen::MatrixXd& mi : HalfSampleMutualInformation(Chain3Tracks(seed, 1.0), {}, options)) {
+      ++replicas;
+      if (mi(0, 1) > mi(0, 2) && mi(1, 2) > mi(0, 2)) ++ordered;
+    }
+  }
+  EXPECT_GE(ordered, replicas * 9 / 10) << "of " << replicas << " replicas";
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
-// Which edges of a recovered tree the data decide: the joint weights' spread under a block
-// bootstrap of the frames, and for each tree edge the replacements the spread cannot tell from it.
+// Which edges of a recovered tree the data decide: the weights' spread under resamplings of the
+// frames in blocks, and for each tree edge the replacements the spread cannot tell from it.
 #pragma once
 
 #include <cstdint>
@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "libtopo/joint_centre.h"
+#include "libtopo/mutual_information.h"
 #include "libtopo/spanning_tree.h"
 
 namespace topo {
@@ -26,6 +27,15 @@ std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>
                                                    const JointFitOptions& fit = {},
                                                    const std::vector<size_t>& trial_starts = {},
                                                    const BootstrapOptions& options = {});
+
+// The paper's 2-D MI of `replicas` half-samples of the frames: the recording cut into blocks,
+// half of them drawn without replacement and kept in time order. Not the bootstrap above: the
+// MI's leave-one-out kernel density would count a repeated frame as its own neighbour. A half
+// sample's spread is about sqrt(2) times the whole recording's, so it flags more, never fewer.
+// Deterministic for a seed.
+std::vector<Eigen::MatrixXd> HalfSampleMutualInformation(const std::vector<PoseTrack>& tracks,
+                                                         const MutualInformationOptions& mi = {},
+                                                         const BootstrapOptions& options = {});
 
 struct EdgeAlternative {
   int a = 0, b = 0;     // the replacing edge
