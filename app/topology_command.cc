@@ -45,6 +45,32 @@ std::optional<int> FindRoot(const std::vector<std::string>& names, const std::st
 // Three frames spread over the recording: first, middle, last.
 std::vector<size_t> ShownFrames(size_t frames) { return {0, frames / 2, frames - 1}; }
 
+// What the data cannot decide: each tree edge's replacements that weigh as much in `replicas`
+// (resamplings of the frames) go into the edge's "alternatives", and into a warning. True for
+// the edges that have some.
+std::vector<bool> AddAlternatives(const topo::Topology& topology, const std::vector<Eigen::MatrixXd>& replicas,
+                                  nlohmann::json& json) {
+  std::vector<topo::UndirectedEdge> tree;
+  for (const auto& e : topology.edges) tree.emplace_back(e.parent, e.child);
+  const auto alternatives = topo::EdgeAlternatives(topology.mi, tree, replicas);
+  std::vector<bool> flagged(tree.size(), false);
+  for (size_t e = 0; e < tree.size(); ++e) {
+    json["edges"][e]["alternatives"] = AlternativesJson(topology, e, alternatives[e]);
+    if (alternatives[e].empty()) continue;
+    flagged[e] = true;
+    spdlog::warn("edge {} -> {} is not decided by the data: in resampled frames these weigh as much: {}",
+                 topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child],
+                 AlternativesText(topology, alternatives[e]));
+  }
+  return flagged;
+}
+
+topo::BootstrapOptions HalfSamples(const TopologyArgs& args) {
+  topo::BootstrapOptions options;
+  options.replicas = args.replicas;
+  return options;
+}
+
 int Report(const TopologyArgs& args, const topo::Topology& topology, nlohmann::json json,
            const std::vector<StickFrame>& frames, const std::vector<bool>& flagged = {}) {
   for (const topo::TopologyEdge& e : topology.edges) {
@@ -99,6 +125,16 @@ int RunBvhTopology(const TopologyArgs& args) {
   json["weights"] = args.weights;
   if (args.weights == "mi") json["mi_method"] = args.rigid_mi.method;
   json["notes"] = bodies.notes;
+  std::vector<bool> flagged(topology.edges.size(), false);
+  if (args.replicas > 0) {
+    spdlog::info("{} half-samples of the frames for each edge's alternatives", args.replicas);
+    flagged = AddAlternatives(
+        topology,
+        args.weights == "mi"
+            ? topo::HalfSampleRigidMutualInformation(bodies.tracks, ToRigidMiOptions(args.rigid_mi), HalfSamples(args))
+            : topo::BootstrapJointWeights(bodies.tracks, {}, {}, HalfSamples(args)),
+        json);
+  }
   // Seen from the front (BVH's x and y): bone ends as markers, segment origins as joints.
   std::vector<StickFrame> frames;
   for (const size_t t : ShownFrames(skeleton.num_frames)) {
@@ -114,7 +150,7 @@ int RunBvhTopology(const TopologyArgs& args) {
     for (const auto& e : topology.edges) frame.bones.emplace_back(e.parent, e.child);
     frames.push_back(std::move(frame));
   }
-  return Report(args, topology, std::move(json), frames);
+  return Report(args, topology, std::move(json), frames, flagged);
 }
 
 int RunTopology(const TopologyArgs& args) {
@@ -182,25 +218,11 @@ int RunTopology(const TopologyArgs& args) {
   nlohmann::json json = TopologyToJson(topology);
   json["weights"] = "mi";
   json["mi_method"] = args.rigid_mi.method;
-  // What the data cannot decide: each edge's replacements that weigh as much in half-samples of
-  // the frames.
-  std::vector<bool> flagged(topology.edges.size(), false);
-  if (args.replicas > 0) {
-    std::vector<topo::UndirectedEdge> tree;
-    for (const auto& e : topology.edges) tree.emplace_back(e.parent, e.child);
-    topo::BootstrapOptions half_samples;
-    half_samples.replicas = args.replicas;
-    const auto alternatives = topo::EdgeAlternatives(
-        topology.mi, tree, topo::HalfSampleMutualInformation(tracks, options.mutual_information, half_samples));
-    for (size_t e = 0; e < tree.size(); ++e) {
-      json["edges"][e]["alternatives"] = AlternativesJson(topology, e, alternatives[e]);
-      if (alternatives[e].empty()) continue;
-      flagged[e] = true;
-      spdlog::warn("edge {} -> {} is not decided by the data: in half the frames these weigh as much: {}",
-                   topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child],
-                   AlternativesText(topology, alternatives[e]));
-    }
-  }
+  const std::vector<bool> flagged =
+      args.replicas > 0
+          ? AddAlternatives(topology, topo::HalfSampleMutualInformation(tracks, options.mutual_information, HalfSamples(args)),
+                            json)
+          : std::vector<bool>(topology.edges.size(), false);
   // The points, and each segment's centroid joined along the recovered tree.
   std::vector<StickFrame> frames;
   const mocap::MarkerRecording& rec = points.recording;
@@ -258,9 +280,10 @@ void AddTopologyCommand(CLI::App& cli, int* exit_code) {
       ->capture_default_str();
   AddRigidMiOptions(cmd, args->rigid_mi);
   cmd->add_option("--replicas", args->replicas,
-                  "Points2d input: half-samples of the frames (blocks of 15, half of them) whose MI "
-                  "decides each edge's \"alternatives\": the edges that weigh as much as it in at "
-                  "least 10 % of them; they are warned of and drawn dashed. 0: none")
+                  "Resamplings of the frames that decide each edge's \"alternatives\": the edges "
+                  "that weigh as much as it in at least 10 % of them, warned of and drawn dashed. "
+                  "With an MI, half-samples (half the blocks of 15 frames); with --weights joint, "
+                  "blocks drawn with replacement. 0: none")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   cmd->add_option("--rotation-sigmas", args->mi.rotation_sigmas,

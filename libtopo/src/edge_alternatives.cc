@@ -46,9 +46,13 @@ std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>
   return replicas;
 }
 
-std::vector<Eigen::MatrixXd> HalfSampleMutualInformation(const std::vector<PoseTrack>& tracks,
-                                                         const MutualInformationOptions& mi,
-                                                         const BootstrapOptions& options) {
+namespace {
+
+// For each of `replicas` half-samples of the frames (the recording cut into blocks, half of them
+// drawn without replacement, kept in time order), `weights` of the tracks cut down to them.
+template <typename Track, typename Weights>
+std::vector<Eigen::MatrixXd> HalfSamples(const std::vector<Track>& tracks, const BootstrapOptions& options,
+                                         const Weights& weights) {
   if (tracks.empty()) return {};
   const size_t frames = tracks.front().poses.size(), block = std::max<size_t>(options.block, 1);
   std::vector<size_t> blocks((frames + block - 1) / block);
@@ -58,16 +62,35 @@ std::vector<Eigen::MatrixXd> HalfSampleMutualInformation(const std::vector<PoseT
   for (int r = 0; r < options.replicas; ++r) {
     std::vector<size_t> kept;
     std::sample(blocks.begin(), blocks.end(), std::back_inserter(kept), std::max<size_t>(blocks.size() / 2, 1), rng);
-    std::vector<PoseTrack> half(tracks.size());
+    std::vector<Track> half = tracks;
     for (size_t s = 0; s < tracks.size(); ++s) {
-      half[s] = {tracks[s].name, {}, tracks[s].angle_sigma, tracks[s].shift_sigma, tracks[s].rms};
+      half[s].poses.clear();
       for (const size_t b : kept) {  // std::sample keeps the order: time order
         for (size_t t = b * block; t < std::min(frames, (b + 1) * block); ++t) half[s].poses.push_back(tracks[s].poses[t]);
       }
     }
-    replicas.push_back(MutualInformationMatrix(half, mi));
+    replicas.push_back(weights(half));
   }
   return replicas;
+}
+
+}  // namespace
+
+std::vector<Eigen::MatrixXd> HalfSampleMutualInformation(const std::vector<PoseTrack>& tracks,
+                                                         const MutualInformationOptions& mi,
+                                                         const BootstrapOptions& options) {
+  return HalfSamples(tracks, options,
+                     [&](const std::vector<PoseTrack>& half) { return MutualInformationMatrix(half, mi); });
+}
+
+std::vector<Eigen::MatrixXd> HalfSampleRigidMutualInformation(const std::vector<RigidTrack>& tracks,
+                                                              const RigidMutualInformationOptions& mi,
+                                                              const BootstrapOptions& options) {
+  // The per-frame covariances are not the MI's: only the poses are cut down.
+  return HalfSamples(tracks, options, [&](std::vector<RigidTrack>& half) {
+    for (auto& t : half) t.pose_covariance.clear();
+    return RigidMutualInformationMatrix(half, mi);
+  });
 }
 
 std::vector<std::vector<EdgeAlternative>> EdgeAlternatives(const Eigen::MatrixXd& weights,

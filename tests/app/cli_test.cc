@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -562,8 +563,8 @@ TEST(CliTopology, SampledMiGivesTheExactTreeOnEveryFrame) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;
   const std::string clip = (shared / "samples/bvh/bandai/dataset-1_dance-short_normal_001.bvh").string();
-  ASSERT_EQ(Cli("-q topology " + clip + " --mi exact --json " + dir.File("exact.json")).exit_code, 0);
-  ASSERT_EQ(Cli("-q topology " + clip + " --json " + dir.File("sampled.json")).exit_code, 0);
+  ASSERT_EQ(Cli("-q topology " + clip + " --replicas 0 --mi exact --json " + dir.File("exact.json")).exit_code, 0);
+  ASSERT_EQ(Cli("-q topology " + clip + " --replicas 0 --json " + dir.File("sampled.json")).exit_code, 0);
   const nlohmann::json exact = ReadJson(dir.File("exact.json")), sampled = ReadJson(dir.File("sampled.json"));
   EXPECT_EQ(exact["mi_method"], "exact");
   EXPECT_EQ(sampled["mi_method"], "sampled");
@@ -575,6 +576,35 @@ TEST(CliTopology, SampledMiGivesTheExactTreeOnEveryFrame) {
   EXPECT_EQ(Cli("-q topology " + clip + " --mi-references 8").exit_code, 2);
 }
 
+// The alternatives of a topology report's edge parent -> child, each as the set of its two ends;
+// nullopt when the report has no such edge. Every edge must carry "alternatives".
+std::optional<std::set<std::set<std::string>>> AlternativesOf(const nlohmann::json& report, const std::string& parent,
+                                                             const std::string& child) {
+  std::optional<std::set<std::set<std::string>>> found;
+  for (const auto& e : report["edges"]) {
+    EXPECT_TRUE(e.contains("alternatives")) << e.dump();
+    if (e["parent"] != parent || e["child"] != child) continue;
+    found.emplace();
+    for (const auto& a : e["alternatives"]) found->insert({a["parent"].get<std::string>(), a["child"].get<std::string>()});
+  }
+  return found;
+}
+
+// 01_01.bvh's known motion cannot tell the left hand's joint to the upper arm from the true one
+// to the forearm: the report lists the true edge as the wrong one's alternative. (Its other
+// wrong edge, RightFingerBase-RThumb, stays silent: docs/method.md.)
+TEST(CliTopology, BvhWrongEdgeListsTheTrueEdgeAmongItsAlternatives) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const CliRun run = Cli("topology " + (shared / "samples/cmu/01_01.bvh").string() + " --replicas 10 --json " +
+                         dir.File("t.json"));
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const auto alternatives = AlternativesOf(ReadJson(dir.File("t.json")), "LeftArm", "LeftHand");
+  ASSERT_TRUE(alternatives) << "the miss this test pins is gone: " << run.out;
+  EXPECT_TRUE(alternatives->count({"LeftArm", "LeftForeArm"})) << run.out;
+  EXPECT_NE(run.out.find("edge LeftArm -> LeftHand is not decided by the data"), std::string::npos) << run.out;
+}
+
 // The paper's 2-D path says which edges its data cannot decide: half-samples of the frames. A
 // torso of seed 1048 (not among the seeds the thresholds were chosen on) hangs S2 from S5; the
 // report lists S1-S2, the true edge, as its alternative, and draws it dashed. With a tenth of the
@@ -584,17 +614,9 @@ TEST(CliTopology, Points2dEdgesTheDataCannotDecideListTheirAlternatives) {
   ASSERT_EQ(Cli("synth torso5 --seed 1048 -o " + dir.File("t.csv")).exit_code, 0);
   const CliRun run = Cli("topology " + dir.File("t.csv") + " --json " + dir.File("t.json") + " --figures " + dir.File("fig"));
   ASSERT_EQ(run.exit_code, 0) << run.out;
-  bool found = false;
-  const nlohmann::json report = ReadJson(dir.File("t.json"));
-  for (const auto& e : report["edges"]) {
-    ASSERT_TRUE(e.contains("alternatives"));
-    if (e["parent"] != "S5" || e["child"] != "S2") continue;
-    found = true;
-    std::set<std::set<std::string>> alternatives;
-    for (const auto& a : e["alternatives"]) alternatives.insert({a["parent"].get<std::string>(), a["child"].get<std::string>()});
-    EXPECT_TRUE(alternatives.count({"S1", "S2"})) << e.dump();
-  }
-  EXPECT_TRUE(found) << "the miss this test pins is gone: " << run.out;
+  const auto alternatives = AlternativesOf(ReadJson(dir.File("t.json")), "S5", "S2");
+  ASSERT_TRUE(alternatives) << "the miss this test pins is gone: " << run.out;
+  EXPECT_TRUE(alternatives->count({"S1", "S2"})) << run.out;
   EXPECT_NE(run.out.find("edge S5 -> S2 is not decided by the data"), std::string::npos) << run.out;
   EXPECT_NE(testing_files::ReadAll(dir.File("fig") + "/tree.svg").find("stroke-dasharray"), std::string::npos);
 
@@ -612,8 +634,8 @@ TEST(CliTopology, SampledMiOnPoints2dKeepsTheTrueTree) {
   testing_files::ScratchDir dir;
   const std::string points = dir.File("r.csv"), truth = dir.File("truth.json");
   ASSERT_EQ(Cli("synth random --segments 8 --frames 3000 --seed 41 -o " + points + " --truth " + truth).exit_code, 0);
-  ASSERT_EQ(Cli("-q topology " + points + " --mi exact --json " + dir.File("exact.json")).exit_code, 0);
-  ASSERT_EQ(Cli("-q topology " + points + " --json " + dir.File("sampled.json")).exit_code, 0);
+  ASSERT_EQ(Cli("-q topology " + points + " --replicas 0 --mi exact --json " + dir.File("exact.json")).exit_code, 0);
+  ASSERT_EQ(Cli("-q topology " + points + " --replicas 0 --json " + dir.File("sampled.json")).exit_code, 0);
   const nlohmann::json exact = ReadJson(dir.File("exact.json")), sampled = ReadJson(dir.File("sampled.json"));
   EXPECT_EQ(exact["mi_method"], "exact");
   EXPECT_EQ(sampled["mi_method"], "sampled");

@@ -9,6 +9,7 @@
 
 #include "libtopo/joint_centre.h"
 #include "libtopo/mutual_information.h"
+#include "libtopo/rigid_mutual_information.h"
 #include "libtopo/spanning_tree.h"
 
 namespace topo {
@@ -36,6 +37,11 @@ std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>
 std::vector<Eigen::MatrixXd> HalfSampleMutualInformation(const std::vector<PoseTrack>& tracks,
                                                          const MutualInformationOptions& mi = {},
                                                          const BootstrapOptions& options = {});
+
+// The same for the 3-D MI of rigid tracks.
+std::vector<Eigen::MatrixXd> HalfSampleRigidMutualInformation(const std::vector<RigidTrack>& tracks,
+                                                              const RigidMutualInformationOptions& mi = {},
+                                                              const BootstrapOptions& options = {});
 
 struct EdgeAlternative {
   int a = 0, b = 0;     // the replacing edge
