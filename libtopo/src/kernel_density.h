@@ -63,9 +63,9 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
     ExpScaled(kernel.data(), drawn.size(), scale);
     if (as_reference[t] >= 0) kernel(as_reference[t]) = 0.0F;
     const double summed = static_cast<double>(drawn.size()) - (as_reference[t] >= 0 ? 1.0 : 0.0);
-    // The log of a sampled mean is biased low by about var(mean) / (2 mean²). Correcting it from
-    // the drawn values' variance moved no MI of 01_01.c3d by more than 0.001 nat, against 0.06 of
-    // sampling error: the biases cancel in H(xi_j) - H(xi_j|i).
+    // The log of a sampled mean is biased low by about var(mean) / (2 mean²), so a sampled entropy
+    // is high (0.009 nat on 6 000 2-D twists). Correcting it from the drawn values' variance moved
+    // no MI of 01_01.c3d by more than 0.001 nat, against 0.06 of sampling error, so it is not done.
     const double others_sum = summed > 0.0 ? static_cast<double>(kernel.sum()) * others / summed : 0.0;
     const double density = options.leave_one_out ? std::max(others_sum / (nd - 1.0), 1.0 / nd) : (others_sum + 1.0) / nd;
     sum += log_self + std::log(density);
