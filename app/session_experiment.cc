@@ -76,7 +76,7 @@ TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedE
   TreeScore score = ScoreTree(topology, truth);
   for (size_t e = 0; e < topology.edges.size(); ++e) {
     const bool right = truth.count({topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child]});
-    const bool flagged = !solution.alternatives[e].empty() || solution.undetermined[e];
+    const bool flagged = !solution.alternatives[e].empty() || solution.undetermined[e] || solution.rigid[e];
     score.silent += !right && !flagged;
     score.flagged_right += right && flagged;
     const double share = solution.alternatives[e].empty() ? 0.0 : solution.alternatives[e].front().share;

@@ -29,8 +29,8 @@ using NamedEdgeSet = std::set<std::set<std::string>>;
 struct TreeScore {
   size_t right = 0, total = 0;
   std::vector<std::string> missed, took;  // "a-b"
-  // Of the tree's edges: wrong ones with neither alternatives nor the undetermined flag (silent
-  // errors), and right ones that carry either (flagged).
+  // Of the tree's edges: wrong ones with no alternatives, neither undetermined nor rigid (silent
+  // errors), and right ones that carry any of these (flagged).
   size_t silent = 0, flagged_right = 0;
   // Each tree edge's evidence: right or wrong, its turning over the noise's, its likeliest
   // alternative's bootstrap share (0: none): what the flags' thresholds are chosen from.

@@ -70,12 +70,19 @@ void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
   for (const auto& t : solution.trials) {
     if (!t.rejected.empty()) spdlog::warn("trial {} left out: {}", t.name, t.rejected);
   }
+  for (const auto& group : solution.rigid_groups) {
+    std::string names;
+    for (const int s : group) names += (names.empty() ? "" : ", ") + solution.tracks[s].name;
+    spdlog::warn("segments {} do not move against each other beyond the poses' noise: one rigid body in this "
+                 "recording, joined within itself first; the joints between them are not in the data (\"rigid\")",
+                 names);
+  }
   // Once an edge the data do not decide, naming what could replace it.
   const topo::Topology& topology = solution.topology;
   for (size_t e = 0; e < topology.edges.size(); ++e) {
     spdlog::debug("edge {} -> {}: turns {:.4f} rad rms, noise alone {:.4f}", topology.segments[topology.edges[e].parent],
                   topology.segments[topology.edges[e].child], solution.turning[e], solution.noise_turning[e]);
-    if (solution.undetermined[e]) {
+    if (solution.undetermined[e] && !solution.rigid[e]) {  // a rigid group's edges are warned of with the group
       spdlog::warn("edge {} -> {} is undetermined: the pair turns {:.1f} degrees rms against each other, no more than "
                    "the poses' noise would turn it; the recording does not show a joint there",
                    topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child],
@@ -170,6 +177,7 @@ int RunSkeleton(const SkeletonArgs& args) {
       std::vector<bool> flagged(topology.edges.size(), false);
       for (size_t e = 0; e < flagged.size(); ++e) {
         flagged[e] = (e < solution.undetermined.size() && solution.undetermined[e]) ||
+                     (e < solution.rigid.size() && solution.rigid[e]) ||
                      (e < solution.alternatives.size() && !solution.alternatives[e].empty());
       }
       WriteFigures(args.figures, topology,

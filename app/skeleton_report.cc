@@ -65,9 +65,16 @@ nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution) {
     edge["confidence"] = Number(solution.margins[e]);
     edge["alternatives"] = AlternativesJson(solution.topology, e, solution.alternatives[e]);
     edge["undetermined"] = static_cast<bool>(solution.undetermined[e]);
+    edge["rigid"] = static_cast<bool>(solution.rigid[e]);
     edge["turning_rms_rad"] = solution.turning[e];
     edge["noise_turning_rms_rad"] = solution.noise_turning[e];
   }
+  nlohmann::json groups = nlohmann::json::array();
+  for (const auto& group : solution.rigid_groups) {
+    nlohmann::json& names = groups.emplace_back(nlohmann::json::array());
+    for (const int s : group) names.push_back(solution.tracks[s].name);
+  }
+  report["rigid_groups"] = std::move(groups);
   nlohmann::json segments = nlohmann::json::object();
   for (size_t s = 0; s < solution.tracks.size(); ++s) {
     const auto& t = solution.tracks[s];

@@ -32,6 +32,7 @@ struct VirtualArgs {
   std::string clip, json;
   std::string markers_out;  // one clip: the first seed's markers, as C3D or TRC
   bool alone = false;
+  bool join_rigid_groups = false;  // sessions: the tree joins each rigid group first
   bool find_segments = false;  // sessions: labels shuffled, segments found from the motion
   pipeline::SegmentFindingOptions finding;
   int seeds = 20;
@@ -134,6 +135,7 @@ int RunVirtualSession(const VirtualArgs& args) {
   for (const auto& s : specs) names.push_back(s.name);
   pipeline::SkeletonSolveOptions options;
   options.weights = args.weights == "mi" ? pipeline::EdgeWeights::kMi : pipeline::EdgeWeights::kJoint;
+  options.join_rigid_groups = args.join_rigid_groups;
   int exact = 0, alone_exact = 0, alone_total = 0;
   size_t silent = 0, flagged_right = 0, alone_silent = 0, alone_flagged_right = 0, alone_edges = 0, alone_right = 0;
   size_t edges_right = 0, edges_total = 0;
@@ -231,7 +233,7 @@ int RunVirtualSession(const VirtualArgs& args) {
                    "undetermined)\n";
     }
   }
-  std::cout << "session trees: silent errors (wrong edges without alternatives, not undetermined) " << silent
+  std::cout << "session trees: silent errors (wrong edges without alternatives, neither undetermined nor rigid) " << silent
             << " of " << edges_total << " edges; right edges flagged " << flagged_right << " of " << edges_right << "\n";
   if (args.alone) {
     std::cout << "trials alone: exact " << alone_exact << " / " << alone_total << ", edges " << alone_right << " / "
@@ -400,6 +402,9 @@ void AddVirtualMarkersCommand(CLI::App& cli, int* exit_code) {
                   "CLIP:standing (hips and legs held still), CLIP:arms-still, and CLIP@FIRST-LAST (those frames)")
       ->required();
   cmd->add_flag("--alone", args->alone, "Sessions: also solve each trial alone and count its exact trees");
+  cmd->add_flag("--join-rigid-groups", args->join_rigid_groups,
+                "Sessions: join each rigid group (segments still against each other within the noise) within itself "
+                "before the edges between bodies, as an experiment (skeleton does not: it loses trees)");
   cmd->add_flag("--find-segments", args->find_segments,
                 "Sessions: shuffle the labels (one shuffle a session), find the segments from the motion as "
                 "'segments' does, score them (adjusted Rand index) and solve with them");

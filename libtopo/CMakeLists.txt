@@ -9,6 +9,7 @@ add_library(libtopo
   src/recovered_skeleton.cc
   src/relative_motion.cc
   src/rigid_fit.cc
+  src/rigid_groups.cc
   src/rigid_mutual_information.cc
   src/scaled_twist.cc
   src/skeleton_motion.cc

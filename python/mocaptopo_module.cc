@@ -316,7 +316,7 @@ PYBIND11_MODULE(mocaptopo, m) {
                              },
                              "[(parent, child), ...] from the root down")
       .def_property_readonly("edges", [](const Solution& s) { return ToPython(s.report.at("edges")); },
-                             "Per tree edge: parent, child, weight, confidence, alternatives, undetermined, joint centre")
+                             "Per tree edge: parent, child, weight, confidence, alternatives, undetermined, rigid, joint centre")
       .def_property_readonly("trials", [](const Solution& s) { return ToPython(s.report.at("trials")); })
       .def("report", [](const Solution& s) { return ToPython(s.report); },
            "The report 'skeleton --json' writes, as a dict")

@@ -304,6 +304,21 @@ bool RejectTrialsWithoutMotion(SkeletonSolution& solution, size_t min_frames, do
   return left_out;
 }
 
+// Still in a session is still in each of its trials, and over all of them from one first frame:
+// one trial that moves a pair shows it is not one body, however many others hold it still (their
+// frames would dilute the pooled figure), and so do trials that each hold it still in another pose.
+std::vector<std::vector<int>> RigidGroupsOfTrials(const SkeletonSolution& solution, const topo::RelativeStillness& pooled,
+                                                  size_t min_frames, double sigmas) {
+  std::vector<topo::RelativeStillness> recordings = {pooled};
+  for (const TrialResult& result : solution.trials) {
+    if (!result.rejected.empty() || solution.UsedTrials() == 1) continue;
+    std::vector<topo::RigidTrack> slice;
+    for (const auto& track : solution.tracks) slice.push_back(SliceTrack(track, result.begin, result.begin + result.frames));
+    recordings.push_back(topo::MeasureStillness(slice, min_frames));
+  }
+  return topo::RigidGroups(recordings, sigmas);
+}
+
 void ThrowUnlessSomeTrialIsUsed(const std::vector<Trial>& trials, const SkeletonSolution& solution) {
   if (solution.UsedTrials() > 0) return;
   if (trials.size() == 1) throw SolveError(Kind::kTooLittleMotion, trials[0].name + ": " + solution.trials[0].rejected);
@@ -339,25 +354,20 @@ Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, co
 }
 
 // What the data cannot decide about each tree edge: how far its pair turns against how far noise
-// alone would turn it (the relative rotation away from the first frame carries both frames' pose
-// noise, E|dθ|² = 2 (tr P_a + tr P_b)), and with the joint weights, its bootstrap alternatives.
+// alone would turn it, whether it joins one rigid group, and with the joint weights, its
+// bootstrap alternatives.
 void FlagEdges(const std::vector<topo::UndirectedEdge>& tree, const std::vector<size_t>& starts,
-               const SkeletonSolveOptions& options, SkeletonSolution& solution) {
-  const Eigen::MatrixXd turning = topo::RelativeRotationRms(solution.tracks, options.joint_fit.min_frames);
-  std::vector<double> rotation_noise(solution.tracks.size(), 0.0);
-  for (size_t s = 0; s < solution.tracks.size(); ++s) {
-    size_t n = 0;
-    for (const auto& c : solution.tracks[s].pose_covariance) {
-      if (!c) continue;
-      rotation_noise[s] += c->rotation.trace();
-      ++n;
-    }
-    if (n > 0) rotation_noise[s] /= static_cast<double>(n);
+               const topo::RelativeStillness& stillness, const SkeletonSolveOptions& options,
+               SkeletonSolution& solution) {
+  std::vector<int> group_of(solution.tracks.size(), -1);
+  for (size_t g = 0; g < solution.rigid_groups.size(); ++g) {
+    for (const int s : solution.rigid_groups[g]) group_of[s] = static_cast<int>(g);
   }
   for (const auto& [i, j] : tree) {
-    solution.turning.push_back(turning(i, j));
-    solution.noise_turning.push_back(std::sqrt(2.0 * (rotation_noise[i] + rotation_noise[j])));
+    solution.turning.push_back(stillness.turning(i, j));
+    solution.noise_turning.push_back(stillness.noise_turning(i, j));
     solution.undetermined.push_back(solution.turning.back() < options.undetermined_sigmas * solution.noise_turning.back());
+    solution.rigid.push_back(group_of[i] >= 0 && group_of[i] == group_of[j]);
   }
   solution.alternatives.assign(tree.size(), {});
   if (solution.weights == EdgeWeights::kJoint && options.model != PoseModel::kSpm && options.bootstrap.replicas > 0) {
@@ -407,7 +417,11 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
   }
 
   solution.view_axes = ViewAxes(segments, options.view);
-  solution.topology = topo::TreeFromWeights(names, EdgeWeightMatrix(segments, options, solution), root);
+  const topo::RelativeStillness stillness = topo::MeasureStillness(solution.tracks, min_frames);
+  if (options.rigid_groups) solution.rigid_groups = RigidGroupsOfTrials(solution, stillness, min_frames, options.undetermined_sigmas);
+  solution.topology =
+      topo::TreeFromWeights(names, EdgeWeightMatrix(segments, options, solution), root,
+                            options.join_rigid_groups ? solution.rigid_groups : std::vector<std::vector<int>>{});
   std::vector<topo::UndirectedEdge> tree;
   std::vector<topo::DirectedEdge> directed;
   for (const auto& e : solution.topology.edges) {
@@ -415,7 +429,7 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
     directed.push_back({e.parent, e.child});
   }
   solution.margins = topo::EdgeMargins(solution.topology.mi, tree);
-  FlagEdges(tree, starts, options, solution);
+  FlagEdges(tree, starts, stillness, options, solution);
   solution.skeleton =
       topo::BuildSkeleton(solution.tracks, directed, solution.topology.root, options.joint_fit, starts);
   if (options.fit_motion) {

@@ -340,17 +340,28 @@ TEST(CliSkeletonSession, SeveralInputsAreOneSession) {
     EXPECT_LT(e["bone_deviation_rms_mm"].get<double>(), 30.0) << e;
     EXPECT_TRUE(e["alternatives"].is_array()) << e;
     EXPECT_TRUE(e["undetermined"].is_boolean()) << e;
+    EXPECT_FALSE(e["rigid"].get<bool>()) << e;
   }
-  // A standing trial alone: its still legs' edges are flagged, in the log and the report.
+  // A standing trial alone: its still legs are one rigid body and their edges flagged, in the log
+  // and the report.
   const CliRun standing = Cli("skeleton " + (session / "reach.trc").string() + " --segments " +
                               (session / "segments.json").string() + " -o " + (dir.path() / "reach.bvh").string() +
                               " --json " + (dir.path() / "reach.json").string());
   ASSERT_EQ(standing.exit_code, 0) << standing.out;
-  EXPECT_NE(standing.out.find("is undetermined"), std::string::npos) << standing.out;
-  int undetermined = 0;
+  EXPECT_NE(standing.out.find("Pelvis, Thigh_L, Shank_L, Foot_L, Thigh_R, Shank_R, Foot_R do not move against each other"),
+            std::string::npos)
+      << standing.out;
+  int undetermined = 0, rigid = 0;
   const nlohmann::json alone = ReadJson(dir.path() / "reach.json");
-  for (const auto& e : alone["edges"]) undetermined += e["undetermined"].get<bool>();
+  for (const auto& e : alone["edges"]) {
+    undetermined += e["undetermined"].get<bool>();
+    rigid += e["rigid"].get<bool>();
+  }
   EXPECT_GE(undetermined, 3);
+  EXPECT_EQ(rigid, 6);  // the 7 still segments' edges among themselves
+  EXPECT_EQ(alone["rigid_groups"],
+            nlohmann::json::parse(R"([["Pelvis", "Thigh_L", "Shank_L", "Foot_L", "Thigh_R", "Shank_R", "Foot_R"]])"));
+  EXPECT_EQ(report["rigid_groups"], nlohmann::json::array());  // the session moves every joint
   // A session cannot go to one BVH file, nor have a glTF.
   std::ofstream(dir.path() / "file.bvh") << "x";
   EXPECT_EQ(Cli("-q skeleton" + inputs + " --segments " + (session / "segments.json").string() + " -o " +

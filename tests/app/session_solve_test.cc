@@ -265,6 +265,40 @@ TEST(TreeEvidence, StillFeetAreNeverJoinedWithoutAFlag) {
   EXPECT_EQ(silent, 0u) << unflagged;
 }
 
+// A standing trial's still pelvis and legs are one rigid body: reported as a group, its edges
+// rigid and no other edge among them; the session, whose other trials move the legs, has none.
+TEST(TreeEvidence, AStandingTrialReportsItsStillLegsAsOneRigidGroup) {
+  const std::set<std::string> still = {"Pelvis", "Thigh_L", "Shank_L", "Foot_L", "Thigh_R", "Shank_R", "Foot_R"};
+  int found = 0, trials = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const SyntheticSession session = MakeSyntheticSession(seed);
+    for (const auto& trial : Trials(session)) {
+      if (trial.name != "reach" && trial.name != "wave") continue;
+      ++trials;
+      const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton({trial}, session.map, TreeOnly());
+      std::set<std::string> grouped;
+      for (const auto& group : solution.rigid_groups) {
+        for (const int s : group) grouped.insert(solution.tracks[s].name);
+      }
+      // Every still segment in one group, and no moving one with them.
+      found += solution.rigid_groups.size() == 1 && grouped == still;
+      const topo::Topology& t = solution.topology;
+      for (size_t e = 0; e < t.edges.size(); ++e) {
+        const bool inside = grouped.count(t.segments[t.edges[e].parent]) && grouped.count(t.segments[t.edges[e].child]);
+        EXPECT_EQ(solution.rigid[e], inside) << trial.name << " seed " << seed << " edge " << e;
+      }
+    }
+    const pipeline::SkeletonSolution pooled = pipeline::SolveSkeleton(Trials(session), session.map, TreeOnly());
+    std::string groups;
+    for (const auto& group : pooled.rigid_groups) {
+      for (const int s : group) groups += " " + pooled.tracks[s].name;
+      groups += ";";
+    }
+    EXPECT_TRUE(pooled.rigid_groups.empty()) << "seed " << seed << ":" << groups;
+  }
+  EXPECT_GE(found, trials - 1) << "of " << trials;
+}
+
 TEST(TreeEvidence, AClearTreeHasNoAlternatives) {
   size_t flagged = 0, edges = 0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {

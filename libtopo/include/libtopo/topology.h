@@ -35,8 +35,11 @@ struct Topology {
 Topology RecoverTopology(const std::vector<PoseTrack>& tracks, const TopologyOptions& options = {});
 
 // The maximum spanning tree of any symmetric weight matrix (stored in `mi`), hung from `root`
-// (the tree's centre when unset).
+// (the tree's centre when unset). The segments of each rigid group (topo::RigidGroups: one body
+// in this recording) are joined among themselves first, by their heaviest edges, so that the
+// edges between bodies compete body against body.
 Topology TreeFromWeights(std::vector<std::string> segments, Eigen::MatrixXd weights,
-                         std::optional<int> root = std::nullopt);
+                         std::optional<int> root = std::nullopt,
+                         const std::vector<std::vector<int>>& rigid_groups = {});
 
 }  // namespace topo

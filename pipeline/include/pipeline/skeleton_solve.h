@@ -18,6 +18,7 @@
 #include "libtopo/pose_track.h"
 #include "libtopo/recovered_skeleton.h"
 #include "libtopo/rigid_fit.h"
+#include "libtopo/rigid_groups.h"
 #include "libtopo/topology.h"
 #include "mocap_io/marker_recording.h"
 #include "mocap_io/segment_map.h"
@@ -69,6 +70,17 @@ struct SkeletonSolveOptions {
   // leaves 1.2-1.4 % silent, 3 flags 47-75 %. Bootstrap alternatives alone catch a third of the
   // wrong edges: they see the weights' spread, not the bias between pairs' noise floors.
   double undetermined_sigmas = 2.0;
+  // Segments no pair of which moves against each other beyond the same multiple of the noise
+  // (turning and shift, in every trial and over all of them: topo::RigidGroups) are one rigid body
+  // in these trials: reported, and the tree edges between them marked `rigid`.
+  bool rigid_groups = true;
+  // Whether the tree joins each rigid group within itself first, so that its members do not
+  // compete for the edges between bodies. Off: measured on the held-out virtual-marker sessions
+  // (scripts/session-eval.sh, seeds 101-110, 1 mm) it made 33 of 40 session trees exact against
+  // 35 without, and 72 of 190 trials alone against 78 (their unflagged wrong edges 27 of 3560
+  // against 33): a group's members are still within the noise, yet the weights (their levers,
+  // their noise) tell the true edges among them more often than not.
+  bool join_rigid_groups = false;
   // Each frame's motion fitted to all the markers at once (topo::FitSkeletonMotion), rather than
   // each segment turned by its own fit and placed by the chain of joints above it.
   bool fit_motion = true;
@@ -116,6 +128,11 @@ struct SkeletonSolution {
   std::vector<std::vector<topo::EdgeAlternative>> alternatives;
   std::vector<double> turning, noise_turning;
   std::vector<bool> undetermined;
+  // The segments (indices into tracks) that do not move against each other beyond the noise in
+  // the used trials, and per tree edge whether it joins two of one such group: a joint the data
+  // do not show, whose place and motion are the fit's guess.
+  std::vector<std::vector<int>> rigid_groups;
+  std::vector<bool> rigid;
   topo::RecoveredSkeleton skeleton;         // joints fitted over every used trial
   std::vector<TrialResult> trials;          // every trial given, in order
   std::vector<std::string> dropped_segments;  // in the map, with too few markers in every trial
