@@ -23,6 +23,7 @@ mocaptopo_test(libtopo_tests
   libtopo/spm_fit_test.cc
   libtopo/rigid_fit_test.cc
   libtopo/rigid_groups_test.cc
+  libtopo/skeleton_motion_test.cc
   libtopo/joint_centre_test.cc
   libtopo/kernel_rows_test.cc
   libtopo/rigid_mutual_information_test.cc

@@ -76,9 +76,15 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
       for (int u = 0; u < unknowns; ++u) normal(u, u) += std::max(1e-6 * normal(u, u), 1e-3);
       const Eigen::VectorXd step = normal.ldlt().solve(rhs);
       root += step.head<3>();
+      // The Jacobian turns each joint's whole subtree about it, so the step does too: a segment
+      // turns by its own step after its parent's (parents come before children).
+      std::vector<Eigen::Matrix3d> turn(n);
       for (size_t i = 0; i < n; ++i) {
         const Eigen::Vector3d w = step.segment<3>(3 + 3 * static_cast<int>(i));
-        if (w.norm() > 0) rotation[i] = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * rotation[i];
+        const Eigen::Matrix3d own =
+            w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+        turn[i] = skeleton.parent[i] < 0 ? own : own * turn[skeleton.parent[i]];
+        rotation[i] = turn[i] * rotation[i];
       }
     }
     place_joints();

@@ -1,0 +1,71 @@
+// The skeleton's motion fitted to the markers (FitSkeletonMotion).
+#include "libtopo/skeleton_motion.h"
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "libtopo/recovered_skeleton.h"
+#include "rigid_chain.h"
+
+namespace {
+
+struct ChainMarkers {
+  std::vector<topo::RigidTrack> tracks;          // fitted from the markers
+  std::vector<topo::SegmentPoints3d> markers;    // 1 mm noise
+};
+
+// A chain of 5 ball-jointed segments, each seen by its 4 points with 1 mm of noise.
+ChainMarkers NoisyChain(std::uint64_t seed) {
+  const auto truth = topo_test::RigidChain(5, 120, seed);
+  std::mt19937_64 rng(seed + 1000);
+  std::normal_distribution<double> g(0.0, 1.0);
+  ChainMarkers chain;
+  for (const auto& track : truth) {
+    topo::SegmentPoints3d& segment = chain.markers.emplace_back();
+    segment.name = track.name;
+    for (const auto& pose : track.poses) {
+      auto& frame = segment.frames.emplace_back();
+      for (const auto& p : track.model_points) frame.emplace_back(*pose * p + Eigen::Vector3d(g(rng), g(rng), g(rng)));
+    }
+    chain.tracks.push_back(topo::FitRigidTrack(segment));
+  }
+  return chain;
+}
+
+double MarkerRms(const topo::RecoveredSkeleton& skeleton, const ChainMarkers& chain) {
+  double sum = 0.0;
+  size_t n = 0;
+  for (size_t s = 0; s < skeleton.names.size(); ++s) {
+    const topo::RigidTrack& track = chain.tracks[skeleton.track[s]];
+    const auto& frames = chain.markers[skeleton.track[s]].frames;
+    for (size_t t = 0; t < frames.size(); ++t) {
+      for (size_t k = 0; k < frames[t].size(); ++k) {
+        // The pose maps the segment's frame (its markers' model) to the world.
+        sum += (skeleton.poses[s][t] * track.model_points[k] - *frames[t][k]).squaredNorm();
+        ++n;
+      }
+    }
+  }
+  return std::sqrt(sum / static_cast<double>(n));
+}
+
+// Gauss-Newton from the segments' own fits: 4 steps reach what 40 do (within 1 %).
+TEST(FitSkeletonMotion, ConvergesInItsFewSteps) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const ChainMarkers chain = NoisyChain(seed);
+    std::vector<topo::DirectedEdge> edges;
+    for (int s = 1; s < 5; ++s) edges.push_back({s - 1, s});
+    const topo::RecoveredSkeleton start = topo::BuildSkeleton(chain.tracks, edges, 0);
+    topo::RecoveredSkeleton few = start, many = start;
+    topo::FitSkeletonMotion(few, chain.tracks, chain.markers, {4, 10.0});
+    topo::FitSkeletonMotion(many, chain.tracks, chain.markers, {40, 10.0});
+    const double converged = MarkerRms(many, chain);
+    EXPECT_LT(MarkerRms(few, chain), 1.01 * converged) << seed;
+    EXPECT_LT(converged, 1.5) << seed;  // 1 mm a coordinate is 1.7 mm a marker, less what the fit absorbs
+  }
+}
+
+}  // namespace
