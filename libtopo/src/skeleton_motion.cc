@@ -11,6 +11,14 @@ Eigen::Matrix3d Cross(const Eigen::Vector3d& v) {
   return m;
 }
 
+// The rotation nearest (Frobenius) to the sum of rotations: their chordal mean.
+Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& sum) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
 }  // namespace
 
 void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack>& tracks,
@@ -24,10 +32,22 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
     for (int a = static_cast<int>(i); a >= 0; a = skeleton.parent[a]) chain[i].insert(chain[i].begin(), a);
   }
   const int unknowns = static_cast<int>(3 + 3 * n);
+  const auto locked = [&](size_t i) { return i < options.locked.size() && options.locked[i] && skeleton.parent[i] >= 0; };
+  std::vector<Eigen::Matrix3d> held(n, Eigen::Matrix3d::Identity());  // a locked segment's rotation in its parent's
+  for (size_t i = 0; i < n; ++i) {
+    if (!locked(i)) continue;
+    Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+    for (size_t t = 0; t < frames; ++t) {
+      sum += skeleton.poses[skeleton.parent[i]][t].linear().transpose() * skeleton.poses[i][t].linear();
+    }
+    held[i] = NearestRotation(sum);
+  }
 #pragma omp parallel for schedule(static)
   for (size_t t = 0; t < frames; ++t) {
     std::vector<Eigen::Matrix3d> rotation(n);
-    for (size_t i = 0; i < n; ++i) rotation[i] = skeleton.poses[i][t].linear();
+    for (size_t i = 0; i < n; ++i) {
+      rotation[i] = locked(i) ? Eigen::Matrix3d(rotation[skeleton.parent[i]] * held[i]) : Eigen::Matrix3d(skeleton.poses[i][t].linear());
+    }
     Eigen::Vector3d root = skeleton.poses[0][t] * skeleton.origin[0];
     std::vector<Eigen::Vector3d> joint(n);
     const auto place_joints = [&] {
@@ -59,6 +79,7 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
           blocks.push_back(Eigen::Matrix3d::Identity());
           columns.push_back(0);
           for (const size_t a : chain[i]) {
+            if (locked(a)) continue;  // no rotation of its own: its parent's turns it
             blocks.push_back(-Cross(x - joint[a]));
             columns.push_back(3 + 3 * static_cast<int>(a));
           }

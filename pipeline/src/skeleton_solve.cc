@@ -435,7 +435,15 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
   if (options.fit_motion) {
     std::vector<topo::SegmentPoints3d> markers;
     for (const auto& s : segments) markers.push_back(s.points);
-    topo::FitSkeletonMotion(solution.skeleton, solution.tracks, markers);
+    // A rigid group's joints show no motion: they hold one rotation rather than follow the noise.
+    topo::SkeletonMotionOptions motion;
+    motion.locked.assign(solution.skeleton.names.size(), false);
+    for (size_t e = 0; e < solution.topology.edges.size(); ++e) {
+      for (size_t k = 0; k < motion.locked.size(); ++k) {
+        if (solution.skeleton.track[k] == solution.topology.edges[e].child) motion.locked[k] = solution.rigid[e];
+      }
+    }
+    topo::FitSkeletonMotion(solution.skeleton, solution.tracks, markers, motion);
   }
   for (TrialResult& t : solution.trials) {
     if (t.rejected.empty()) MeasureTrial(solution, segments, t);

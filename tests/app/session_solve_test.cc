@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "mocap_io/bvh.h"
@@ -266,7 +267,8 @@ TEST(TreeEvidence, StillFeetAreNeverJoinedWithoutAFlag) {
 }
 
 // A standing trial's still pelvis and legs are one rigid body: reported as a group, its edges
-// rigid and no other edge among them; the session, whose other trials move the legs, has none.
+// rigid (and held still in the BVH) and no other edge among them; the session, whose other
+// trials move the legs, has none.
 TEST(TreeEvidence, AStandingTrialReportsItsStillLegsAsOneRigidGroup) {
   const std::set<std::string> still = {"Pelvis", "Thigh_L", "Shank_L", "Foot_L", "Thigh_R", "Shank_R", "Foot_R"};
   int found = 0, trials = 0;
@@ -286,6 +288,22 @@ TEST(TreeEvidence, AStandingTrialReportsItsStillLegsAsOneRigidGroup) {
       for (size_t e = 0; e < t.edges.size(); ++e) {
         const bool inside = grouped.count(t.segments[t.edges[e].parent]) && grouped.count(t.segments[t.edges[e].child]);
         EXPECT_EQ(solution.rigid[e], inside) << trial.name << " seed " << seed << " edge " << e;
+        // The BVH holds a rigid edge's joint at one rotation; the others move (their noise at least).
+        const auto& sk = solution.skeleton;
+        size_t child = 0, parent = 0;
+        while (sk.track[child] != t.edges[e].child) ++child;
+        while (sk.track[parent] != t.edges[e].parent) ++parent;
+        double most = 0.0;
+        const Eigen::Matrix3d first = sk.poses[parent][0].linear().transpose() * sk.poses[child][0].linear();
+        for (size_t f = 1; f < sk.poses[child].size(); ++f) {
+          const Eigen::Matrix3d q = sk.poses[parent][f].linear().transpose() * sk.poses[child][f].linear();
+          most = std::max(most, Eigen::AngleAxisd(first.transpose() * q).angle());
+        }
+        if (inside) {
+          EXPECT_LT(most, 1e-9) << trial.name << " seed " << seed << " edge " << e;
+        } else {
+          EXPECT_GT(most, 1e-3) << trial.name << " seed " << seed << " edge " << e;
+        }
       }
     }
     const pipeline::SkeletonSolution pooled = pipeline::SolveSkeleton(Trials(session), session.map, TreeOnly());

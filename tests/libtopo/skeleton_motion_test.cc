@@ -52,7 +52,7 @@ double MarkerRms(const topo::RecoveredSkeleton& skeleton, const ChainMarkers& ch
   return std::sqrt(sum / static_cast<double>(n));
 }
 
-// Gauss-Newton from the segments' own fits: 4 steps reach what 40 do (within 1 %).
+// Gauss-Newton from the segments' own fits: its 4 steps reach what 40 do (within 1 %).
 TEST(FitSkeletonMotion, ConvergesInItsFewSteps) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const ChainMarkers chain = NoisyChain(seed);
@@ -60,8 +60,10 @@ TEST(FitSkeletonMotion, ConvergesInItsFewSteps) {
     for (int s = 1; s < 5; ++s) edges.push_back({s - 1, s});
     const topo::RecoveredSkeleton start = topo::BuildSkeleton(chain.tracks, edges, 0);
     topo::RecoveredSkeleton few = start, many = start;
-    topo::FitSkeletonMotion(few, chain.tracks, chain.markers, {4, 10.0});
-    topo::FitSkeletonMotion(many, chain.tracks, chain.markers, {40, 10.0});
+    topo::SkeletonMotionOptions options;
+    topo::FitSkeletonMotion(few, chain.tracks, chain.markers, options);
+    options.iterations = 40;
+    topo::FitSkeletonMotion(many, chain.tracks, chain.markers, options);
     const double converged = MarkerRms(many, chain);
     EXPECT_LT(MarkerRms(few, chain), 1.01 * converged) << seed;
     EXPECT_LT(converged, 1.5) << seed;  // 1 mm a coordinate is 1.7 mm a marker, less what the fit absorbs

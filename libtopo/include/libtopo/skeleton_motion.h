@@ -13,6 +13,10 @@ namespace topo {
 struct SkeletonMotionOptions {
   int iterations = 4;      // Gauss-Newton steps a frame, from the segments' own rotations
   double huber = 10.0;     // a marker this far (length units) from its place loses its pull
+  // Per skeleton segment (empty: none): its joint holds one rotation against its parent in every
+  // frame, the chordal mean of the segments' own relative rotations. For joints the recording
+  // shows no motion at (a rigid group's edges), whose own motion is the poses' noise.
+  std::vector<bool> locked;
 };
 
 // Each segment's own rigid fit turns it right but places it by the chain of joints above it, so
@@ -21,7 +25,8 @@ struct SkeletonMotionOptions {
 // point carried by the skeleton (its segment's rotation about its joint, the joints chained from
 // the root with the constant bones), y_k where it was seen; a rotation about joint a moves every
 // point x below a by w x (x - p_a), which gives the Jacobian. Replaces skeleton.poses in every
-// frame; a frame's segments without any marker below them keep their rotation. `markers[s]` are
+// frame; a frame's segments without any marker below them keep their rotation. A locked
+// segment has no rotation of its own to fit: it turns with its parent. `markers[s]` are
 // track s's markers over the same frames as the tracks (the skeleton's `track` indexes both).
 void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack>& tracks,
                        const std::vector<SegmentPoints3d>& markers, const SkeletonMotionOptions& options = {});

@@ -72,7 +72,8 @@ struct SkeletonSolveOptions {
   double undetermined_sigmas = 2.0;
   // Segments no pair of which moves against each other beyond the same multiple of the noise
   // (turning and shift, in every trial and over all of them: topo::RigidGroups) are one rigid body
-  // in these trials: reported, and the tree edges between them marked `rigid`.
+  // in these trials: reported, the tree edges between them marked `rigid`, and (with fit_motion)
+  // their joints held at one rotation each in the BVH.
   bool rigid_groups = true;
   // Whether the tree joins each rigid group within itself first, so that its members do not
   // compete for the edges between bodies. Off: measured on the held-out virtual-marker sessions
