@@ -74,7 +74,8 @@ void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
     std::string names;
     for (const int s : group) names += (names.empty() ? "" : ", ") + solution.tracks[s].name;
     spdlog::warn("segments {} do not move against each other beyond the poses' noise: one rigid body in this "
-                 "recording, joined within itself first; the joints between them are not in the data (\"rigid\")",
+                 "recording. The recording does not show the joints between them: their tree edges are marked "
+                 "\"rigid\" and the BVH holds each of those joints at one rotation",
                  names);
   }
   // Once an edge the data do not decide, naming what could replace it.

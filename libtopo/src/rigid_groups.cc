@@ -63,12 +63,12 @@ RelativeStillness MeasureStillness(const std::vector<RigidTrack>& tracks, size_t
         ++noise_frames;
       }
     }
+    s.noise_turning(i, j) = s.noise_turning(j, i) = std::sqrt(2.0 * (rotation_noise[i] + rotation_noise[j]));
     if (frames < std::max<size_t>(min_frames, 1)) return;
     s.frames(i, j) = s.frames(j, i) = static_cast<int>(frames);
     const auto f = static_cast<double>(frames);
     s.turning(i, j) = s.turning(j, i) = std::sqrt(angle_sq / f);
     s.shift(i, j) = s.shift(j, i) = std::sqrt(shift_sq / f);
-    s.noise_turning(i, j) = s.noise_turning(j, i) = std::sqrt(2.0 * (rotation_noise[i] + rotation_noise[j]));
     if (noise_frames > 0) {
       s.noise_shift(i, j) = s.noise_shift(j, i) = std::sqrt(2.0 * noise_sq / static_cast<double>(noise_frames));
     }

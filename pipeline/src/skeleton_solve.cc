@@ -310,8 +310,9 @@ bool RejectTrialsWithoutMotion(SkeletonSolution& solution, size_t min_frames, do
 std::vector<std::vector<int>> RigidGroupsOfTrials(const SkeletonSolution& solution, const topo::RelativeStillness& pooled,
                                                   size_t min_frames, double sigmas) {
   std::vector<topo::RelativeStillness> recordings = {pooled};
+  if (solution.UsedTrials() == 1) return topo::RigidGroups(recordings, sigmas);
   for (const TrialResult& result : solution.trials) {
-    if (!result.rejected.empty() || solution.UsedTrials() == 1) continue;
+    if (!result.rejected.empty()) continue;
     std::vector<topo::RigidTrack> slice;
     for (const auto& track : solution.tracks) slice.push_back(SliceTrack(track, result.begin, result.begin + result.frames));
     recordings.push_back(topo::MeasureStillness(slice, min_frames));

@@ -83,7 +83,9 @@ TEST(RigidGroups, PairsWithTooFewCommonFramesAreNeverStill) {
   auto tracks = LockedSwingingAndSliding(3, 1.0);
   for (size_t t = 20; t < tracks[1].poses.size(); ++t) tracks[1].poses[t].reset();
   const auto stillness = topo::MeasureStillness(tracks, 30);
-  EXPECT_EQ(stillness.noise_turning(0, 1), 0.0);
+  EXPECT_EQ(stillness.frames(0, 1), 0);
+  EXPECT_EQ(stillness.turning(0, 1), 0.0);
+  EXPECT_GT(stillness.noise_turning(0, 1), 0.0);  // an edge between them would be undetermined
   EXPECT_TRUE(topo::RigidGroups({stillness}, 2.0).empty());
 }
 

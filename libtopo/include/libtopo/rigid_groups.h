@@ -13,8 +13,10 @@
 namespace topo {
 
 // Per pair of segments, symmetric, over the frames both are posed in (0 where fewer than
-// min_frames): how far they move against each other away from the first common frame, and how
-// far the poses' predicted noise (RigidTrack::pose_covariance) alone would move them.
+// min_frames, but for noise_turning, which is the segments' own): how far they move against each
+// other away from the first common frame, and how far the poses' predicted noise
+// (RigidTrack::pose_covariance) alone would move them. A pair never posed together thus turns 0
+// against a noise that is not: it shows no joint.
 struct RelativeStillness {
   // rms angle of Q_0^T Q_t, Q_t = R_a^T R_b (rad), and of its noise: a relative rotation away
   // from the first frame carries both frames' pose noise, E|dθ|² = 2 (tr P_a + tr P_b), with each
