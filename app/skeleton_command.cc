@@ -139,7 +139,10 @@ int RunSkeleton(const SkeletonArgs& args) {
       return e.kind() == pipeline::SolveError::Kind::kTooLittleMotion ? kExitTooLittle : kExitBadInput;
     }
   }
-  const pipeline::SkeletonSolveOptions options = ToSolveOptions(args.solve);
+  pipeline::SkeletonSolveOptions options = ToSolveOptions(args.solve);
+  options.bootstrap.progress = [](int done, int total) {
+    spdlog::info("bootstrap replica {} of {} weighed (for each edge's alternatives)", done, total);
+  };
   if (const std::string fault = options.Validate(); !fault.empty()) {
     spdlog::error("{}", fault);
     return kExitBadInput;

@@ -68,6 +68,7 @@ std::vector<bool> AddAlternatives(const topo::Topology& topology, const std::vec
 topo::BootstrapOptions HalfSamples(const TopologyArgs& args) {
   topo::BootstrapOptions options;
   options.replicas = args.replicas;
+  options.progress = [](int done, int total) { spdlog::info("half-sample {} of {} weighed", done, total); };
   return options;
 }
 

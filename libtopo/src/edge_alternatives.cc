@@ -42,6 +42,7 @@ std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>
       for (const size_t t : sample) track.poses.push_back(tracks[s].poses[t]);
     }
     replicas.push_back(JointWeights(resampled, fit).weight);
+    if (options.progress) options.progress(r + 1, options.replicas);
   }
   return replicas;
 }
@@ -70,6 +71,7 @@ std::vector<Eigen::MatrixXd> HalfSamples(const std::vector<Track>& tracks, const
       }
     }
     replicas.push_back(weights(half));
+    if (options.progress) options.progress(r + 1, options.replicas);
   }
   return replicas;
 }

@@ -348,6 +348,7 @@ TEST(CliSkeletonSession, SeveralInputsAreOneSession) {
                               (session / "segments.json").string() + " -o " + (dir.path() / "reach.bvh").string() +
                               " --json " + (dir.path() / "reach.json").string());
   ASSERT_EQ(standing.exit_code, 0) << standing.out;
+  EXPECT_NE(standing.out.find("bootstrap replica 20 of 20 weighed"), std::string::npos) << standing.out;
   EXPECT_NE(standing.out.find("Pelvis, Thigh_L, Shank_L, Foot_L, Thigh_R, Shank_R, Foot_R do not move against each other"),
             std::string::npos)
       << standing.out;

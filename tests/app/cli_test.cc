@@ -603,6 +603,9 @@ TEST(CliTopology, BvhWrongEdgeListsTheTrueEdgeAmongItsAlternatives) {
   ASSERT_TRUE(alternatives) << "the miss this test pins is gone: " << run.out;
   EXPECT_TRUE(alternatives->count({"LeftArm", "LeftForeArm"})) << run.out;
   EXPECT_NE(run.out.find("edge LeftArm -> LeftHand is not decided by the data"), std::string::npos) << run.out;
+  // The half-samples take most of the run: the log follows them.
+  EXPECT_NE(run.out.find("half-sample 1 of 10 weighed"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("half-sample 10 of 10 weighed"), std::string::npos) << run.out;
 }
 
 // The paper's 2-D path says which edges its data cannot decide: half-samples of the frames. A

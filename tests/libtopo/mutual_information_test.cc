@@ -91,9 +91,18 @@ TEST(MutualInformation, HalfSamplesKeepTheJointsAheadOfTheUnjointedPair) {
   EXPECT_EQ(HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, options).size(), 10u);
   EXPECT_EQ(HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, options)[4],
             HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, options)[4]);
+  topo::BootstrapOptions first_seed = options;
   options.seed = 2;
   EXPECT_NE(HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, options)[4],
-            HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, {.replicas = 10})[4]);
+            HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, first_seed)[4]);
+  // Progress is told after each replica, in order.
+  std::vector<int> told;
+  first_seed.progress = [&](int done, int total) {
+    EXPECT_EQ(total, 10);
+    told.push_back(done);
+  };
+  HalfSampleMutualInformation(Chain3Tracks(3, 1.0), {}, first_seed);
+  EXPECT_EQ(told, (std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
   int ordered = 0, replicas = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     for (const Eigen::MatrixXd& mi : HalfSampleMutualInformation(Chain3Tracks(seed, 1.0), {}, options)) {

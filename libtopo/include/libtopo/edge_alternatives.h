@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -20,6 +21,9 @@ struct BootstrapOptions {
   // block never crosses the start of a trial.
   size_t block = 15;
   std::uint64_t seed = 1;
+  // Called after each replica with how many are done and of how many, on the calling thread: a
+  // long recording's replicas take tens of seconds, and the log says how far they are.
+  std::function<void(int done, int total)> progress;
 };
 
 // JointWeights of `replicas` resamplings of the frames: each draws blocks of consecutive frames
