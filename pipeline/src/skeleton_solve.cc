@@ -40,7 +40,12 @@ using SlotPoints = std::vector<std::vector<std::vector<std::optional<size_t>>>>;
 
 // The frames of [begin, end) of a track, as a track of their own.
 topo::RigidTrack SliceTrack(const topo::RigidTrack& track, size_t begin, size_t end) {
-  topo::RigidTrack slice = track;
+  // Field by field: copying the whole track first would copy every frame's pose to keep a few.
+  topo::RigidTrack slice;
+  slice.name = track.name;
+  slice.model = track.model;
+  slice.model_points = track.model_points;
+  slice.rms = track.rms;
   slice.poses.assign(track.poses.begin() + begin, track.poses.begin() + end);
   if (!track.pose_covariance.empty()) {
     slice.pose_covariance.assign(track.pose_covariance.begin() + begin, track.pose_covariance.begin() + end);
@@ -438,12 +443,9 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
     for (const auto& s : segments) markers.push_back(s.points);
     // A rigid group's joints show no motion: they hold one rotation rather than follow the noise.
     topo::SkeletonMotionOptions motion;
-    motion.locked.assign(solution.skeleton.names.size(), false);
-    for (size_t e = 0; e < solution.topology.edges.size(); ++e) {
-      for (size_t k = 0; k < motion.locked.size(); ++k) {
-        if (solution.skeleton.track[k] == solution.topology.edges[e].child) motion.locked[k] = solution.rigid[e];
-      }
-    }
+    std::vector<bool> rigid_child(solution.tracks.size(), false);  // by track: its edge to its parent is rigid
+    for (size_t e = 0; e < solution.topology.edges.size(); ++e) rigid_child[solution.topology.edges[e].child] = solution.rigid[e];
+    for (const int track : solution.skeleton.track) motion.locked.push_back(rigid_child[track]);
     topo::FitSkeletonMotion(solution.skeleton, solution.tracks, markers, motion);
   }
   for (TrialResult& t : solution.trials) {
