@@ -2,12 +2,14 @@
 // tree that joins each group within itself first.
 #include "libtopo/rigid_groups.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "libtopo/joint_centre.h"
 #include "libtopo/topology.h"
 
 namespace {
@@ -16,12 +18,12 @@ Eigen::Matrix3d Turn(const Eigen::Vector3d& v) {
   return v.norm() > 0 ? Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
 }
 
-// Four segments of 4 markers each (about 5 cm apart), seen with `noise_mm` Gaussian noise over
+// Four segments of 4 markers each (about 5 cm apart, `spread` times that), seen with `noise_mm` Gaussian noise over
 // 300 frames while segment 0 tumbles through the room: 1 is locked to 0 (the same rigid body),
 // 2 swings about a joint 200 mm from 0's markers by up to 0.6 rad, 3 slides 80 mm to and fro
 // along 0's x axis without turning against it (0's rotation noise, 150 mm away, moves 3's origin
 // by about 15 mm rms: a slide of 20 mm would be within the noise).
-std::vector<topo::RigidTrack> LockedSwingingAndSliding(std::uint64_t seed, double noise_mm) {
+std::vector<topo::RigidTrack> LockedSwingingAndSliding(std::uint64_t seed, double noise_mm, double spread = 1.0) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0.0, 1.0);
   const std::vector<Eigen::Vector3d> layout = {{40, 0, 0}, {-30, 20, 0}, {0, -30, 40}, {10, 20, -40}};
@@ -39,7 +41,7 @@ std::vector<topo::RigidTrack> LockedSwingingAndSliding(std::uint64_t seed, doubl
     for (size_t k = 0; k < 4; ++k) {
       auto& frame = segments[k].frames.emplace_back();
       for (const auto& m : layout) {
-        frame.emplace_back(pose[k] * (place[k] + m) + noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+        frame.emplace_back(pose[k] * (place[k] + spread * m) + noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng)));
       }
     }
   }
@@ -62,6 +64,31 @@ TEST(RigidGroups, ALockedPairIsOneBodyAndAJointOrASlideIsNot) {
       EXPECT_GT(stillness.shift(0, 3), 2.0 * stillness.noise_shift(0, 3)) << seed;
     }
     EXPECT_GE(exact, 19) << noise << " mm";
+  }
+}
+
+// Why the groups are reported: the joint weight alone prefers the locked pair to the swinging
+// joint (a still pair's residual is small anywhere near its markers), whatever the noise and the
+// markers' spread. Crediting only the turning beyond the noise would stop that, but it loses the
+// true joints that turn within the noise (docs/method.md, "A turning credit that follows the
+// noise"), so the flag, not the weight, is what says so.
+TEST(RigidGroups, CatchTheLockedPairTheJointWeightPrefers) {
+  for (const double noise : {1.0, 3.0}) {
+    for (const double spread : {0.5, 2.0}) {
+      int preferred = 0, grouped = 0;
+      for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+        const auto tracks = LockedSwingingAndSliding(seed, noise, spread);
+        const Eigen::MatrixXd weight = topo::JointWeights(tracks).weight;
+        preferred += weight(0, 1) > weight(0, 2);
+        // Markers 2.5 cm apart at 3 mm can hide the 80 mm slide too: the group must hold the locked
+        // pair and not the swinging segment.
+        for (const auto& group : topo::RigidGroups({topo::MeasureStillness(tracks, 30)}, 2.0)) {
+          grouped += group.size() >= 2 && group[0] == 0 && group[1] == 1 && !std::count(group.begin(), group.end(), 2);
+        }
+      }
+      EXPECT_GE(preferred, 19) << noise << " mm, spread " << spread;
+      EXPECT_GE(grouped, 18) << noise << " mm, spread " << spread;
+    }
   }
 }
 
