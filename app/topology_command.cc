@@ -65,10 +65,11 @@ std::vector<bool> AddAlternatives(const topo::Topology& topology, const std::vec
   return flagged;
 }
 
-topo::BootstrapOptions HalfSamples(const TopologyArgs& args) {
+// The MIs resample by half-samples, the joint weights by the block bootstrap: `what` names it.
+topo::BootstrapOptions Resamples(const TopologyArgs& args, const std::string& what = "half-sample") {
   topo::BootstrapOptions options;
   options.replicas = args.replicas;
-  options.progress = [](int done, int total) { spdlog::info("half-sample {} of {} weighed", done, total); };
+  options.progress = [what](int done, int total) { spdlog::info("{} {} of {} weighed", what, done, total); };
   return options;
 }
 
@@ -128,12 +129,13 @@ int RunBvhTopology(const TopologyArgs& args) {
   json["notes"] = bodies.notes;
   std::vector<bool> flagged(topology.edges.size(), false);
   if (args.replicas > 0) {
-    spdlog::info("{} half-samples of the frames for each edge's alternatives", args.replicas);
+    spdlog::info("{} {} of the frames for each edge's alternatives", args.replicas,
+                 args.weights == "mi" ? "half-samples" : "bootstrap replicas");
     flagged = AddAlternatives(
         topology,
         args.weights == "mi"
-            ? topo::HalfSampleRigidMutualInformation(bodies.tracks, ToRigidMiOptions(args.rigid_mi), HalfSamples(args))
-            : topo::BootstrapJointWeights(bodies.tracks, {}, {}, HalfSamples(args)),
+            ? topo::HalfSampleRigidMutualInformation(bodies.tracks, ToRigidMiOptions(args.rigid_mi), Resamples(args))
+            : topo::BootstrapJointWeights(bodies.tracks, {}, {}, Resamples(args, "bootstrap replica")),
         json);
   }
   // Seen from the front (BVH's x and y): bone ends as markers, segment origins as joints.
@@ -221,7 +223,7 @@ int RunTopology(const TopologyArgs& args) {
   json["mi_method"] = args.rigid_mi.method;
   const std::vector<bool> flagged =
       args.replicas > 0
-          ? AddAlternatives(topology, topo::HalfSampleMutualInformation(tracks, options.mutual_information, HalfSamples(args)),
+          ? AddAlternatives(topology, topo::HalfSampleMutualInformation(tracks, options.mutual_information, Resamples(args)),
                             json)
           : std::vector<bool>(topology.edges.size(), false);
   // The points, and each segment's centroid joined along the recovered tree.
