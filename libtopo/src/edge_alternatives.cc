@@ -25,26 +25,16 @@ std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>
   }
   std::mt19937_64 rng(options.seed);
   std::uniform_int_distribution<size_t> pick(0, blocks.size() - 1);
-  std::vector<Eigen::MatrixXd> replicas;
-  for (int r = 0; r < options.replicas; ++r) {
-    std::vector<size_t> sample;
-    while (sample.size() < frames) {
+  std::vector<std::vector<FrameRange>> replicas(std::max(options.replicas, 0));
+  for (auto& ranges : replicas) {
+    size_t drawn = 0;
+    while (drawn < frames) {
       const auto [begin, end] = blocks[pick(rng)];
-      for (size_t t = begin; t < end && sample.size() < frames; ++t) sample.push_back(t);
+      ranges.emplace_back(begin, std::min(end, begin + (frames - drawn)));
+      drawn += ranges.back().second - begin;
     }
-    std::vector<RigidTrack> resampled(tracks.size());
-    for (size_t s = 0; s < tracks.size(); ++s) {
-      RigidTrack& track = resampled[s];
-      track.name = tracks[s].name;
-      track.model = tracks[s].model;
-      track.rms = tracks[s].rms;
-      track.poses.reserve(frames);
-      for (const size_t t : sample) track.poses.push_back(tracks[s].poses[t]);
-    }
-    replicas.push_back(JointWeights(resampled, fit).weight);
-    if (options.progress) options.progress(r + 1, options.replicas);
   }
-  return replicas;
+  return ResampledJointWeights(tracks, replicas, fit, options.progress);
 }
 
 namespace {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -45,69 +46,104 @@ JointEquations EquationsOf(const RigidTrack& a, const RigidTrack& b, const std::
   return e;
 }
 
+// Each frame's squared angle of b's rotation against a's away from the first frame.
+std::vector<double> SquaredTurning(const std::vector<Eigen::Matrix3d>& q) {
+  const Eigen::Matrix3d first_inverse = q[0].transpose();
+  std::vector<double> angle_sq;
+  angle_sq.reserve(q.size());
+  for (const Eigen::Matrix3d& qt : q) angle_sq.push_back(std::pow(Eigen::AngleAxisd(first_inverse * qt).angle(), 2));
+  return angle_sq;
+}
+
 // The rms angle of b's rotation against a's away from the first frame.
 double RotationRms(const std::vector<Eigen::Matrix3d>& q) {
-  const Eigen::Matrix3d first_inverse = q[0].transpose();
-  double angle_sq = 0.0;
-  for (const Eigen::Matrix3d& qt : q) {
-    const double angle = Eigen::AngleAxisd(first_inverse * qt).angle();
-    angle_sq += angle * angle;
+  const std::vector<double> angle_sq = SquaredTurning(q);
+  return std::sqrt(std::accumulate(angle_sq.begin(), angle_sq.end(), 0.0) / static_cast<double>(q.size()));
+}
+
+// The least squares of FitJointCentre under the Huber loss, and what a resampling needs of it:
+// each common frame's equations, final robust weight and residual vector.
+struct RobustJointFit {
+  std::vector<size_t> frames;
+  JointEquations eq;
+  std::vector<double> weights;
+  Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();  // (c_a; c_b)
+  std::vector<Eigen::Vector3d> residuals;                               // c_a - Q c_b - u
+};
+
+// The 6x6 normal equations of sum_t w_t |c_a - Q_t c_b - u_t|² from the sums W = sum w,
+// S = sum w Q, sum w u and sum w Qᵀu: [[W I, -S], [-Sᵀ, W I]] (c_a; c_b) = (sum w u; -sum w Qᵀu).
+Eigen::Matrix<double, 6, 1> SolveJointNormal(double total, const Eigen::Matrix3d& s, const Eigen::Vector3d& sum_u,
+                                             const Eigen::Vector3d& sum_qt_u) {
+  Eigen::Matrix<double, 6, 6> normal;
+  normal << total * Eigen::Matrix3d::Identity(), -s, -s.transpose(), total * Eigen::Matrix3d::Identity();
+  Eigen::Matrix<double, 6, 1> rhs;
+  rhs << sum_u, -sum_qt_u;
+  // Segments that never move against each other leave the centre free along their common
+  // motion: a little ridge picks the solution nearest their origins.
+  normal += 1e-9 * std::max(1.0, normal.trace()) * Eigen::Matrix<double, 6, 6>::Identity();
+  return normal.ldlt().solve(rhs);
+}
+
+std::optional<RobustJointFit> FitRobustly(const RigidTrack& a, const RigidTrack& b, const JointFitOptions& options) {
+  RobustJointFit fit;
+  fit.frames = CommonFrames(a, b);
+  if (fit.frames.size() < options.min_frames) return std::nullopt;
+  fit.eq = EquationsOf(a, b, fit.frames);
+  const size_t n = fit.frames.size();
+  fit.weights.assign(n, 1.0);
+  fit.residuals.resize(n);
+  std::vector<double> norms(n), sorted(n);
+  for (int round = 0; round <= options.robust_iterations; ++round) {
+    double total = 0.0;
+    Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d sum_u = Eigen::Vector3d::Zero(), sum_qt_u = Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < n; ++k) {
+      total += fit.weights[k];
+      s += fit.weights[k] * fit.eq.q[k];
+      sum_u += fit.weights[k] * fit.eq.u[k];
+      sum_qt_u += fit.weights[k] * fit.eq.qt_u[k];
+    }
+    fit.x = SolveJointNormal(total, s, sum_u, sum_qt_u);
+    const Eigen::Vector3d ca = fit.x.head<3>(), cb = fit.x.tail<3>();
+    for (size_t k = 0; k < n; ++k) {
+      fit.residuals[k] = ca - fit.eq.q[k] * cb - fit.eq.u[k];
+      norms[k] = fit.residuals[k].norm();
+    }
+    sorted = norms;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double scale = std::max(options.huber_scale * sorted[sorted.size() / 2], 1e-9);
+    for (size_t k = 0; k < n; ++k) fit.weights[k] = norms[k] <= scale ? 1.0 : scale / norms[k];  // Huber
   }
-  return std::sqrt(angle_sq / static_cast<double>(q.size()));
+  return fit;
+}
+
+// Both terms floored alike, so that exact (noiseless) motion stays finite.
+double JointWeightOf(double rotation_rms, double rms, const JointFitOptions& options) {
+  const double floor = 1e-9;
+  const double displacement = std::min(rotation_rms, options.rotation_cap) * options.lever;
+  return std::log((displacement + floor) / (rms + floor));
 }
 
 }  // namespace
 
 std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack& b,
                                           const JointFitOptions& options) {
-  const std::vector<size_t> frames = CommonFrames(a, b);
-  if (frames.size() < options.min_frames) return std::nullopt;
-  const JointEquations eq = EquationsOf(a, b, frames);
-  // Each frame: [I  -Q] (c_a; c_b) = u, so the normal equations are [[W I, -S], [-S^T, W I]]
-  // (c_a; c_b) = (sum w u; -sum w Q^T u) with W = sum w and S = sum w Q.
-  std::vector<double> weights(frames.size(), 1.0);
-  Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();
-  std::vector<double> residuals(frames.size()), sorted(frames.size());
-  for (int round = 0; round <= options.robust_iterations; ++round) {
-    double total = 0.0;
-    Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d rhs_a = Eigen::Vector3d::Zero(), rhs_b = Eigen::Vector3d::Zero();
-    for (size_t k = 0; k < frames.size(); ++k) {
-      total += weights[k];
-      s += weights[k] * eq.q[k];
-      rhs_a += weights[k] * eq.u[k];
-      rhs_b -= weights[k] * eq.qt_u[k];
-    }
-    Eigen::Matrix<double, 6, 6> normal;
-    normal << total * Eigen::Matrix3d::Identity(), -s, -s.transpose(), total * Eigen::Matrix3d::Identity();
-    Eigen::Matrix<double, 6, 1> rhs;
-    rhs << rhs_a, rhs_b;
-    // Segments that never move against each other leave the centre free along their common
-    // motion: a little ridge picks the solution nearest their origins.
-    normal += 1e-9 * std::max(1.0, normal.trace()) * Eigen::Matrix<double, 6, 6>::Identity();
-    x = normal.ldlt().solve(rhs);
-    const Eigen::Vector3d ca = x.head<3>(), cb = x.tail<3>();
-    for (size_t k = 0; k < frames.size(); ++k) residuals[k] = (ca - eq.q[k] * cb - eq.u[k]).norm();
-    sorted = residuals;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double scale = std::max(options.huber_scale * sorted[sorted.size() / 2], 1e-9);
-    for (size_t k = 0; k < frames.size(); ++k) {
-      weights[k] = residuals[k] <= scale ? 1.0 : scale / residuals[k];  // Huber
-    }
-  }
+  const std::optional<RobustJointFit> fit = FitRobustly(a, b, options);
+  if (!fit) return std::nullopt;
   JointCentre joint;
-  joint.in_a = x.head<3>();
-  joint.in_b = x.tail<3>();
-  joint.frames = frames.size();
+  joint.in_a = fit->x.head<3>();
+  joint.in_b = fit->x.tail<3>();
+  joint.frames = fit->frames.size();
   // The rms under the loss's weights: frames the loss discounts (a segment fitted from fewer
   // markers that frame, a swapped marker) count as little in the weight as in the fit.
   double sum_sq = 0.0, sum_weights = 0.0;
-  for (size_t k = 0; k < frames.size(); ++k) {
-    sum_sq += weights[k] * residuals[k] * residuals[k];
-    sum_weights += weights[k];
+  for (size_t k = 0; k < fit->frames.size(); ++k) {
+    sum_sq += fit->weights[k] * fit->residuals[k].squaredNorm();
+    sum_weights += fit->weights[k];
   }
   joint.rms = std::sqrt(sum_sq / sum_weights);
-  joint.rotation_rms = RotationRms(eq.q);
+  joint.rotation_rms = RotationRms(fit->eq.q);
   return joint;
 }
 
@@ -240,14 +276,159 @@ PairwiseJoints JointWeights(const std::vector<RigidTrack>& tracks, const JointFi
   ForEachPairInParallel(n, [&](int i, int j) {
     const auto joint = FitJointCentre(tracks[i], tracks[j], options);
     if (!joint) return;
-    // Both terms floored alike, so that exact (noiseless) motion stays finite.
-    const double floor = 1e-9;
-    const double displacement = std::min(joint->rotation_rms, options.rotation_cap) * options.lever;
-    w(i, j) = w(j, i) = std::log((displacement + floor) / (joint->rms + floor));
+    w(i, j) = w(j, i) = JointWeightOf(joint->rotation_rms, joint->rms, options);
     result.rotation_rms(i, j) = result.rotation_rms(j, i) = joint->rotation_rms;
   });
   RankUnweighedPairsLowest(w);
   return result;
+}
+
+namespace {
+
+// What a replica needs of one pair's frames, summed over them. The equations are centred on the
+// whole recording's fit: with e_t = -(c_a0 - Q_t c_b0 - u_t), the residual at (c_a0 + d_a,
+// c_b0 + d_b) is d_a - Q_t d_b - e_t, an equation of the same form in small numbers, whose sums
+// lose nothing to cancellation.
+struct ResampleSums {
+  double count = 0.0, total = 0.0;  // frames, sum w
+  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();  // sum w Q
+  Eigen::Vector3d e = Eigen::Vector3d::Zero(), qt_e = Eigen::Vector3d::Zero();  // sum w e, sum w Qᵀe
+  double e_sq = 0.0, angle_sq = 0.0;  // sum w |e|², sum θ²
+
+  ResampleSums& operator+=(const ResampleSums& o) {
+    count += o.count;
+    total += o.total;
+    s += o.s;
+    e += o.e;
+    qt_e += o.qt_e;
+    e_sq += o.e_sq;
+    angle_sq += o.angle_sq;
+    return *this;
+  }
+  ResampleSums operator-(const ResampleSums& o) const {
+    ResampleSums d = *this;
+    d.count -= o.count;
+    d.total -= o.total;
+    d.s -= o.s;
+    d.e -= o.e;
+    d.qt_e -= o.qt_e;
+    d.e_sq -= o.e_sq;
+    d.angle_sq -= o.angle_sq;
+    return d;
+  }
+};
+
+// The joint weight of the frames summed: the normal equations solved for (d_a, d_b), and
+// sum w r² = W (|d_a|² + |d_b|²) + sum w |e|² - 2 d_aᵀ S d_b - 2 d_a·sum w e + 2 d_b·sum w Qᵀe
+// (|Q d_b| = |d_b|).
+double JointWeightOfSums(const ResampleSums& sums, const JointFitOptions& options) {
+  if (sums.count < static_cast<double>(std::max<size_t>(options.min_frames, 1)) || !(sums.total > 0)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  const Eigen::Matrix<double, 6, 1> d = SolveJointNormal(sums.total, sums.s, sums.e, sums.qt_e);
+  const Eigen::Vector3d da = d.head<3>(), db = d.tail<3>();
+  const double sum_sq = sums.total * (da.squaredNorm() + db.squaredNorm()) + sums.e_sq - 2.0 * da.dot(sums.s * db) -
+                        2.0 * da.dot(sums.e) + 2.0 * db.dot(sums.qt_e);
+  return JointWeightOf(std::sqrt(sums.angle_sq / sums.count), std::sqrt(std::max(sum_sq, 0.0) / sums.total), options);
+}
+
+}  // namespace
+
+std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>& tracks,
+                                                   const std::vector<std::vector<FrameRange>>& replicas,
+                                                   const JointFitOptions& options,
+                                                   const std::function<void(int, int)>& progress) {
+  const auto n = static_cast<int>(tracks.size());
+  size_t frames = 0;
+  for (const auto& track : tracks) frames = std::max(frames, track.poses.size());
+  // Each pair's sums over each replica's ranges, from prefix sums over the recording's frames.
+  std::vector<std::vector<ResampleSums>> sums(replicas.size(), std::vector<ResampleSums>(static_cast<size_t>(n) * n));
+  ForEachPairInParallel(n, [&](int i, int j) {
+    const std::optional<RobustJointFit> fit = FitRobustly(tracks[i], tracks[j], options);
+    if (!fit) return;
+    const std::vector<double> angle_sq = SquaredTurning(fit->eq.q);
+    std::vector<ResampleSums> prefix(frames + 1);
+    size_t k = 0;
+    for (size_t t = 0; t < frames; ++t) {
+      prefix[t + 1] = prefix[t];
+      if (k == fit->frames.size() || fit->frames[k] != t) continue;
+      const double w = fit->weights[k];
+      const Eigen::Vector3d e = -fit->residuals[k];
+      ResampleSums frame;
+      frame.count = 1.0;
+      frame.total = w;
+      frame.s = w * fit->eq.q[k];
+      frame.e = w * e;
+      frame.qt_e = w * (fit->eq.q[k].transpose() * e);
+      frame.e_sq = w * e.squaredNorm();
+      frame.angle_sq = angle_sq[k];
+      prefix[t + 1] += frame;
+      ++k;
+    }
+    // position[t]: the common frames before frame t, so that a range [b, e) holds common frames
+    // position[b] .. position[e] - 1.
+    std::vector<size_t> position(frames + 1, 0);
+    for (size_t t = 0, k = 0; t < frames; ++t) {
+      if (k < fit->frames.size() && fit->frames[k] == t) ++k;
+      position[t + 1] = k;
+    }
+    const size_t common = fit->frames.size();
+    std::vector<int> drawn(common + 1);
+    std::vector<double> norms(common), drawn_norms;
+    for (size_t r = 0; r < replicas.size(); ++r) {
+      ResampleSums held;
+      std::fill(drawn.begin(), drawn.end(), 0);
+      for (const auto& [begin, end] : replicas[r]) {
+        const size_t b = std::min(begin, frames), e = std::min(end, frames);
+        held += prefix[e] - prefix[b];
+        ++drawn[position[b]];
+        --drawn[position[e]];
+      }
+      for (size_t k = 1; k < common; ++k) drawn[k] += drawn[k - 1];  // how often each common frame is drawn
+      ResampleSums& pair = sums[r][static_cast<size_t>(i) * n + j];
+      if (held.count < static_cast<double>(std::max<size_t>(options.min_frames, 1)) || !(held.total > 0)) {
+        pair = held;
+        continue;
+      }
+      // One reweighting step: the Huber weights at the centre the held weights give, scaled by
+      // the replica's own median, as FitJointCentre would reweigh them. Without it the weights'
+      // own spread is missed: on held-out trials (seeds 111-130, 1 mm) 37 wrong edges of 7120
+      // went unflagged against 23 with a full refit of each replica.
+      const Eigen::Matrix<double, 6, 1> d = SolveJointNormal(held.total, held.s, held.e, held.qt_e);
+      drawn_norms.clear();
+      for (size_t k = 0; k < common; ++k) {
+        if (drawn[k] == 0) continue;
+        norms[k] = (d.head<3>() - fit->eq.q[k] * d.tail<3>() + fit->residuals[k]).norm();
+        drawn_norms.insert(drawn_norms.end(), static_cast<size_t>(drawn[k]), norms[k]);
+      }
+      std::nth_element(drawn_norms.begin(), drawn_norms.begin() + drawn_norms.size() / 2, drawn_norms.end());
+      const double scale = std::max(options.huber_scale * drawn_norms[drawn_norms.size() / 2], 1e-9);
+      pair = ResampleSums{};
+      for (size_t k = 0; k < common; ++k) {
+        if (drawn[k] == 0) continue;
+        const double w = drawn[k] * (norms[k] <= scale ? 1.0 : scale / norms[k]);
+        const Eigen::Vector3d e = -fit->residuals[k];
+        pair.count += drawn[k];
+        pair.total += w;
+        pair.s += w * fit->eq.q[k];
+        pair.e += w * e;
+        pair.qt_e += w * (fit->eq.q[k].transpose() * e);
+        pair.e_sq += w * e.squaredNorm();
+        pair.angle_sq += drawn[k] * angle_sq[k];
+      }
+    }
+  });
+  std::vector<Eigen::MatrixXd> weights;
+  for (size_t r = 0; r < replicas.size(); ++r) {
+    Eigen::MatrixXd& w = weights.emplace_back(Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN()));
+    w.diagonal().setZero();
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) w(i, j) = w(j, i) = JointWeightOfSums(sums[r][static_cast<size_t>(i) * n + j], options);
+    }
+    RankUnweighedPairsLowest(w);
+    if (progress) progress(static_cast<int>(r) + 1, static_cast<int>(replicas.size()));
+  }
+  return weights;
 }
 
 }  // namespace topo

@@ -170,6 +170,35 @@ TEST(JointWeights, PairsWithoutCommonFramesRankLowest) {
   EXPECT_EQ(joints.weight(0, 2), joints.weight.minCoeff());
 }
 
+// A replica drawing every frame once is the recording: its weights are JointWeights' (to 0.01: it
+// takes the robust fit's reweighting two steps further). Drawing each twice changes nothing
+// (every sum doubles, and the median stays). A replica of half the frames differs from a
+// refit of that half only by holding the whole recording's robust weights and first frame.
+TEST(ResampledJointWeights, AreTheJointWeightsOfTheFramesDrawn) {
+  auto tracks = topo_test::RigidChain(5, 120, 6, 0.002);
+  for (size_t t = 40; t < 50; ++t) tracks[2].poses[t].reset();  // a gap: ranges count posed frames only
+  const Eigen::MatrixXd whole = topo::JointWeights(tracks).weight;
+  const std::vector<std::vector<topo::FrameRange>> replicas = {{{0, 120}}, {{0, 60}, {60, 120}, {0, 120}}, {{0, 60}}};
+  int told = 0;
+  const auto weights = topo::ResampledJointWeights(tracks, replicas, {}, [&](int done, int total) {
+    EXPECT_EQ(done, ++told);
+    EXPECT_EQ(total, 3);
+  });
+  ASSERT_EQ(weights.size(), 3u);
+  EXPECT_EQ(told, 3);
+  std::vector<topo::RigidTrack> half = tracks;
+  for (auto& track : half) track.poses.resize(60);
+  const Eigen::MatrixXd refit = topo::JointWeights(half).weight;
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      EXPECT_NEAR(weights[0](i, j), whole(i, j), 0.01) << i << " " << j;
+      EXPECT_NEAR(weights[1](i, j), weights[0](i, j), 1e-9) << i << " " << j;
+      EXPECT_NEAR(weights[2](i, j), refit(i, j), 0.1 * std::abs(refit(i, j)) + 0.05) << i << " " << j;
+    }
+  }
+  EXPECT_GT((weights[2] - whole).cwiseAbs().maxCoeff(), 1e-3);  // the half is not the whole
+}
+
 // The turning figure without the fit: the same numbers JointWeights gets from its fits, and 0
 // where a pair shares too few frames.
 TEST(RelativeRotationRms, IsTheJointFitsFigure) {

@@ -26,8 +26,9 @@ struct BootstrapOptions {
   std::function<void(int done, int total)> progress;
 };
 
-// JointWeights of `replicas` resamplings of the frames: each draws blocks of consecutive frames
-// at random, with replacement, until it has as many frames as the tracks. Deterministic for a seed.
+// The joint weights (ResampledJointWeights) of `replicas` resamplings of the frames: each draws
+// blocks of consecutive frames at random, with replacement, until it has as many frames as the
+// tracks. Deterministic for a seed.
 std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>& tracks,
                                                    const JointFitOptions& fit = {},
                                                    const std::vector<size_t>& trial_starts = {},

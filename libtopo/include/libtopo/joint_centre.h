@@ -3,7 +3,9 @@
 // capture data"; Kirk, O'Brien & Forsyth 2005).
 #pragma once
 
+#include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -93,5 +95,18 @@ struct PairwiseJoints {
   Eigen::MatrixXd rotation_rms;  // radians, 0 where unknown
 };
 PairwiseJoints JointWeights(const std::vector<RigidTrack>& tracks, const JointFitOptions& options = {});
+
+// Frames [begin, end) of a recording.
+using FrameRange = std::pair<size_t, size_t>;
+
+// JointWeights' weight of resamplings of the frames, each replica the ranges it draws (a frame
+// drawn twice counts twice). Each pair's robust weights, centre and first frame are the whole
+// recording's, held fixed: a replica re-solves the centre from sums over its frames of terms
+// computed once, rather than refitting every frame, so its cost follows its ranges, not its
+// frames (issue #14). `progress` is told after each replica.
+std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>& tracks,
+                                                   const std::vector<std::vector<FrameRange>>& replicas,
+                                                   const JointFitOptions& options = {},
+                                                   const std::function<void(int done, int total)>& progress = {});
 
 }  // namespace topo
