@@ -5,38 +5,26 @@
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
-#include <ceres/ceres.h>
-#include <ceres/rotation.h>
 
 namespace topo {
 namespace {
 
-struct MarkerResidual {
-  MarkerResidual(Eigen::Vector3d model, Eigen::Vector3d observed)
-      : model_(std::move(model)), observed_(std::move(observed)) {}
-  template <typename T>
-  bool operator()(const T* const angle_axis, const T* const translation, T* residual) const {
-    const T m[3] = {T(model_.x()), T(model_.y()), T(model_.z())};
-    T moved[3];
-    ceres::AngleAxisRotatePoint(angle_axis, m, moved);
-    for (int i = 0; i < 3; ++i) residual[i] = moved[i] + translation[i] - T(observed_[i]);
-    return true;
-  }
-  Eigen::Vector3d model_, observed_;
-};
-
-// Least-squares rotation and translation taking `model` onto `observed` (Kabsch / Umeyama
-// without scale).
+// Weighted least-squares rotation and translation taking `model` onto `observed` (Kabsch /
+// Umeyama without scale): minimises sum_k w_k |R m_k + t - o_k|².
 std::optional<Eigen::Isometry3d> Kabsch(const std::vector<Eigen::Vector3d>& model,
-                                        const std::vector<Eigen::Vector3d>& observed) {
-  const auto n = static_cast<double>(model.size());
+                                        const std::vector<Eigen::Vector3d>& observed,
+                                        const std::vector<double>& weight) {
+  double total = 0.0;
   Eigen::Vector3d mc = Eigen::Vector3d::Zero(), oc = Eigen::Vector3d::Zero();
   for (size_t k = 0; k < model.size(); ++k) {
-    mc += model[k] / n;
-    oc += observed[k] / n;
+    total += weight[k];
+    mc += weight[k] * model[k];
+    oc += weight[k] * observed[k];
   }
+  mc /= total;
+  oc /= total;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (size_t k = 0; k < model.size(); ++k) cov += (observed[k] - oc) * (model[k] - mc).transpose();
+  for (size_t k = 0; k < model.size(); ++k) cov += weight[k] * (observed[k] - oc) * (model[k] - mc).transpose();
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
   // Three markers on one line leave a rotation about it free.
   if (svd.singularValues()[1] < 1e-9 * std::max(1.0, svd.singularValues()[0])) return std::nullopt;
@@ -69,28 +57,24 @@ std::optional<Eigen::Isometry3d> FitRigidPose(const std::vector<Eigen::Vector3d>
     }
   }
   if (m.size() < 3) return std::nullopt;
-  const std::optional<Eigen::Isometry3d> guess = Kabsch(m, o);
-  if (!guess || m.size() == 3) return guess;  // three markers: the fit is exact, no outlier to find
-  const Eigen::AngleAxisd start(guess->linear());
-  const Eigen::Vector3d aa0 = start.angle() * start.axis();
-  double angle_axis[3] = {aa0.x(), aa0.y(), aa0.z()};
-  double translation[3] = {guess->translation().x(), guess->translation().y(), guess->translation().z()};
-  ceres::Problem problem;
-  for (size_t k = 0; k < m.size(); ++k) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MarkerResidual, 3, 3, 3>(new MarkerResidual(m[k], o[k])),
-                             new ceres::CauchyLoss(options.loss_scale), angle_axis, translation);
+  std::vector<double> weight(m.size(), 1.0);
+  std::optional<Eigen::Isometry3d> pose = Kabsch(m, o, weight);
+  if (!pose || m.size() == 3) return pose;  // three markers: the fit is exact, no outlier to find
+  // The Cauchy loss rho(s) = c² log(1 + s / c²) of each marker's squared residual s, minimised by
+  // iteratively reweighted least squares: each round is the weighted Kabsch with w = rho'(s) =
+  // 1 / (1 + s / c²), which never raises the loss (rho is concave in s) and reaches its minimum
+  // in a few rounds. The same minimum as a general solver's, at a fraction of its cost: the pose
+  // fits were over half of skeleton's time with Ceres (issue #14).
+  const double c2 = options.loss_scale * options.loss_scale;
+  for (int round = 0; round < 50; ++round) {
+    for (size_t k = 0; k < m.size(); ++k) weight[k] = 1.0 / (1.0 + (*pose * m[k] - o[k]).squaredNorm() / c2);
+    const std::optional<Eigen::Isometry3d> next = Kabsch(m, o, weight);
+    if (!next) break;
+    double moved = 0.0;
+    for (const Eigen::Vector3d& p : m) moved = std::max(moved, (*next * p - *pose * p).squaredNorm());
+    pose = next;
+    if (moved < 1e-16 * c2) break;
   }
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = 20;
-  solver.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  const Eigen::Vector3d aa = Eigen::Map<Eigen::Vector3d>(angle_axis);
-  pose.linear() = aa.norm() > 0 ? Eigen::AngleAxisd(aa.norm(), aa.normalized()).toRotationMatrix()
-                                : Eigen::Matrix3d::Identity();
-  pose.translation() = Eigen::Map<Eigen::Vector3d>(translation);
   return pose;
 }
 

@@ -2,6 +2,7 @@
 // model re-estimated from all frames rather than taken from one noisy frame.
 #include "libtopo/rigid_fit.h"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -62,6 +63,43 @@ TEST(FitRigidPose, ASwappedMarkerLosesItsPull) {
     good += RotationError(*pose, truth) < 0.02 && RotationError(*unweighted, truth) > 0.2;
   }
   EXPECT_GE(good, 18);
+}
+
+// The reweighted fits stop at the Cauchy loss's minimum: no small turn or shift of the pose, in
+// any direction, lowers sum_k c² log(1 + |R m_k + t - o_k|² / c²), with noisy markers and one
+// swapped.
+TEST(FitRigidPose, StopsAtTheCauchyLossMinimum) {
+  std::vector<Eigen::Vector3d> model = kModel;
+  model.push_back({-50, 30, -20});
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const topo::RigidFitOptions options;
+  const double c2 = options.loss_scale * options.loss_scale;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Isometry3d truth = RandomPose(rng);
+    std::vector<std::optional<Eigen::Vector3d>> seen;
+    for (const auto& m : model) seen.emplace_back(truth * m + 2.0 * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+    if (trial % 2 == 0) *seen[1] += Eigen::Vector3d(-60, 90, 30);
+    const auto pose = topo::FitRigidPose(model, seen, options);
+    ASSERT_TRUE(pose);
+    const auto loss = [&](const Eigen::Isometry3d& p) {
+      double sum = 0.0;
+      for (size_t k = 0; k < model.size(); ++k) sum += c2 * std::log1p((p * model[k] - *seen[k]).squaredNorm() / c2);
+      return sum;
+    };
+    const double at_fit = loss(*pose);
+    for (int axis = 0; axis < 6; ++axis) {
+      for (const double step : {-1e-4, 1e-4}) {
+        Eigen::Isometry3d moved = *pose;
+        if (axis < 3) {
+          moved.linear() = pose->linear() * Eigen::AngleAxisd(step, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
+        } else {
+          moved.translation() += 10.0 * step * Eigen::Vector3d::Unit(axis - 3);
+        }
+        EXPECT_GE(loss(moved), at_fit - 1e-9) << trial << " " << axis << " " << step;
+      }
+    }
+  }
 }
 
 // Noisy markers over many frames: the re-estimated model gives better poses than the one frame's.

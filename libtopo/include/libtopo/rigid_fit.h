@@ -66,8 +66,9 @@ struct RigidFitOptions {
 // residual keeps 3n - 6 of the 3n coordinates' degrees of freedom (3n - 5 for an axis).
 double MarkerNoiseVariance(double rms, size_t markers, RigidModel model);
 
-// The pose from a model and the markers present: closed-form least squares (Kabsch), then a
-// Ceres refinement under the Cauchy loss. Needs 3 markers not on one line; nullopt otherwise.
+// The pose from a model and the markers present: closed-form least squares (Kabsch), then the
+// Cauchy loss's minimum by reweighted Kabsch fits. Needs 3 markers not on one line; nullopt
+// otherwise.
 std::optional<Eigen::Isometry3d> FitRigidPose(const std::vector<Eigen::Vector3d>& model,
                                               const std::vector<std::optional<Eigen::Vector3d>>& observed,
                                               const RigidFitOptions& options = {});
