@@ -88,7 +88,7 @@ Eigen::Matrix<double, 6, 1> SolveJointNormal(double total, const Eigen::Matrix3d
 std::optional<RobustJointFit> FitRobustly(const RigidTrack& a, const RigidTrack& b, const JointFitOptions& options) {
   RobustJointFit fit;
   fit.frames = CommonFrames(a, b);
-  if (fit.frames.size() < options.min_frames) return std::nullopt;
+  if (fit.frames.size() < std::max<size_t>(options.min_frames, 1)) return std::nullopt;
   fit.eq = EquationsOf(a, b, fit.frames);
   const size_t n = fit.frames.size();
   fit.weights.assign(n, 1.0);
@@ -295,26 +295,16 @@ struct ResampleSums {
   Eigen::Vector3d e = Eigen::Vector3d::Zero(), qt_e = Eigen::Vector3d::Zero();  // sum w e, sum w Qᵀe
   double e_sq = 0.0, angle_sq = 0.0;  // sum w |e|², sum θ²
 
-  ResampleSums& operator+=(const ResampleSums& o) {
-    count += o.count;
-    total += o.total;
-    s += o.s;
-    e += o.e;
-    qt_e += o.qt_e;
-    e_sq += o.e_sq;
-    angle_sq += o.angle_sq;
-    return *this;
-  }
-  ResampleSums operator-(const ResampleSums& o) const {
-    ResampleSums d = *this;
-    d.count -= o.count;
-    d.total -= o.total;
-    d.s -= o.s;
-    d.e -= o.e;
-    d.qt_e -= o.qt_e;
-    d.e_sq -= o.e_sq;
-    d.angle_sq -= o.angle_sq;
-    return d;
+  // A frame drawn `times` times with robust weight w.
+  void Add(int times, double w, const Eigen::Matrix3d& q, const Eigen::Vector3d& e_t, double angle_sq_t) {
+    count += times;
+    w *= times;
+    total += w;
+    s += w * q;
+    e += w * e_t;
+    qt_e += w * (q.transpose() * e_t);
+    e_sq += w * e_t.squaredNorm();
+    angle_sq += times * angle_sq_t;
   }
 };
 
@@ -341,80 +331,58 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
   const auto n = static_cast<int>(tracks.size());
   size_t frames = 0;
   for (const auto& track : tracks) frames = std::max(frames, track.poses.size());
-  // Each pair's sums over each replica's ranges, from prefix sums over the recording's frames.
+  // Each pair's sums over each replica's frames.
   std::vector<std::vector<ResampleSums>> sums(replicas.size(), std::vector<ResampleSums>(static_cast<size_t>(n) * n));
   ForEachPairInParallel(n, [&](int i, int j) {
     const std::optional<RobustJointFit> fit = FitRobustly(tracks[i], tracks[j], options);
     if (!fit) return;
     const std::vector<double> angle_sq = SquaredTurning(fit->eq.q);
-    std::vector<ResampleSums> prefix(frames + 1);
-    size_t k = 0;
-    for (size_t t = 0; t < frames; ++t) {
-      prefix[t + 1] = prefix[t];
-      if (k == fit->frames.size() || fit->frames[k] != t) continue;
-      const double w = fit->weights[k];
-      const Eigen::Vector3d e = -fit->residuals[k];
-      ResampleSums frame;
-      frame.count = 1.0;
-      frame.total = w;
-      frame.s = w * fit->eq.q[k];
-      frame.e = w * e;
-      frame.qt_e = w * (fit->eq.q[k].transpose() * e);
-      frame.e_sq = w * e.squaredNorm();
-      frame.angle_sq = angle_sq[k];
-      prefix[t + 1] += frame;
-      ++k;
-    }
+    const size_t common = fit->frames.size();
     // position[t]: the common frames before frame t, so that a range [b, e) holds common frames
     // position[b] .. position[e] - 1.
     std::vector<size_t> position(frames + 1, 0);
     for (size_t t = 0, k = 0; t < frames; ++t) {
-      if (k < fit->frames.size() && fit->frames[k] == t) ++k;
+      if (k < common && fit->frames[k] == t) ++k;
       position[t + 1] = k;
     }
-    const size_t common = fit->frames.size();
     std::vector<int> drawn(common + 1);
     std::vector<double> norms(common), drawn_norms;
+    std::vector<Eigen::Vector3d> e(common);
+    for (size_t k = 0; k < common; ++k) e[k] = -fit->residuals[k];
     for (size_t r = 0; r < replicas.size(); ++r) {
-      ResampleSums held;
       std::fill(drawn.begin(), drawn.end(), 0);
       for (const auto& [begin, end] : replicas[r]) {
-        const size_t b = std::min(begin, frames), e = std::min(end, frames);
-        held += prefix[e] - prefix[b];
-        ++drawn[position[b]];
-        --drawn[position[e]];
+        ++drawn[position[std::min(begin, frames)]];
+        --drawn[position[std::min(end, frames)]];
       }
       for (size_t k = 1; k < common; ++k) drawn[k] += drawn[k - 1];  // how often each common frame is drawn
+      ResampleSums held;
+      for (size_t k = 0; k < common; ++k) {
+        if (drawn[k] > 0) held.Add(drawn[k], fit->weights[k], fit->eq.q[k], e[k], angle_sq[k]);
+      }
       ResampleSums& pair = sums[r][static_cast<size_t>(i) * n + j];
       if (held.count < static_cast<double>(std::max<size_t>(options.min_frames, 1)) || !(held.total > 0)) {
         pair = held;
         continue;
       }
-      // One reweighting step: the Huber weights at the centre the held weights give, scaled by
-      // the replica's own median, as FitJointCentre would reweigh them. Without it the weights'
-      // own spread is missed: on held-out trials (seeds 111-130, 1 mm) 37 wrong edges of 7120
-      // went unflagged against 23 with a full refit of each replica.
+      // One reweighting step: the Huber weights at the centre the whole fit's weights give,
+      // scaled by the replica's own median, as FitJointCentre would reweigh them. Without it the
+      // weights' own spread is missed: on held-out trials (seeds 111-130, 1 mm) 37 wrong edges of
+      // 7120 went unflagged against 23 with a full refit of each replica (26 with the step).
       const Eigen::Matrix<double, 6, 1> d = SolveJointNormal(held.total, held.s, held.e, held.qt_e);
       drawn_norms.clear();
       for (size_t k = 0; k < common; ++k) {
         if (drawn[k] == 0) continue;
-        norms[k] = (d.head<3>() - fit->eq.q[k] * d.tail<3>() + fit->residuals[k]).norm();
+        norms[k] = (d.head<3>() - fit->eq.q[k] * d.tail<3>() - e[k]).norm();
         drawn_norms.insert(drawn_norms.end(), static_cast<size_t>(drawn[k]), norms[k]);
       }
       std::nth_element(drawn_norms.begin(), drawn_norms.begin() + drawn_norms.size() / 2, drawn_norms.end());
       const double scale = std::max(options.huber_scale * drawn_norms[drawn_norms.size() / 2], 1e-9);
       pair = ResampleSums{};
       for (size_t k = 0; k < common; ++k) {
-        if (drawn[k] == 0) continue;
-        const double w = drawn[k] * (norms[k] <= scale ? 1.0 : scale / norms[k]);
-        const Eigen::Vector3d e = -fit->residuals[k];
-        pair.count += drawn[k];
-        pair.total += w;
-        pair.s += w * fit->eq.q[k];
-        pair.e += w * e;
-        pair.qt_e += w * (fit->eq.q[k].transpose() * e);
-        pair.e_sq += w * e.squaredNorm();
-        pair.angle_sq += drawn[k] * angle_sq[k];
+        if (drawn[k] > 0) {
+          pair.Add(drawn[k], norms[k] <= scale ? 1.0 : scale / norms[k], fit->eq.q[k], e[k], angle_sq[k]);
+        }
       }
     }
   });

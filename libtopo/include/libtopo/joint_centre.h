@@ -100,10 +100,12 @@ PairwiseJoints JointWeights(const std::vector<RigidTrack>& tracks, const JointFi
 using FrameRange = std::pair<size_t, size_t>;
 
 // JointWeights' weight of resamplings of the frames, each replica the ranges it draws (a frame
-// drawn twice counts twice). Each pair's robust weights, centre and first frame are the whole
-// recording's, held fixed: a replica re-solves the centre from sums over its frames of terms
-// computed once, rather than refitting every frame, so its cost follows its ranges, not its
-// frames (issue #14). `progress` is told after each replica.
+// drawn twice counts twice). Each pair is fitted once, on the whole recording. A replica solves
+// its centre under that fit's robust weights, reweighs its frames once at that centre (the Huber
+// loss, its own median), and solves again: two passes over sums of per-frame terms computed once,
+// where a refit would take the equations anew and iterate the loss to convergence (issue #14).
+// The turning is measured from the whole recording's first common frame. `progress` is told after
+// each replica.
 std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>& tracks,
                                                    const std::vector<std::vector<FrameRange>>& replicas,
                                                    const JointFitOptions& options = {},
