@@ -3,14 +3,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <Eigen/SVD>
 
 namespace topo {
 namespace {
 
 // Weighted least-squares rotation and translation taking `model` onto `observed` (Kabsch /
-// Umeyama without scale): minimises sum_k w_k |R m_k + t - o_k|².
+// Umeyama without scale): minimises sum_k w_k |R m_k + t - o_k|². With H = sum_k w_k (o_k - ō)
+// (m_k - m̄)ᵀ = U S Vᵀ, the proper rotation R = U diag(1, 1, det(U Vᵀ)) Vᵀ takes v_1 to u_1 and
+// v_2 to u_2, hence v_1 x v_2 to u_1 x u_2: only the two largest singular directions are needed,
+// v_i from the eigenvectors of HᵀH and u_i = H v_i / s_i. A symmetric 3x3 eigensolver does this
+// in half the time of a 3x3 SVD, which was a sixth of skeleton's time (issue #14).
 std::optional<Eigen::Isometry3d> Kabsch(const std::vector<Eigen::Vector3d>& model,
                                         const std::vector<Eigen::Vector3d>& observed,
                                         const std::vector<double>& weight) {
@@ -23,15 +27,22 @@ std::optional<Eigen::Isometry3d> Kabsch(const std::vector<Eigen::Vector3d>& mode
   }
   mc /= total;
   oc /= total;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (size_t k = 0; k < model.size(); ++k) cov += weight[k] * (observed[k] - oc) * (model[k] - mc).transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  // Three markers on one line leave a rotation about it free.
-  if (svd.singularValues()[1] < 1e-9 * std::max(1.0, svd.singularValues()[0])) return std::nullopt;
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (size_t k = 0; k < model.size(); ++k) h += weight[k] * (observed[k] - oc) * (model[k] - mc).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(h.transpose() * h);  // ascending
+  // Three markers on one line leave a rotation about it free. The eigenvalues are s_i², exact to
+  // about 1e-16 s_1², so a line shows as s_2 below 1e-6 s_1, not below the precision of an SVD.
+  if (!(eigen.eigenvalues()[1] > 1e-12 * std::max(1.0, eigen.eigenvalues()[2]))) return std::nullopt;
+  const Eigen::Vector3d v1 = eigen.eigenvectors().col(2);
+  const Eigen::Vector3d v2 = (eigen.eigenvectors().col(1) - v1.dot(eigen.eigenvectors().col(1)) * v1).normalized();
+  const Eigen::Vector3d u1 = (h * v1).normalized();
+  Eigen::Vector3d u2 = h * v2;
+  u2 = (u2 - u1.dot(u2) * u1).normalized();
+  Eigen::Matrix3d u, v;
+  u << u1, u2, u1.cross(u2);
+  v << v1, v2, v1.cross(v2);
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = svd.matrixU() * d * svd.matrixV().transpose();
+  pose.linear() = u * v.transpose();
   pose.translation() = oc - pose.linear() * mc;
   return pose;
 }
@@ -73,7 +84,9 @@ std::optional<Eigen::Isometry3d> FitRigidPose(const std::vector<Eigen::Vector3d>
     double moved = 0.0;
     for (const Eigen::Vector3d& p : m) moved = std::max(moved, (*next * p - *pose * p).squaredNorm());
     pose = next;
-    if (moved < 1e-16 * c2) break;
+    // Moved under 1e-5 of the loss scale (0.1 µm at 10 mm), far below any marker noise. Tighter
+    // costs two more rounds a fit on average (5.3 eigensolves a fit instead of 3.5).
+    if (moved < 1e-10 * c2) break;
   }
   return pose;
 }

@@ -36,6 +36,27 @@ TEST(FitRigidPose, RecoversAnExactPose) {
   }
 }
 
+// Three markers lie in a plane: the markers' cross-covariance has a zero singular value, and the
+// rotation comes from the other two alone. Near-planar layouts (the fourth marker 0.1 mm off the
+// plane) are no different.
+TEST(FitRigidPose, RecoversAnExactPoseFromMarkersInAPlane) {
+  std::mt19937_64 rng(4);
+  const std::vector<Eigen::Vector3d> three = {kModel[0], kModel[1], kModel[2]};
+  const std::vector<Eigen::Vector3d> flat = {{60, 0, 0}, {0, 40, 0}, {-30, -20, 0}, {10, -40, 0.1}};
+  for (const auto& model : {three, flat}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const Eigen::Isometry3d truth = RandomPose(rng);
+      std::vector<std::optional<Eigen::Vector3d>> seen;
+      for (const auto& m : model) seen.emplace_back(truth * m);
+      const auto pose = topo::FitRigidPose(model, seen);
+      ASSERT_TRUE(pose);
+      EXPECT_NEAR(pose->linear().determinant(), 1.0, 1e-12);
+      EXPECT_LT(RotationError(*pose, truth), 1e-9) << model.size() << " markers, trial " << trial;
+      EXPECT_LT((pose->translation() - truth.translation()).norm(), 1e-6);
+    }
+  }
+}
+
 TEST(FitRigidPose, NeedsThreeMarkersOffOneLine) {
   std::vector<std::optional<Eigen::Vector3d>> two = {kModel[0], kModel[1], std::nullopt, std::nullopt};
   EXPECT_FALSE(topo::FitRigidPose(kModel, two));
