@@ -46,19 +46,29 @@ JointEquations EquationsOf(const RigidTrack& a, const RigidTrack& b, const std::
   return e;
 }
 
+// The squared angle of rotation m: atan2 of its sine (half the norm of m - mᵀ's axial vector)
+// and its cosine ((tr m - 1) / 2), exact for small angles and near pi alike.
+double SquaredAngle(const Eigen::Matrix3d& m) {
+  const Eigen::Vector3d axial(m(2, 1) - m(1, 2), m(0, 2) - m(2, 0), m(1, 0) - m(0, 1));
+  const double angle = std::atan2(0.5 * axial.norm(), 0.5 * (m.trace() - 1.0));
+  return angle * angle;
+}
+
 // Each frame's squared angle of b's rotation against a's away from the first frame.
 std::vector<double> SquaredTurning(const std::vector<Eigen::Matrix3d>& q) {
   const Eigen::Matrix3d first_inverse = q[0].transpose();
   std::vector<double> angle_sq;
   angle_sq.reserve(q.size());
-  for (const Eigen::Matrix3d& qt : q) angle_sq.push_back(std::pow(Eigen::AngleAxisd(first_inverse * qt).angle(), 2));
+  for (const Eigen::Matrix3d& qt : q) angle_sq.push_back(SquaredAngle(first_inverse * qt));
   return angle_sq;
 }
 
 // The rms angle of b's rotation against a's away from the first frame.
 double RotationRms(const std::vector<Eigen::Matrix3d>& q) {
-  const std::vector<double> angle_sq = SquaredTurning(q);
-  return std::sqrt(std::accumulate(angle_sq.begin(), angle_sq.end(), 0.0) / static_cast<double>(q.size()));
+  const Eigen::Matrix3d first_inverse = q[0].transpose();
+  double sum = 0.0;
+  for (const Eigen::Matrix3d& qt : q) sum += SquaredAngle(first_inverse * qt);
+  return std::sqrt(sum / static_cast<double>(q.size()));
 }
 
 // The least squares of FitJointCentre under the Huber loss, and what a resampling needs of it:
@@ -257,10 +267,21 @@ std::optional<JointCentre> LocateJoint(const RigidTrack& a, const RigidTrack& b,
 Eigen::MatrixXd RelativeRotationRms(const std::vector<RigidTrack>& tracks, size_t min_frames) {
   const auto n = static_cast<int>(tracks.size());
   Eigen::MatrixXd rotation = Eigen::MatrixXd::Zero(n, n);
+  // RotationRms of the pair's relative rotations, each made as it is needed: no frame lists.
   ForEachPairInParallel(n, [&](int i, int j) {
-    const std::vector<size_t> frames = CommonFrames(tracks[i], tracks[j]);
-    if (frames.size() >= std::max<size_t>(min_frames, 1)) {
-      rotation(i, j) = rotation(j, i) = RotationRms(EquationsOf(tracks[i], tracks[j], frames).q);
+    const RigidTrack &a = tracks[i], &b = tracks[j];
+    std::optional<Eigen::Matrix3d> first_inverse;
+    double sum = 0.0;
+    size_t common = 0;
+    for (size_t t = 0; t < std::min(a.poses.size(), b.poses.size()); ++t) {
+      if (!a.poses[t] || !b.poses[t]) continue;
+      const Eigen::Matrix3d q = a.poses[t]->linear().transpose() * b.poses[t]->linear();
+      if (!first_inverse) first_inverse = q.transpose();
+      sum += SquaredAngle(*first_inverse * q);
+      ++common;
+    }
+    if (common >= std::max<size_t>(min_frames, 1)) {
+      rotation(i, j) = rotation(j, i) = std::sqrt(sum / static_cast<double>(common));
     }
   });
   return rotation;

@@ -290,16 +290,21 @@ bool RejectTrialsWithoutMotion(SkeletonSolution& solution, size_t min_frames, do
   bool left_out = false;
   for (TrialResult& result : solution.trials) {
     if (!result.rejected.empty()) continue;
+    // A trial that is the whole recording needs no copy of it.
+    const bool whole = result.begin == 0 && result.frames == solution.tracks.front().poses.size();
     std::vector<topo::RigidTrack> slice;
-    for (const auto& track : solution.tracks) slice.push_back(SliceTrack(track, result.begin, result.begin + result.frames));
-    const size_t common = MostCommonFrames(slice);
+    for (size_t s = 0; s < solution.tracks.size() && !whole; ++s) {
+      slice.push_back(SliceTrack(solution.tracks[s], result.begin, result.begin + result.frames));
+    }
+    const std::vector<topo::RigidTrack>& trial = whole ? solution.tracks : slice;
+    const size_t common = MostCommonFrames(trial);
     if (common < min_frames) {
       result.rejected = "too little motion to tell the topology: no two segments are posed together in more than " +
                         std::to_string(common) + " of its " + std::to_string(result.frames) + " frames, and " +
                         std::to_string(min_frames) +
                         " are needed (a segment is posed in a frame where 3 of its markers are present, or 2 for "
                         "its axis alone)";
-    } else if (const double turning = topo::RelativeRotationRms(slice, min_frames).maxCoeff(); turning < min_rotation) {
+    } else if (const double turning = topo::RelativeRotationRms(trial, min_frames).maxCoeff(); turning < min_rotation) {
       result.rejected = "too little motion to tell the topology: no two segments turn against each other by more "
                         "than " + Degrees(turning) + " degrees rms (a static or too short recording; at least " +
                         Degrees(min_rotation) + " is needed)";
