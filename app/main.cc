@@ -1,4 +1,6 @@
 // mocaptopo: recovers the articulated topology of a moving body from its rigid segments' motion.
+#include <malloc.h>
+
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -7,6 +9,11 @@
 #include "commands.h"
 
 int main(int argc, char** argv) {
+  // Freed buffers stay in the heap for the next ones rather than going back to the kernel: glibc
+  // maps large blocks afresh each time, and every fresh page faults in again, which on this VM was
+  // a fifth of `skeleton`'s time (issue #14). Peak memory is what the largest step holds either way.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App cli{
       "mocaptopo: which rigid segments of a moving body are jointed to which.\n"
       "Taycher, Fisher & Darrell, \"Recovering Articulated Model Topology from Observed Rigid "
