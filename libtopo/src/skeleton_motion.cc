@@ -42,76 +42,104 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
     }
     held[i] = NearestRotation(sum);
   }
-#pragma omp parallel for schedule(static)
-  for (size_t t = 0; t < frames; ++t) {
-    std::vector<Eigen::Matrix3d> rotation(n);
-    for (size_t i = 0; i < n; ++i) {
-      rotation[i] = locked(i) ? Eigen::Matrix3d(rotation[skeleton.parent[i]] * held[i]) : Eigen::Matrix3d(skeleton.poses[i][t].linear());
-    }
-    Eigen::Vector3d root = skeleton.poses[0][t] * skeleton.origin[0];
+  // Each segment's markers enter the normal equations through five sums (below), so a frame's
+  // work is its markers plus a 3x3 block for each pair of rotations above a segment, rather than
+  // that block for every marker: FitSkeletonMotion was a sixth of skeleton's time (issue #14).
+#pragma omp parallel
+  {
+    Eigen::MatrixXd normal(unknowns, unknowns);
+    Eigen::VectorXd rhs(unknowns);
+    std::vector<Eigen::Matrix3d> rotation(n), turn(n);
     std::vector<Eigen::Vector3d> joint(n);
-    const auto place_joints = [&] {
+    std::vector<size_t> moved;  // the rotations a segment's markers depend on: unlocked ancestors
+#pragma omp for schedule(static)
+    for (size_t t = 0; t < frames; ++t) {
       for (size_t i = 0; i < n; ++i) {
-        const int p = skeleton.parent[i];
-        joint[i] = p < 0 ? root : joint[p] + rotation[p] * skeleton.offset[i];
+        rotation[i] = locked(i) ? Eigen::Matrix3d(rotation[skeleton.parent[i]] * held[i])
+                                : Eigen::Matrix3d(skeleton.poses[i][t].linear());
       }
-    };
-    for (int iteration = 0; iteration < options.iterations; ++iteration) {
-      place_joints();
-      Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(unknowns);
-      std::vector<Eigen::Matrix3d> blocks;
-      std::vector<int> columns;
-      bool any = false;
-      for (size_t i = 0; i < n; ++i) {
-        const RigidTrack& track = tracks[skeleton.track[i]];
-        const auto& seen = markers[skeleton.track[i]].frames[t];
-        for (size_t k = 0; k < seen.size() && k < track.model_points.size(); ++k) {
-          if (!seen[k]) continue;
-          const Eigen::Vector3d x = joint[i] + rotation[i] * (track.model_points[k] - skeleton.origin[i]);
-          const Eigen::Vector3d r = x - *seen[k];
-          const double distance = r.norm();
-          const double w = distance <= options.huber ? 1.0 : options.huber / distance;  // Huber
-          // The marker's Jacobian has a 3x3 block for the root position and one for each
-          // rotation above it: accumulate JᵀJ block by block.
-          blocks.clear();
-          columns.clear();
-          blocks.push_back(Eigen::Matrix3d::Identity());
-          columns.push_back(0);
-          for (const size_t a : chain[i]) {
-            if (locked(a)) continue;  // no rotation of its own: its parent's turns it
-            blocks.push_back(-Cross(x - joint[a]));
-            columns.push_back(3 + 3 * static_cast<int>(a));
+      Eigen::Vector3d root = skeleton.poses[0][t] * skeleton.origin[0];
+      const auto place_joints = [&] {
+        for (size_t i = 0; i < n; ++i) {
+          const int p = skeleton.parent[i];
+          joint[i] = p < 0 ? root : joint[p] + rotation[p] * skeleton.offset[i];
+        }
+      };
+      for (int iteration = 0; iteration < options.iterations; ++iteration) {
+        place_joints();
+        normal.setZero();
+        rhs.setZero();
+        bool any = false;
+        for (size_t i = 0; i < n; ++i) {
+          const RigidTrack& track = tracks[skeleton.track[i]];
+          const auto& seen = markers[skeleton.track[i]].frames[t];
+          // Over the segment's markers, with d = x - j_i (x the marker carried by the skeleton,
+          // j_i its joint) and r = x - y: W = sum w, D = sum w d, DD = sum w d dᵀ, Rs = sum w r,
+          // DxR = sum w d x r.
+          double total = 0.0;
+          Eigen::Vector3d sum_d = Eigen::Vector3d::Zero(), sum_r = Eigen::Vector3d::Zero(),
+                          sum_d_cross_r = Eigen::Vector3d::Zero();
+          Eigen::Matrix3d sum_dd = Eigen::Matrix3d::Zero();
+          for (size_t k = 0; k < seen.size() && k < track.model_points.size(); ++k) {
+            if (!seen[k]) continue;
+            const Eigen::Vector3d d = rotation[i] * (track.model_points[k] - skeleton.origin[i]);
+            const Eigen::Vector3d r = joint[i] + d - *seen[k];
+            const double distance = r.norm();
+            const double w = distance <= options.huber ? 1.0 : options.huber / distance;  // Huber
+            total += w;
+            sum_d += w * d;
+            sum_dd += w * d * d.transpose();
+            sum_r += w * r;
+            sum_d_cross_r += w * d.cross(r);
           }
-          for (size_t u = 0; u < blocks.size(); ++u) {
-            rhs.segment<3>(columns[u]) -= w * blocks[u].transpose() * r;
-            for (size_t v = 0; v < blocks.size(); ++v) {
-              normal.block<3, 3>(columns[u], columns[v]) += w * blocks[u].transpose() * blocks[v];
+          if (total == 0.0) continue;
+          any = true;
+          // A marker's Jacobian is I for the root position and B_a = [p_a]x for the rotation
+          // about each joint a above it, p_a = j_a - x = e_a - d with e_a = j_a - j_i. Summed
+          // over the markers: sum w B_a = [W e_a - D]x, sum w B_aᵀ B_b = (sum w p_a.p_b) I -
+          // sum w p_b p_aᵀ, and sum w B_aᵀ r = -(e_a x Rs - DxR).
+          moved.clear();
+          for (const size_t a : chain[i]) {
+            if (!locked(a)) moved.push_back(a);  // no rotation of its own: its parent's turns it
+          }
+          normal.block<3, 3>(0, 0) += total * Eigen::Matrix3d::Identity();
+          rhs.head<3>() -= sum_r;
+          for (const size_t a : moved) {
+            const Eigen::Vector3d ea = joint[a] - joint[i];
+            const int ca = 3 + 3 * static_cast<int>(a);
+            const Eigen::Matrix3d root_block = Cross(total * ea - sum_d);
+            normal.block<3, 3>(0, ca) += root_block;
+            normal.block<3, 3>(ca, 0) -= root_block;
+            rhs.segment<3>(ca) += ea.cross(sum_r) - sum_d_cross_r;
+            for (const size_t b : moved) {
+              const Eigen::Vector3d eb = joint[b] - joint[i];
+              const double dot = total * ea.dot(eb) - ea.dot(sum_d) - eb.dot(sum_d) + sum_dd.trace();
+              const Eigen::Matrix3d outer =
+                  total * eb * ea.transpose() - eb * sum_d.transpose() - sum_d * ea.transpose() + sum_dd;
+              normal.block<3, 3>(ca, 3 + 3 * static_cast<int>(b)) += dot * Eigen::Matrix3d::Identity() - outer;
             }
           }
-          any = true;
+        }
+        if (!any) break;
+        // A little damping: rotations no marker depends on stay where they are.
+        for (int u = 0; u < unknowns; ++u) normal(u, u) += std::max(1e-6 * normal(u, u), 1e-3);
+        const Eigen::VectorXd step = normal.ldlt().solve(rhs);
+        root += step.head<3>();
+        // The Jacobian turns each joint's whole subtree about it, so the step does too: a segment
+        // turns by its own step after its parent's (parents come before children).
+        for (size_t i = 0; i < n; ++i) {
+          const Eigen::Vector3d w = step.segment<3>(3 + 3 * static_cast<int>(i));
+          const Eigen::Matrix3d own =
+              w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+          turn[i] = skeleton.parent[i] < 0 ? own : own * turn[skeleton.parent[i]];
+          rotation[i] = turn[i] * rotation[i];
         }
       }
-      if (!any) break;
-      // A little damping: rotations no marker depends on stay where they are.
-      for (int u = 0; u < unknowns; ++u) normal(u, u) += std::max(1e-6 * normal(u, u), 1e-3);
-      const Eigen::VectorXd step = normal.ldlt().solve(rhs);
-      root += step.head<3>();
-      // The Jacobian turns each joint's whole subtree about it, so the step does too: a segment
-      // turns by its own step after its parent's (parents come before children).
-      std::vector<Eigen::Matrix3d> turn(n);
+      place_joints();
       for (size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3d w = step.segment<3>(3 + 3 * static_cast<int>(i));
-        const Eigen::Matrix3d own =
-            w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
-        turn[i] = skeleton.parent[i] < 0 ? own : own * turn[skeleton.parent[i]];
-        rotation[i] = turn[i] * rotation[i];
+        skeleton.poses[i][t].linear() = rotation[i];
+        skeleton.poses[i][t].translation() = joint[i] - rotation[i] * skeleton.origin[i];
       }
-    }
-    place_joints();
-    for (size_t i = 0; i < n; ++i) {
-      skeleton.poses[i][t].linear() = rotation[i];
-      skeleton.poses[i][t].translation() = joint[i] - rotation[i] * skeleton.origin[i];
     }
   }
 }
