@@ -7,7 +7,6 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
-#include <ceres/ceres.h>
 
 #include "pairwise.h"
 
@@ -159,61 +158,56 @@ std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack&
 
 namespace {
 
-// One frame's joint residual whitened by its predicted covariance: L⁻¹ r with L Lᵀ = C_t(c).
-class WhitenedJointResidual {
- public:
-  WhitenedJointResidual(const Eigen::Isometry3d& pose_a, const PoseCovariance& noise_a,
-                        const Eigen::Isometry3d& pose_b, const PoseCovariance& noise_b)
-      : pose_a_(pose_a), pose_b_(pose_b), noise_a_(noise_a), noise_b_(noise_b) {}
-
-  template <typename T>
-  bool operator()(const T* const centre_a, const T* const centre_b, T* residual) const {
-    using Vector = Eigen::Matrix<T, 3, 1>;
-    using Matrix = Eigen::Matrix<T, 3, 3>;
-    const Vector ca = Eigen::Map<const Vector>(centre_a), cb = Eigen::Map<const Vector>(centre_b);
-    const Matrix ra = pose_a_.linear().cast<T>(), rb = pose_b_.linear().cast<T>();
-    const Vector r = ra * ca + pose_a_.translation().cast<T>() - rb * cb - pose_b_.translation().cast<T>();
-    const Matrix c = ra * noise_a_.AtPoint(ca) * ra.transpose() + rb * noise_b_.AtPoint(cb) * rb.transpose();
-    // Cholesky of the 3x3 covariance, then forward substitution.
-    using std::sqrt;
-    Matrix l = Matrix::Zero();
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j <= i; ++j) {
-        T sum = c(i, j);
-        for (int k = 0; k < j; ++k) sum -= l(i, k) * l(j, k);
-        if (i == j) {
-          if (!(sum > T(0))) return false;
-          l(i, i) = sqrt(sum);
-        } else {
-          l(i, j) = sum / l(j, j);
-        }
-      }
-    }
-    for (int i = 0; i < 3; ++i) {
-      T sum = r(i);
-      for (int k = 0; k < i; ++k) sum -= l(i, k) * residual[k];
-      residual[i] = sum / l(i, i);
-    }
-    return true;
-  }
-
- private:
-  Eigen::Isometry3d pose_a_, pose_b_;
-  PoseCovariance noise_a_, noise_b_;
-};
-
-// The tie to the least-squares centre: (c - c0) / tie.
-struct CentreTie {
-  template <typename T>
-  bool operator()(const T* const centre_a, const T* const centre_b, T* residual) const {
-    for (int i = 0; i < 3; ++i) {
-      residual[i] = (centre_a[i] - T(start.head<3>()[i])) / T(tie);
-      residual[3 + i] = (centre_b[i] - T(start.tail<3>()[i])) / T(tie);
-    }
-    return true;
-  }
+// The objective of RefineJointCentre at centre c = (c_a; c_b): f = sum_t rho(s_t) + |c - c_0|² /
+// tie², s_t = r_tᵀ C_t(c)⁻¹ r_t with r_t = A_t c_a + a_t - B_t c_b - b_t, rho the Huber loss on
+// sqrt(s) (rho(s) = s up to huber², then 2 huber sqrt(s) - huber²). With `gradient` and `hessian`
+// also its gradient, and the Gauss-Newton matrix sum rho'(s_t) 2 J_tᵀ C_t⁻¹ J_t + 2 I / tie²
+// (J_t = [A_t, -B_t]). The gradient keeps C_t's own change with c: with g = C⁻¹ r and
+// h = Aᵀ g, the term gᵀ (dC/dc_a) g is 2 (R_a y) x h, y = h x (c_a - centroid_a), R_a the
+// rotation covariance (PoseCovariance::AtPoint); it is what moves the centre away from the
+// markers, where least squares puts it too close.
+struct RefineProblem {
+  const RigidTrack& a;
+  const RigidTrack& b;
+  const std::vector<size_t>& frames;
   Eigen::Matrix<double, 6, 1> start;
-  double tie;
+  double tie, huber;
+
+  double Evaluate(const Eigen::Matrix<double, 6, 1>& c, Eigen::Matrix<double, 6, 1>* gradient,
+                  Eigen::Matrix<double, 6, 6>* hessian) const {
+    const Eigen::Vector3d ca = c.head<3>(), cb = c.tail<3>();
+    const double tie_weight = 1.0 / (tie * tie);
+    double f = tie_weight * (c - start).squaredNorm();
+    if (gradient) *gradient = 2.0 * tie_weight * (c - start);
+    if (hessian) *hessian = 2.0 * tie_weight * Eigen::Matrix<double, 6, 6>::Identity();
+    for (const size_t t : frames) {
+      const Eigen::Matrix3d& ra = a.poses[t]->linear();
+      const Eigen::Matrix3d& rb = b.poses[t]->linear();
+      const PoseCovariance& pa = *a.pose_covariance[t];
+      const PoseCovariance& pb = *b.pose_covariance[t];
+      const Eigen::Matrix3d covariance = ra * pa.AtPoint(ca) * ra.transpose() + rb * pb.AtPoint(cb) * rb.transpose();
+      const Eigen::LLT<Eigen::Matrix3d> llt(covariance);
+      if (llt.info() != Eigen::Success) continue;
+      const Eigen::Vector3d r = ra * ca + a.poses[t]->translation() - rb * cb - b.poses[t]->translation();
+      const Eigen::Vector3d g = llt.solve(r);
+      const double s = std::max(r.dot(g), 0.0), root = std::sqrt(s);
+      const bool inside = root <= huber;
+      f += inside ? s : 2.0 * huber * root - huber * huber;
+      if (!gradient) continue;
+      const double slope = inside ? 1.0 : huber / root;  // rho'(s)
+      const Eigen::Vector3d ha = ra.transpose() * g, hb = rb.transpose() * g;
+      const Eigen::Vector3d ya = ha.cross(ca - pa.centroid), yb = hb.cross(cb - pb.centroid);
+      gradient->head<3>() += slope * (2.0 * ha - 2.0 * (pa.rotation * ya).cross(ha));
+      gradient->tail<3>() += slope * (-2.0 * hb - 2.0 * (pb.rotation * yb).cross(hb));
+      const Eigen::Matrix3d inverse = llt.solve(Eigen::Matrix3d::Identity());
+      const Eigen::Matrix3d wa = 2.0 * slope * ra.transpose() * inverse, wb = 2.0 * slope * rb.transpose() * inverse;
+      hessian->block<3, 3>(0, 0) += wa * ra;
+      hessian->block<3, 3>(0, 3) -= wa * rb;
+      hessian->block<3, 3>(3, 0) -= wb * ra;
+      hessian->block<3, 3>(3, 3) += wb * rb;
+    }
+    return f;
+  }
 };
 
 }  // namespace
@@ -226,29 +220,33 @@ JointCentre RefineJointCentre(const RigidTrack& a, const RigidTrack& b, const Jo
   // Noiseless poses: least squares is already exact, and there is nothing to whiten by.
   const double noise = a.rms + b.rms;
   if (frames.empty() || !(noise > 1e-9)) return initial;
-  double centre_a[3] = {initial.in_a.x(), initial.in_a.y(), initial.in_a.z()};
-  double centre_b[3] = {initial.in_b.x(), initial.in_b.y(), initial.in_b.z()};
-  ceres::Problem problem;
-  for (const size_t t : frames) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<WhitenedJointResidual, 3, 3, 3>(
-                                 new WhitenedJointResidual(*a.poses[t], *a.pose_covariance[t], *b.poses[t],
-                                                           *b.pose_covariance[t])),
-                             new ceres::HuberLoss(options.huber), centre_a, centre_b);
-  }
   Eigen::Matrix<double, 6, 1> start;
   start << initial.in_a, initial.in_b;
-  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CentreTie, 6, 3, 3>(new CentreTie{start, options.tie}),
-                           nullptr, centre_a, centre_b);
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = options.max_iterations;
-  solver.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
-  if (!summary.IsSolutionUsable()) return initial;
+  const RefineProblem problem{a, b, frames, start, options.tie, options.huber};
+  // Gauss-Newton steps on the full gradient, each halved until f falls: the stationary point of
+  // f itself (a general solver's; it was Ceres with automatic derivatives, a fifth of skeleton's
+  // time, issue #14), reached without differentiating the Gauss-Newton matrix.
+  Eigen::Matrix<double, 6, 1> centre = start, gradient;
+  Eigen::Matrix<double, 6, 6> hessian;
+  double f = problem.Evaluate(centre, &gradient, &hessian);
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    const Eigen::Matrix<double, 6, 1> step = -hessian.ldlt().solve(gradient);
+    double length = 1.0, next_f = f;
+    Eigen::Matrix<double, 6, 1> next = centre;
+    for (int halving = 0; halving < 20; ++halving, length *= 0.5) {
+      next = centre + length * step;
+      next_f = problem.Evaluate(next, nullptr, nullptr);
+      if (next_f < f) break;
+    }
+    if (!(next_f < f)) break;
+    const double moved = (next - centre).norm();
+    centre = next;
+    f = problem.Evaluate(centre, &gradient, &hessian);
+    if (moved < 1e-6 * options.tie) break;
+  }
   JointCentre refined = initial;
-  refined.in_a = Eigen::Map<const Eigen::Vector3d>(centre_a);
-  refined.in_b = Eigen::Map<const Eigen::Vector3d>(centre_b);
+  refined.in_a = centre.head<3>();
+  refined.in_b = centre.tail<3>();
   double sum_sq = 0.0;
   for (const size_t t : frames) {
     sum_sq += (*a.poses[t] * refined.in_a - *b.poses[t] * refined.in_b).squaredNorm();
