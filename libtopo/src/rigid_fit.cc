@@ -151,6 +151,12 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   // The first model is one frame's markers, noise and all; every pose fitted to it inherits that
   // frame's noise as a fixed error. Each round re-estimates the model as the markers' mean place
   // in the segment's frame over all posed frames (generalised Procrustes), which averages it out.
+  // The re-estimating rounds pose an even spread of at most model_frames frames; only the last
+  // poses them all.
+  std::vector<size_t> spread;
+  const size_t frames = segment.frames.size();
+  const size_t stride = options.model_frames > 0 ? std::max<size_t>(1, frames / options.model_frames) : 1;
+  for (size_t t = 0; t < frames; t += stride) spread.push_back(t);
   for (int round = 0; round <= options.model_rounds; ++round) {
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     size_t in = 0;
@@ -164,13 +170,14 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
     for (size_t k = 0; k < ref.size(); ++k) {
       if (in_model[k]) track.model_points[k] -= centroid;
     }
-    for (size_t t = 0; t < segment.frames.size(); ++t) {
-      track.poses[t] = FitFramePose(track, ModelMarkers(segment, t, in_model), options);
+    if (round == options.model_rounds) {
+      for (size_t t = 0; t < frames; ++t) track.poses[t] = FitFramePose(track, ModelMarkers(segment, t, in_model), options);
+      break;
     }
-    if (round == options.model_rounds) break;
+    for (const size_t t : spread) track.poses[t] = FitFramePose(track, ModelMarkers(segment, t, in_model), options);
     std::vector<Eigen::Vector3d> sum(ref.size(), Eigen::Vector3d::Zero());
     std::vector<size_t> count(ref.size(), 0);
-    for (size_t t = 0; t < segment.frames.size(); ++t) {
+    for (const size_t t : spread) {
       if (!track.poses[t]) continue;
       const Eigen::Isometry3d to_segment = track.poses[t]->inverse();
       for (size_t k = 0; k < ref.size(); ++k) {

@@ -156,6 +156,40 @@ TEST(FitRigidTrack, ReestimatedModelBeatsTheReferenceFrame) {
   EXPECT_GE(better, 18);
 }
 
+// The model re-estimated from a spread of 100 of 2 000 frames: its markers' error stays within
+// the noise over sqrt(100), every frame is still posed, and the poses are as good as with all.
+TEST(FitRigidTrack, AModelFromASpreadOfFramesIsAsGood) {
+  int as_good = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    topo::SegmentPoints3d segment{"Thigh", {}};
+    std::vector<Eigen::Isometry3d> truth;
+    for (int t = 0; t < 2000; ++t) {
+      truth.push_back(RandomPose(rng));
+      std::vector<std::optional<Eigen::Vector3d>> frame;
+      for (const auto& m : kModel) frame.emplace_back(truth.back() * m + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+      segment.frames.push_back(frame);
+    }
+    double error[2] = {0.0, 0.0};
+    for (int spread = 0; spread < 2; ++spread) {
+      topo::RigidFitOptions options;
+      options.model_frames = spread == 0 ? 0 : 100;
+      const topo::RigidTrack track = topo::FitRigidTrack(segment, options);
+      for (size_t t = 0; t < truth.size(); ++t) {
+        ASSERT_TRUE(track.poses[t]) << "frame " << t;
+        for (size_t k = 0; k < kModel.size(); ++k) {
+          error[spread] += (*track.poses[t] * track.model_points[k] - truth[t] * kModel[k]).squaredNorm();
+        }
+      }
+    }
+    // The pose's own error is about 1.5 mm² a marker; a model from 100 frames adds 1/100 of the
+    // noise's 3 mm², from one frame (the test above) all of it.
+    as_good += error[1] < 1.03 * error[0];
+  }
+  EXPECT_GE(as_good, 9);
+}
+
 TEST(FitRigidTrack, TwoMarkersGetTheAxisModel) {
   topo::SegmentPoints3d segment{"Hand", {}};
   std::mt19937_64 rng(3);

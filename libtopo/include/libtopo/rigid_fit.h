@@ -60,6 +60,11 @@ struct RigidFitOptions {
   // Rounds of re-estimating the marker model from all fitted frames (0: the reference frame's
   // markers as they were seen).
   int model_rounds = 2;
+  // Frames those rounds pose and average over, evenly spread (0: all). The model's error then
+  // falls as the marker noise over sqrt(model_frames), 1/45 of it at 2 000, while the rounds cost
+  // the same however long the recording: over 100 000 frames they were two thirds of the pose
+  // fits, the largest part of skeleton's time (issue #14).
+  size_t model_frames = 2000;
 };
 
 // Per-coordinate marker noise variance from a fit's rms marker residual over n markers: the
