@@ -224,7 +224,7 @@ def test_long_calls_release_the_gil(tmp_path):
     import time
 
     trc = tmp_path / "h.trc"
-    cli("synth", "humanoid", "--frames", "300", "-o", trc, "--map", tmp_path / "map.json")
+    cli("synth", "humanoid", "--frames", "1500", "-o", trc, "--map", tmp_path / "map.json")
     recording = mocaptopo.read(str(trc))
     ticks = [0]
     done = threading.Event()
