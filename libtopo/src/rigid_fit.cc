@@ -60,7 +60,12 @@ double MarkerNoiseVariance(double rms, size_t markers, RigidModel model) {
 std::optional<Eigen::Isometry3d> FitRigidPose(const std::vector<Eigen::Vector3d>& model,
                                               const std::vector<std::optional<Eigen::Vector3d>>& observed,
                                               const RigidFitOptions& options) {
-  std::vector<Eigen::Vector3d> m, o;
+  // Called for every segment and frame: the markers present go to buffers each thread keeps, so
+  // that no call allocates once they have grown to the segment's size.
+  thread_local std::vector<Eigen::Vector3d> m, o;
+  thread_local std::vector<double> weight;
+  m.clear();
+  o.clear();
   for (size_t k = 0; k < model.size(); ++k) {
     if (observed[k]) {
       m.push_back(model[k]);
@@ -68,7 +73,7 @@ std::optional<Eigen::Isometry3d> FitRigidPose(const std::vector<Eigen::Vector3d>
     }
   }
   if (m.size() < 3) return std::nullopt;
-  std::vector<double> weight(m.size(), 1.0);
+  weight.assign(m.size(), 1.0);
   std::optional<Eigen::Isometry3d> pose = Kabsch(m, o, weight);
   if (!pose || m.size() == 3) return pose;  // three markers: the fit is exact, no outlier to find
   // The Cauchy loss rho(s) = c² log(1 + s / c²) of each marker's squared residual s, minimised by
@@ -114,14 +119,14 @@ std::optional<Eigen::Isometry3d> FitFramePose(const RigidTrack& track,
   return pose;
 }
 
-// The markers seen in frame t that belong to the model.
-std::vector<std::optional<Eigen::Vector3d>> ModelMarkers(const SegmentPoints3d& segment, size_t t,
-                                                         const std::vector<bool>& in_model) {
-  std::vector<std::optional<Eigen::Vector3d>> observed(in_model.size());
+// The markers seen in frame t that belong to the model, into `observed` (its size that of
+// in_model), which callers reuse from frame to frame.
+void ModelMarkers(const SegmentPoints3d& segment, size_t t, const std::vector<bool>& in_model,
+                  std::vector<std::optional<Eigen::Vector3d>>& observed) {
+  observed.assign(in_model.size(), std::nullopt);
   for (size_t k = 0; k < in_model.size() && k < segment.frames[t].size(); ++k) {
     if (in_model[k]) observed[k] = segment.frames[t][k];
   }
-  return observed;
 }
 
 }  // namespace
@@ -157,6 +162,7 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   const size_t frames = segment.frames.size();
   const size_t stride = options.model_frames > 0 ? std::max<size_t>(1, frames / options.model_frames) : 1;
   for (size_t t = 0; t < frames; t += stride) spread.push_back(t);
+  std::vector<std::optional<Eigen::Vector3d>> observed;
   for (int round = 0; round <= options.model_rounds; ++round) {
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     size_t in = 0;
@@ -170,11 +176,15 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
     for (size_t k = 0; k < ref.size(); ++k) {
       if (in_model[k]) track.model_points[k] -= centroid;
     }
+    const auto pose_frame = [&](size_t t) {
+      ModelMarkers(segment, t, in_model, observed);
+      track.poses[t] = FitFramePose(track, observed, options);
+    };
     if (round == options.model_rounds) {
-      for (size_t t = 0; t < frames; ++t) track.poses[t] = FitFramePose(track, ModelMarkers(segment, t, in_model), options);
+      for (size_t t = 0; t < frames; ++t) pose_frame(t);
       break;
     }
-    for (const size_t t : spread) track.poses[t] = FitFramePose(track, ModelMarkers(segment, t, in_model), options);
+    for (const size_t t : spread) pose_frame(t);
     std::vector<Eigen::Vector3d> sum(ref.size(), Eigen::Vector3d::Zero());
     std::vector<size_t> count(ref.size(), 0);
     for (const size_t t : spread) {
@@ -213,20 +223,22 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
     for (size_t t = 0; t < segment.frames.size(); ++t) {
       if (!track.poses[t]) continue;
       // The model points of the markers this frame's pose was fitted to.
-      const auto observed = ModelMarkers(segment, t, in_model);
-      std::vector<Eigen::Vector3d> fitted;
-      for (size_t k = 0; k < observed.size(); ++k) {
-        if (observed[k]) fitted.push_back(track.model_points[k]);
-      }
+      ModelMarkers(segment, t, in_model, observed);
       PoseCovariance c;
-      for (const Eigen::Vector3d& m : fitted) c.centroid += m;
-      c.centroid /= static_cast<double>(fitted.size());
+      size_t fitted = 0;
+      for (size_t k = 0; k < observed.size(); ++k) {
+        if (!observed[k]) continue;
+        c.centroid += track.model_points[k];
+        ++fitted;
+      }
+      c.centroid /= static_cast<double>(fitted);
       Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
-      for (const Eigen::Vector3d& m : fitted) {
-        const Eigen::Vector3d d = m - c.centroid;
+      for (size_t k = 0; k < observed.size(); ++k) {
+        if (!observed[k]) continue;
+        const Eigen::Vector3d d = track.model_points[k] - c.centroid;
         inertia += d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose();
       }
-      c.centroid_variance = sigma_sq / static_cast<double>(fitted.size());
+      c.centroid_variance = sigma_sq / static_cast<double>(fitted);
       c.rotation = sigma_sq * inertia.inverse();
       track.pose_covariance[t] = c;
     }
