@@ -140,6 +140,7 @@ int RunSkeleton(const SkeletonArgs& args) {
     }
   }
   pipeline::SkeletonSolveOptions options = ToSolveOptions(args.solve);
+  options.progress = [](const std::string& step) { spdlog::info("{}", step); };
   options.bootstrap.progress = [](int done, int total) {
     spdlog::info("bootstrap replica {} of {} weighed (for each edge's alternatives)", done, total);
   };

@@ -414,12 +414,18 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
   if (!options.root.empty() && !root) throw SolveError(Kind::kBadInput, "root " + options.root + ": no such segment");
   ThrowUnlessSomeTrialIsUsed(trials, solution);
 
+  const auto step = [&](const std::string& what) {
+    if (options.progress) options.progress(what);
+  };
   GatherFrames(trials, resolved, segments, solution);
+  const std::string frames_posed = std::to_string(segments.front().points.frames.size()) + " frames";
+  step("fitting " + std::to_string(segments.size()) + " segments' rigid poses over " + frames_posed);
   solution.tracks = FitTracks(segments);
   if (RejectTrialsWithoutMotion(solution, min_frames, options.min_rotation)) {
     ThrowUnlessSomeTrialIsUsed(trials, solution);
     // A trial left out takes no part in the marker models either.
     GatherFrames(trials, resolved, segments, solution);
+    step("fitting the rigid poses again without the trials left out");
     solution.tracks = FitTracks(segments);
   }
   std::vector<size_t> starts;
@@ -428,6 +434,8 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
   }
 
   solution.view_axes = ViewAxes(segments, options.view);
+  const size_t pairs = segments.size() * (segments.size() - 1) / 2;
+  step("weighing " + std::to_string(pairs) + " pairs of segments (" + ToString(solution.weights) + " weights)");
   const topo::RelativeStillness stillness = topo::MeasureStillness(solution.tracks, min_frames);
   if (options.rigid_groups) solution.rigid_groups = RigidGroupsOfTrials(solution, stillness, min_frames, options.undetermined_sigmas);
   solution.topology =
@@ -441,9 +449,12 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
   }
   solution.margins = topo::EdgeMargins(solution.topology.mi, tree);
   FlagEdges(tree, starts, stillness, options, solution);
+  step("locating the tree's " + std::to_string(tree.size()) + " joints");
   solution.skeleton =
       topo::BuildSkeleton(solution.tracks, directed, solution.topology.root, options.joint_fit, starts);
   if (options.fit_motion) {
+    step("fitting the skeleton's motion to the markers, " + std::to_string(solution.skeleton.poses.front().size()) +
+         " frames");
     std::vector<topo::SegmentPoints3d> markers;
     for (const auto& s : segments) markers.push_back(s.points);
     // A rigid group's joints show no motion: they hold one rotation rather than follow the noise.

@@ -349,6 +349,15 @@ TEST(CliSkeletonSession, SeveralInputsAreOneSession) {
                               " --json " + (dir.path() / "reach.json").string());
   ASSERT_EQ(standing.exit_code, 0) << standing.out;
   EXPECT_NE(standing.out.find("bootstrap replica 20 of 20 weighed"), std::string::npos) << standing.out;
+  // Each step of the solve says when it begins, in order: over a long recording each takes seconds.
+  size_t at = 0;
+  for (const std::string step : {"fitting 15 segments' rigid poses over", "weighing 105 pairs of segments (joint weights)",
+                                 "bootstrap replica 1 of 20", "locating the tree's 14 joints",
+                                 "fitting the skeleton's motion to the markers"}) {
+    const size_t found = standing.out.find(step, at);
+    ASSERT_NE(found, std::string::npos) << step << " after " << at << ":\n" << standing.out;
+    at = found;
+  }
   EXPECT_NE(standing.out.find("Pelvis, Thigh_L, Shank_L, Foot_L, Thigh_R, Shank_R, Foot_R do not move against each other"),
             std::string::npos)
       << standing.out;

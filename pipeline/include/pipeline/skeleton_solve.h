@@ -4,8 +4,9 @@
 // `skeleton`, `batch`, `virtual-markers` and the tests all call this.
 #pragma once
 
-#include <stdexcept>
+#include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -87,6 +88,9 @@ struct SkeletonSolveOptions {
   bool fit_motion = true;
   // OpenMP threads for this solve, set for the calling thread (0: leave OpenMP's setting).
   int threads = 0;
+  // Called on the calling thread as each step of the solve begins, with what it does (the pose
+  // fits, the pairs' weights, the joints, the motion): over 100 000 frames each takes seconds.
+  std::function<void(const std::string& step)> progress;
   // Empty when the options can be used, else what is wrong with them.
   std::string Validate() const;
 };
