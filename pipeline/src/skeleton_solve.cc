@@ -456,13 +456,16 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
     step("fitting the skeleton's motion to the markers, " + std::to_string(solution.skeleton.poses.front().size()) +
          " frames");
     std::vector<topo::SegmentPoints3d> markers;
-    for (const auto& s : segments) markers.push_back(s.points);
+    // Lent to the motion fit and taken back: a copy of every marker would be a fifth of the
+    // solve's peak memory over 100 000 frames.
+    for (auto& s : segments) markers.push_back(std::move(s.points));
     // A rigid group's joints show no motion: they hold one rotation rather than follow the noise.
     topo::SkeletonMotionOptions motion;
     std::vector<bool> rigid_child(solution.tracks.size(), false);  // by track: its edge to its parent is rigid
     for (size_t e = 0; e < solution.topology.edges.size(); ++e) rigid_child[solution.topology.edges[e].child] = solution.rigid[e];
     for (const int track : solution.skeleton.track) motion.locked.push_back(rigid_child[track]);
     topo::FitSkeletonMotion(solution.skeleton, solution.tracks, markers, motion);
+    for (size_t s = 0; s < segments.size(); ++s) segments[s].points = std::move(markers[s]);
   }
   for (TrialResult& t : solution.trials) {
     if (t.rejected.empty()) MeasureTrial(solution, segments, t);
