@@ -123,32 +123,46 @@ TEST(FitRigidPose, StopsAtTheCauchyLossMinimum) {
   }
 }
 
-// Noisy markers over many frames: the re-estimated model gives better poses than the one frame's.
-TEST(FitRigidTrack, ReestimatedModelBeatsTheReferenceFrame) {
-  int better = 0;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+// kModel's markers with 1 mm noise on a segment in random poses, one a frame.
+struct NoisySegment {
+  topo::SegmentPoints3d segment{"Thigh", {}};
+  std::vector<Eigen::Isometry3d> truth;
+
+  NoisySegment(std::uint64_t seed, int frames) {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> noise(0.0, 1.0);
-    topo::SegmentPoints3d segment{"Thigh", {}};
-    std::vector<Eigen::Isometry3d> truth;
-    for (int t = 0; t < 200; ++t) {
+    for (int t = 0; t < frames; ++t) {
       truth.push_back(RandomPose(rng));
       std::vector<std::optional<Eigen::Vector3d>> frame;
       for (const auto& m : kModel) frame.emplace_back(truth.back() * m + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
       segment.frames.push_back(frame);
     }
+  }
+
+  // Summed over frames and markers: the squared distance of where the track puts each marker
+  // from its true, noiseless place.
+  double SquaredError(const topo::RigidTrack& track) const {
+    double sum = 0.0;
+    for (size_t t = 0; t < truth.size(); ++t) {
+      for (size_t k = 0; k < kModel.size(); ++k) sum += (*track.poses[t] * track.model_points[k] - truth[t] * kModel[k]).squaredNorm();
+    }
+    return sum;
+  }
+};
+
+// Noisy markers over many frames: the re-estimated model gives better poses than the one frame's.
+TEST(FitRigidTrack, ReestimatedModelBeatsTheReferenceFrame) {
+  int better = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const NoisySegment noisy(seed, 200);
     // How far the fitted pose puts each marker from its true, noiseless place.
     double error[2] = {0.0, 0.0};
     for (int rounds = 0; rounds < 2; ++rounds) {
       topo::RigidFitOptions options;
       options.model_rounds = rounds == 0 ? 0 : 2;
-      const topo::RigidTrack track = topo::FitRigidTrack(segment, options);
+      const topo::RigidTrack track = topo::FitRigidTrack(noisy.segment, options);
       ASSERT_EQ(track.model, topo::RigidModel::kRigid);
-      for (size_t t = 0; t < truth.size(); ++t) {
-        for (size_t k = 0; k < kModel.size(); ++k) {
-          error[rounds] += (*track.poses[t] * track.model_points[k] - truth[t] * kModel[k]).squaredNorm();
-        }
-      }
+      error[rounds] = noisy.SquaredError(track);
     }
     // The pose itself misplaces markers by 1.5 mm² on average here; one frame's model adds as much again.
     better += error[1] < 0.8 * error[0];
@@ -161,27 +175,14 @@ TEST(FitRigidTrack, ReestimatedModelBeatsTheReferenceFrame) {
 TEST(FitRigidTrack, AModelFromASpreadOfFramesIsAsGood) {
   int as_good = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<double> noise(0.0, 1.0);
-    topo::SegmentPoints3d segment{"Thigh", {}};
-    std::vector<Eigen::Isometry3d> truth;
-    for (int t = 0; t < 2000; ++t) {
-      truth.push_back(RandomPose(rng));
-      std::vector<std::optional<Eigen::Vector3d>> frame;
-      for (const auto& m : kModel) frame.emplace_back(truth.back() * m + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
-      segment.frames.push_back(frame);
-    }
+    const NoisySegment noisy(seed, 2000);
     double error[2] = {0.0, 0.0};
     for (int spread = 0; spread < 2; ++spread) {
       topo::RigidFitOptions options;
       options.model_frames = spread == 0 ? 0 : 100;
-      const topo::RigidTrack track = topo::FitRigidTrack(segment, options);
-      for (size_t t = 0; t < truth.size(); ++t) {
-        ASSERT_TRUE(track.poses[t]) << "frame " << t;
-        for (size_t k = 0; k < kModel.size(); ++k) {
-          error[spread] += (*track.poses[t] * track.model_points[k] - truth[t] * kModel[k]).squaredNorm();
-        }
-      }
+      const topo::RigidTrack track = topo::FitRigidTrack(noisy.segment, options);
+      for (size_t t = 0; t < noisy.truth.size(); ++t) ASSERT_TRUE(track.poses[t]) << "frame " << t;
+      error[spread] = noisy.SquaredError(track);
     }
     // The pose's own error is about 1.5 mm² a marker; a model from 100 frames adds 1/100 of the
     // noise's 3 mm², from one frame (the test above) all of it.
