@@ -163,9 +163,9 @@ namespace {
 // sqrt(s) (rho(s) = s up to huber², then 2 huber sqrt(s) - huber²). With `gradient` and `hessian`
 // also its gradient, and the Gauss-Newton matrix sum rho'(s_t) 2 J_tᵀ C_t⁻¹ J_t + 2 I / tie²
 // (J_t = [A_t, -B_t]). The gradient keeps C_t's own change with c: with g = C⁻¹ r and
-// h = Aᵀ g, the term gᵀ (dC/dc_a) g is 2 (R_a y) x h, y = h x (c_a - centroid_a), R_a the
-// rotation covariance (PoseCovariance::AtPoint); it is what moves the centre away from the
-// markers, where least squares puts it too close.
+// h = A_tᵀ g, the term gᵀ (dC/dc_a) g is 2 (Σ_a y) x h, y = h x (c_a - centroid_a), Σ_a the
+// rotation's covariance in P_a (PoseCovariance::rotation, as AtPoint uses it); it is what moves
+// the centre away from the markers, where least squares puts it too close.
 struct RefineProblem {
   const RigidTrack& a;
   const RigidTrack& b;

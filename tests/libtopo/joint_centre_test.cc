@@ -108,6 +108,42 @@ TEST(RefineJointCentre, WeighingByPoseNoiseComesCloserToTheJoint) {
   EXPECT_LT(refined_sum, 0.75 * least_squares_sum);
 }
 
+// The refined centre is the minimum of the objective as JointRefineOptions states it: no small
+// shift of either centre lowers sum_t rho(r_tᵀ C_t(c)⁻¹ r_t) + |c - c_0|² / tie², C_t moving with c.
+TEST(RefineJointCentre, StopsAtItsObjectivesMinimum) {
+  const topo::JointRefineOptions options;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const MarkedPair pair = MarkedTrunkPair(seed, 1.0);
+    const auto start = topo::FitJointCentre(pair.tracks[0], pair.tracks[1]);
+    ASSERT_TRUE(start);
+    const topo::JointCentre refined = topo::RefineJointCentre(pair.tracks[0], pair.tracks[1], *start, options);
+    const topo::RigidTrack &a = pair.tracks[0], &b = pair.tracks[1];
+    const auto objective = [&](const Eigen::Vector3d& ca, const Eigen::Vector3d& cb) {
+      double f = ((ca - start->in_a).squaredNorm() + (cb - start->in_b).squaredNorm()) / (options.tie * options.tie);
+      for (size_t t = 0; t < a.poses.size(); ++t) {
+        if (!a.poses[t] || !b.poses[t] || !a.pose_covariance[t] || !b.pose_covariance[t]) continue;
+        const Eigen::Matrix3d ra = a.poses[t]->linear(), rb = b.poses[t]->linear();
+        const Eigen::Matrix3d c = ra * a.pose_covariance[t]->AtPoint(ca) * ra.transpose() +
+                                  rb * b.pose_covariance[t]->AtPoint(cb) * rb.transpose();
+        const Eigen::Vector3d r = *a.poses[t] * ca - *b.poses[t] * cb;
+        const double s = r.dot(c.llt().solve(r));
+        f += std::sqrt(s) <= options.huber ? s : 2.0 * options.huber * std::sqrt(s) - options.huber * options.huber;
+      }
+      return f;
+    };
+    const double at = objective(refined.in_a, refined.in_b);
+    for (int axis = 0; axis < 6; ++axis) {
+      for (const double step : {-0.01, 0.01}) {
+        Eigen::Vector3d ca = refined.in_a, cb = refined.in_b;
+        (axis < 3 ? ca : cb)[axis % 3] += step;
+        EXPECT_GE(objective(ca, cb), at - 1e-12 * at) << "seed " << seed << " axis " << axis << " step " << step;
+      }
+    }
+    // And it is not the start: the refinement moved.
+    EXPECT_GT((refined.in_a - start->in_a).norm() + (refined.in_b - start->in_b).norm(), 0.05) << seed;
+  }
+}
+
 TEST(RefineJointCentre, LeavesNoiselessOrKnownMotionAlone) {
   const MarkedPair exact = MarkedTrunkPair(1, 0.0);
   const auto joint = topo::FitJointCentre(exact.tracks[0], exact.tracks[1]);
