@@ -160,7 +160,7 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   // poses them all.
   std::vector<size_t> spread;
   const size_t frames = segment.frames.size();
-  const size_t stride = options.model_frames > 0 ? std::max<size_t>(1, frames / options.model_frames) : 1;
+  const size_t stride = options.model_frames > 0 ? (frames + options.model_frames - 1) / options.model_frames : 1;
   for (size_t t = 0; t < frames; t += stride) spread.push_back(t);
   std::vector<std::optional<Eigen::Vector3d>> observed;
   for (int round = 0; round <= options.model_rounds; ++round) {
