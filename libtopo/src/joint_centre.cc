@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -265,22 +264,13 @@ std::optional<JointCentre> LocateJoint(const RigidTrack& a, const RigidTrack& b,
 Eigen::MatrixXd RelativeRotationRms(const std::vector<RigidTrack>& tracks, size_t min_frames) {
   const auto n = static_cast<int>(tracks.size());
   Eigen::MatrixXd rotation = Eigen::MatrixXd::Zero(n, n);
-  // RotationRms of the pair's relative rotations, each made as it is needed: no frame lists.
   ForEachPairInParallel(n, [&](int i, int j) {
-    const RigidTrack &a = tracks[i], &b = tracks[j];
-    std::optional<Eigen::Matrix3d> first_inverse;
-    double sum = 0.0;
-    size_t common = 0;
-    for (size_t t = 0; t < std::min(a.poses.size(), b.poses.size()); ++t) {
-      if (!a.poses[t] || !b.poses[t]) continue;
-      const Eigen::Matrix3d q = a.poses[t]->linear().transpose() * b.poses[t]->linear();
-      if (!first_inverse) first_inverse = q.transpose();
-      sum += SquaredAngle(*first_inverse * q);
-      ++common;
+    // Only the relative rotations: the rest of the joint equations is not needed here.
+    std::vector<Eigen::Matrix3d> q;
+    for (size_t t = 0; t < std::min(tracks[i].poses.size(), tracks[j].poses.size()); ++t) {
+      if (tracks[i].poses[t] && tracks[j].poses[t]) q.push_back(tracks[i].poses[t]->linear().transpose() * tracks[j].poses[t]->linear());
     }
-    if (common >= std::max<size_t>(min_frames, 1)) {
-      rotation(i, j) = rotation(j, i) = std::sqrt(sum / static_cast<double>(common));
-    }
+    if (q.size() >= std::max<size_t>(min_frames, 1)) rotation(i, j) = rotation(j, i) = RotationRms(q);
   });
   return rotation;
 }

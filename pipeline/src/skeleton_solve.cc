@@ -418,8 +418,8 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
     if (options.progress) options.progress(what);
   };
   GatherFrames(trials, resolved, segments, solution);
-  const std::string frames_posed = std::to_string(segments.front().points.frames.size()) + " frames";
-  step("fitting " + std::to_string(segments.size()) + " segments' rigid poses over " + frames_posed);
+  step("fitting " + std::to_string(segments.size()) + " segments' rigid poses over " +
+       std::to_string(segments.front().points.frames.size()) + " frames");
   solution.tracks = FitTracks(segments);
   if (RejectTrialsWithoutMotion(solution, min_frames, options.min_rotation)) {
     ThrowUnlessSomeTrialIsUsed(trials, solution);
