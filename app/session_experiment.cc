@@ -71,16 +71,49 @@ TreeScore ScoreTree(const topo::Topology& topology, const NamedEdgeSet& truth) {
   return score;
 }
 
-TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedEdgeSet& truth) {
+TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedEdgeSet& truth,
+                        const NamedEdgeSet& locked) {
   const topo::Topology& topology = solution.topology;
-  TreeScore score = ScoreTree(topology, truth);
+  // Each segment's body: the smallest name among those the locked joints tie it to.
+  std::map<std::string, std::string> body;
+  for (const std::string& s : topology.segments) body[s] = s;
+  for (const auto& e : truth) {
+    for (const std::string& s : e) body.emplace(s, s);
+  }
+  const auto body_of = [&](std::string s) {
+    while (body.at(s) != s) s = body.at(s);
+    return s;
+  };
+  for (const auto& e : locked) {
+    const std::string a = body_of(*e.begin()), b = body_of(*e.rbegin());
+    if (a != b) body[std::max(a, b)] = std::min(a, b);
+  }
+  NamedEdgeSet folded;
+  std::map<std::set<std::string>, std::string> folded_name;  // body pair -> the true edge it stands for
+  const auto name = [](const std::set<std::string>& edge) { return *edge.begin() + "-" + *edge.rbegin(); };
+  for (const auto& e : truth) {
+    const std::set<std::string> pair{body_of(*e.begin()), body_of(*e.rbegin())};
+    if (pair.size() == 2 && folded.insert(pair).second) folded_name[pair] = name(e);
+  }
+  TreeScore score;
+  score.total = folded.size();
+  NamedEdgeSet found;
   for (size_t e = 0; e < topology.edges.size(); ++e) {
-    const bool right = truth.count({topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child]});
+    const std::string& a = topology.segments[topology.edges[e].parent];
+    const std::string& b = topology.segments[topology.edges[e].child];
+    const std::set<std::string> pair{body_of(a), body_of(b)};
+    if (pair.size() < 2) continue;
+    const bool right = folded.count(pair) && found.insert(pair).second;
+    if (!right) score.took.push_back(name({a, b}));
     const bool flagged = !solution.alternatives[e].empty() || solution.undetermined[e] || solution.rigid[e];
     score.silent += !right && !flagged;
     score.flagged_right += right && flagged;
     const double share = solution.alternatives[e].empty() ? 0.0 : solution.alternatives[e].front().share;
     score.evidence.push_back({right, solution.turning[e] / solution.noise_turning[e], share});
+  }
+  score.right = found.size();
+  for (const auto& pair : folded) {
+    if (!found.count(pair)) score.missed.push_back(folded_name[pair]);
   }
   return score;
 }
@@ -216,14 +249,17 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
     }
   }
   if (alone) {
-    for (const pipeline::Trial& trial : trials) {
+    for (size_t k = 0; k < trials.size(); ++k) {
       try {
-        score.alone.push_back(ScoreSolution(pipeline::SolveSkeleton({trial}, map, options), sets.front().truth));
+        const pipeline::SkeletonSolution trial = pipeline::SolveSkeleton({trials[k]}, map, options);
+        score.alone.push_back(ScoreSolution(trial, sets[k].truth));
+        score.alone_folded.push_back(ScoreSolution(trial, sets[k].truth, sets[k].locked));
       } catch (const pipeline::SolveError&) {
         TreeScore none;
-        none.total = sets.front().truth.size();
+        none.total = sets[k].truth.size();
         none.missed = {"(no tree: too little motion)"};
-        score.alone.push_back(std::move(none));
+        score.alone.push_back(none);
+        score.alone_folded.push_back(std::move(none));
       }
     }
   }

@@ -43,7 +43,13 @@ struct TreeScore {
 };
 TreeScore ScoreTree(const topo::Topology& topology, const NamedEdgeSet& truth);
 // The same, and how the solution's flags (alternatives, undetermined) fall on right and wrong edges.
-TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedEdgeSet& truth);
+// With `locked` (edges of `truth` the recording holds still), the truth as issue #12 counts it:
+// each locked joint's segments folded into one body. A tree edge inside a body is then neither
+// right nor wrong (no motion can say which of its members joins which), and one between two
+// bodies is right where the folded truth joins them (once: a second edge between the same two
+// bodies is wrong).
+TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedEdgeSet& truth,
+                        const NamedEdgeSet& locked = {});
 
 // The adjusted Rand index (Hubert & Arabie 1985) of two labellings of the same items: 1 when they
 // group alike, about 0 for chance.
@@ -63,6 +69,7 @@ struct SessionScore {
   std::optional<FoundSegmentsScore> segments;  // with the segments found from the motion
   TreeScore session;              // the session's tree
   std::vector<TreeScore> alone;   // each trial solved alone (empty unless asked)
+  std::vector<TreeScore> alone_folded;  // the same against the truth with its locked joints folded
   // Per true joint (by child segment), one entry a used trial: the rms over the trial's frames of
   // the distance between the joint of its BVH (the session skeleton's forward kinematics) and the
   // clip's own joint, mm; and for hinges, the rms of that error's part along the hinge axis.

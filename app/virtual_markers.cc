@@ -77,6 +77,32 @@ VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMa
   return set;
 }
 
+namespace {
+
+// The edges of `truth` whose two joints never move against each other in the clip, with the
+// tolerances topo::PrepareKnownMotion merges a locked joint by (its defaults).
+std::set<std::set<std::string>> LockedJoints(const mocap::Skeleton& clip, const std::set<std::set<std::string>>& truth) {
+  const std::vector<topo::KnownBody> bodies = pipeline::KnownBodies(clip);
+  std::map<std::string, const topo::KnownBody*> by_name;
+  for (const auto& b : bodies) by_name[b.name] = &b;
+  std::set<std::set<std::string>> locked;
+  for (const auto& edge : truth) {
+    const auto a = by_name.find(*edge.begin()), b = by_name.find(*edge.rbegin());
+    if (a == by_name.end() || b == by_name.end() || a->second->poses.empty()) continue;
+    const auto relative = [&](size_t t) { return a->second->poses[t].inverse() * b->second->poses[t]; };
+    const Eigen::Isometry3d first_inverse = relative(0).inverse();
+    bool still = true;
+    for (size_t t = 1; still && t < a->second->poses.size(); ++t) {
+      const Eigen::Isometry3d motion = first_inverse * relative(t);
+      still = Eigen::AngleAxisd(motion.linear()).angle() <= 1e-4 && motion.translation().norm() <= 1e-3;
+    }
+    if (still) locked.insert(edge);
+  }
+  return locked;
+}
+
+}  // namespace
+
 std::vector<VirtualMarkerSet> MakeVirtualSession(const std::vector<mocap::Skeleton>& clips,
                                                  const VirtualMarkerOptions& options, std::uint64_t seed) {
   if (clips.empty()) return {};
@@ -99,6 +125,7 @@ std::vector<VirtualMarkerSet> MakeVirtualSession(const std::vector<mocap::Skelet
     VirtualMarkerSet trial;
     trial.map = all.map;
     trial.truth = all.truth;
+    trial.locked = LockedJoints(clip, all.truth);
     trial.mm_per_unit = all.mm_per_unit;
     trial.recording = all.recording;
     trial.recording.rate = clip.frame_time > 0 ? 1.0 / clip.frame_time : 0.0;

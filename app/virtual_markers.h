@@ -33,6 +33,9 @@ struct VirtualMarkerSet {
   mocap::MarkerRecording recording;  // millimetres
   mocap::SegmentMap map;             // segment -> its markers
   std::set<std::set<std::string>> truth;  // the clip's own tree, as undirected edges
+  // Of `truth`, the joints this recording holds still (a session trial's standing legs): its two
+  // segments are one rigid body there, which no motion can part (issue #12 counts them so).
+  std::set<std::set<std::string>> locked;
   // Each segment but the root, by name: its parent and where their joint is in each frame, mm.
   struct Joint {
     std::string parent;
@@ -50,7 +53,7 @@ VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMa
 // A session of trials on one body: the clips (one subject, the same hierarchy and offsets) are
 // taken as one recording for the segments (a joint is merged only where it is locked in every
 // clip) and the marker placement, then split again: one set a clip, the same markers on each,
-// the noise of each drawn apart. Throws std::invalid_argument for clips of different hierarchies.
+// the noise of each drawn apart, and each clip's own locked joints in `locked`. Throws std::invalid_argument for clips of different hierarchies.
 std::vector<VirtualMarkerSet> MakeVirtualSession(const std::vector<mocap::Skeleton>& clips,
                                                  const VirtualMarkerOptions& options, std::uint64_t seed);
 

@@ -114,6 +114,29 @@ double Percentile(std::vector<double> values, double q) {
   return values[std::min(values.size() - 1, static_cast<size_t>(q * static_cast<double>(values.size())))];
 }
 
+// The trees of trials solved alone, added up.
+struct AloneTally {
+  int exact = 0, trials = 0;
+  size_t edges = 0, right = 0, silent = 0, flagged_right = 0;
+  void Add(const TreeScore& t) {
+    exact += t.Exact();
+    ++trials;
+    edges += t.total;
+    right += t.right;
+    silent += t.silent;
+    flagged_right += t.flagged_right;
+  }
+  std::string Line() const {
+    return "exact " + std::to_string(exact) + " / " + std::to_string(trials) + ", edges " + std::to_string(right) + " / " +
+           std::to_string(edges) + "; silent errors " + std::to_string(silent) + " of " + std::to_string(edges) +
+           " edges, right edges flagged " + std::to_string(flagged_right) + " of " + std::to_string(right);
+  }
+  nlohmann::json Json() const {
+    return {{"exact", exact}, {"trials", trials}, {"edges_total", edges}, {"edges_right", right},
+            {"silent_errors", silent}, {"right_flagged", flagged_right}};
+  }
+};
+
 // Several clips: each seed is one session of them, one marker placement on all.
 int RunVirtualSession(const VirtualArgs& args) {
   std::vector<TrialSpec> specs;
@@ -136,8 +159,9 @@ int RunVirtualSession(const VirtualArgs& args) {
   pipeline::SkeletonSolveOptions options;
   options.weights = args.weights == "mi" ? pipeline::EdgeWeights::kMi : pipeline::EdgeWeights::kJoint;
   options.join_rigid_groups = args.join_rigid_groups;
-  int exact = 0, alone_exact = 0, alone_total = 0;
-  size_t silent = 0, flagged_right = 0, alone_silent = 0, alone_flagged_right = 0, alone_edges = 0, alone_right = 0;
+  int exact = 0;
+  size_t silent = 0, flagged_right = 0;
+  AloneTally alone_tally, folded_tally;
   size_t edges_right = 0, edges_total = 0;
   std::map<std::string, int> missed_count;
   std::map<std::string, std::vector<double>> joint_errors, hinge_axial;
@@ -186,14 +210,10 @@ int RunVirtualSession(const VirtualArgs& args) {
     flagged_right += score.session.flagged_right;
     for (const TreeScore& t : score.alone) {
       add_evidence(t, true);
-      alone_silent += t.silent;
-      alone_flagged_right += t.flagged_right;
-      alone_edges += t.total;
-      alone_right += t.right;
-      alone_exact += t.Exact();
-      ++alone_total;
+      alone_tally.Add(t);
       alone.push_back(t.right);
     }
+    for (const TreeScore& t : score.alone_folded) folded_tally.Add(t);
     for (const auto& [joint, errors] : score.joint_error_mm) {
       joint_errors[joint].insert(joint_errors[joint].end(), errors.begin(), errors.end());
     }
@@ -236,9 +256,9 @@ int RunVirtualSession(const VirtualArgs& args) {
   std::cout << "session trees: silent errors (wrong edges without alternatives, neither undetermined nor rigid) " << silent
             << " of " << edges_total << " edges; right edges flagged " << flagged_right << " of " << edges_right << "\n";
   if (args.alone) {
-    std::cout << "trials alone: exact " << alone_exact << " / " << alone_total << ", edges " << alone_right << " / "
-              << alone_edges << "; silent errors " << alone_silent << " of " << alone_edges << " edges, right edges flagged "
-              << alone_flagged_right << " of " << alone_right << "\n";
+    std::cout << "trials alone: " << alone_tally.Line() << "\n"
+              << "trials alone, each trial's locked joints folded into one body (issue #12's count): "
+              << folded_tally.Line() << "\n";
   }
   if (!missed_count.empty()) {
     std::cout << "missed:";
@@ -262,10 +282,11 @@ int RunVirtualSession(const VirtualArgs& args) {
                                    {"sessions", args.seeds}, {"first_seed", args.first_seed},
                                    {"exact_trees", exact},  {"edges_right", edges_right},
                                    {"edges_total", edges_total}, {"missed", missed_count},
-                                   {"alone_exact", alone_exact}, {"alone_total", alone_total},
+                                   {"alone_exact", alone_tally.exact}, {"alone_total", alone_tally.trials},
                                    {"silent_errors", silent}, {"right_flagged", flagged_right},
-                                   {"alone_edges_total", alone_edges}, {"alone_edges_right", alone_right},
-                                   {"alone_silent_errors", alone_silent}, {"alone_right_flagged", alone_flagged_right},
+                                   {"alone_edges_total", alone_tally.edges}, {"alone_edges_right", alone_tally.right},
+                                   {"alone_silent_errors", alone_tally.silent}, {"alone_right_flagged", alone_tally.flagged_right},
+                                   {"alone_folded", folded_tally.Json()},
                                    {"joint_error_mm", {{"median", Percentile(all_errors, 0.5)},
                                                        {"p90", Percentile(all_errors, 0.9)},
                                                        {"per_joint", per_joint}}},

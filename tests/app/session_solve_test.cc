@@ -332,3 +332,74 @@ TEST(TreeEvidence, AClearTreeHasNoAlternatives) {
 
 }  // namespace
 }  // namespace app
+
+namespace app {
+namespace {
+
+// A solution of the given tree over segments A-D, no edge flagged but those named.
+pipeline::SkeletonSolution TreeOf(const std::vector<std::pair<int, int>>& edges, const std::set<size_t>& undetermined = {}) {
+  pipeline::SkeletonSolution solution;
+  solution.topology.segments = {"A", "B", "C", "D"};
+  for (const auto& [parent, child] : edges) solution.topology.edges.push_back({parent, child, 1.0});
+  const size_t n = edges.size();
+  solution.alternatives.assign(n, {});
+  solution.turning.assign(n, 1.0);
+  solution.noise_turning.assign(n, 1.0);
+  solution.rigid.assign(n, false);
+  solution.undetermined.assign(n, false);
+  for (const size_t e : undetermined) solution.undetermined[e] = true;
+  return solution;
+}
+
+// Issue #12's count: a locked joint's two segments are one body, an edge inside it counts for
+// nothing, an edge to the body from its true neighbour is right whichever member it reaches.
+TEST(TreeScoring, LockedJointsFoldIntoOneBody) {
+  const NamedEdgeSet truth{{"A", "B"}, {"B", "C"}, {"C", "D"}};
+  // B-D for B-C: wrong as it stands, right with C-D locked (and the flagged C-D inside the body
+  // counts neither as a right edge flagged nor as an edge).
+  const pipeline::SkeletonSolution reached = TreeOf({{0, 1}, {1, 3}, {3, 2}}, {2});
+  const TreeScore plain = ScoreSolution(reached, truth);
+  EXPECT_EQ(plain.right, 2u);
+  EXPECT_EQ(plain.silent, 1u);
+  EXPECT_FALSE(plain.Exact());
+  const TreeScore folded = ScoreSolution(reached, truth, {{"C", "D"}});
+  EXPECT_EQ(folded.total, 2u);
+  EXPECT_EQ(folded.right, 2u);
+  EXPECT_EQ(folded.silent, 0u);
+  EXPECT_EQ(folded.flagged_right, 0u);
+  EXPECT_EQ(folded.evidence.size(), 2u);
+  EXPECT_TRUE(folded.Exact());
+  // Two edges from B into the body: one stands for the true joint, the other is wrong.
+  const TreeScore twice = ScoreSolution(TreeOf({{0, 1}, {1, 2}, {1, 3}}), truth, {{"C", "D"}});
+  EXPECT_EQ(twice.right, 2u);
+  EXPECT_EQ(twice.took.size(), 1u);
+  EXPECT_EQ(twice.silent, 1u);
+  EXPECT_FALSE(twice.Exact());
+  // A truth edge never found is missed under its own name.
+  const TreeScore missing = ScoreSolution(TreeOf({{0, 2}, {2, 3}, {2, 1}}), truth, {{"C", "D"}});
+  EXPECT_EQ(missing.right, 1u);
+  ASSERT_EQ(missing.missed.size(), 1u);
+  EXPECT_EQ(missing.missed.front(), "A-B");
+}
+
+// The synthetic session's standing trials hold the legs: their joints are the trial's locked
+// ones, and the trial that moves every joint has none.
+TEST(TreeScoring, EachTrialKnowsItsLockedJoints) {
+  const SyntheticSession session = MakeSyntheticSession(1);
+  for (const auto& t : session.trials) {
+    size_t legs = 0;
+    for (const auto& edge : t.markers.locked) {
+      ASSERT_TRUE(t.markers.truth.count(edge));
+      legs += std::any_of(edge.begin(), edge.end(), [](const std::string& s) { return s.find("Shank") != std::string::npos; });
+    }
+    if (t.name == "rom") {
+      EXPECT_TRUE(t.markers.locked.empty()) << t.name;
+    }
+    if (t.name == "reach" || t.name == "wave") {
+      EXPECT_GE(legs, 2u) << t.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace app
