@@ -102,14 +102,19 @@ TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedE
     const std::string& a = topology.segments[topology.edges[e].parent];
     const std::string& b = topology.segments[topology.edges[e].child];
     const std::set<std::string> pair{body_of(a), body_of(b)};
-    if (pair.size() < 2) continue;
+    if (pair.size() < 2) {
+      score.evidence.push_back({false, solution.turning[e] / solution.noise_turning[e], 0.0, solution.undetermined[e],
+                                solution.rigid[e], true});
+      continue;
+    }
     const bool right = folded.count(pair) && found.insert(pair).second;
     if (!right) score.took.push_back(name({a, b}));
     const bool flagged = !solution.alternatives[e].empty() || solution.undetermined[e] || solution.rigid[e];
     score.silent += !right && !flagged;
     score.flagged_right += right && flagged;
     const double share = solution.alternatives[e].empty() ? 0.0 : solution.alternatives[e].front().share;
-    score.evidence.push_back({right, solution.turning[e] / solution.noise_turning[e], share});
+    score.evidence.push_back({right, solution.turning[e] / solution.noise_turning[e], share, solution.undetermined[e],
+                              solution.rigid[e]});
   }
   score.right = found.size();
   for (const auto& pair : folded) {

@@ -37,6 +37,8 @@ struct TreeScore {
   struct Evidence {
     bool right;
     double turning_over_noise, best_share;
+    bool undetermined, rigid;
+    bool inside = false;  // inside a body of locked joints: neither right nor wrong, not counted
   };
   std::vector<Evidence> evidence;
   bool Exact() const { return right == total && took.empty(); }

@@ -203,17 +203,22 @@ int RunVirtualSession(const VirtualArgs& args) {
     for (const auto& e : score.session.missed) ++missed_count[e];
     nlohmann::json alone = nlohmann::json::array(), evidence = nlohmann::json::array();
     const auto add_evidence = [&](const TreeScore& t, bool alone_trial) {
-      for (const auto& e : t.evidence) evidence.push_back({alone_trial, e.right, e.turning_over_noise, e.best_share});
+      for (const auto& e : t.evidence) {
+        evidence.push_back({alone_trial, e.right, e.turning_over_noise, e.best_share, e.undetermined, e.rigid, e.inside});
+      }
     };
     add_evidence(score.session, false);
     silent += score.session.silent;
     flagged_right += score.session.flagged_right;
     for (const TreeScore& t : score.alone) {
-      add_evidence(t, true);
       alone_tally.Add(t);
       alone.push_back(t.right);
     }
-    for (const TreeScore& t : score.alone_folded) folded_tally.Add(t);
+    // The trials' evidence as issue #12 counts them (their locked joints folded).
+    for (const TreeScore& t : score.alone_folded) {
+      add_evidence(t, true);
+      folded_tally.Add(t);
+    }
     for (const auto& [joint, errors] : score.joint_error_mm) {
       joint_errors[joint].insert(joint_errors[joint].end(), errors.begin(), errors.end());
     }
@@ -225,7 +230,8 @@ int RunVirtualSession(const VirtualArgs& args) {
                  score.session.took.empty() ? "" : "; took " + Join(score.session.took));
     per_seed.push_back({{"seed", args.first_seed + seed - 1}, {"segments", segments_json}, {"edges_right", score.session.right},
                         {"missed", score.session.missed}, {"took", score.session.took}, {"alone_edges_right", alone},
-                        // [alone, right, turning / noise, best alternative's share] a tree edge
+                        // [alone, right, turning / noise, best alternative's share, undetermined, rigid,
+                        // inside a body of locked joints] a tree edge; a trial's, its locked joints folded
                         {"edge_evidence", evidence}});
   }
   std::vector<double> all_errors;
@@ -249,8 +255,8 @@ int RunVirtualSession(const VirtualArgs& args) {
               << " by the rigidity test, " << eigengap_right << " / " << args.seeds << " by the eigengap\n";
     for (const auto& [segment, turnings] : unfound) {
       std::cout << "  " << segment << " not found in " << turnings.size() << " sessions; its joint turns (true map) "
-                << Percentile(turnings, 0.5) << " times what noise alone turns it (median; 2 is where an edge is "
-                   "undetermined)\n";
+                << Percentile(turnings, 0.5) << " times what noise alone turns it (median; below "
+                << options.undetermined_sigmas << " an edge is undetermined)\n";
     }
   }
   std::cout << "session trees: silent errors (wrong edges without alternatives, neither undetermined nor rigid) " << silent

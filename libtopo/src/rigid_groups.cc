@@ -6,6 +6,7 @@
 #include <optional>
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 #include "pairwise.h"
 
@@ -40,37 +41,55 @@ RelativeStillness MeasureStillness(const std::vector<RigidTrack>& tracks, size_t
   ForEachPairInParallel(n, [&](int i, int j) {
     const RigidTrack& a = tracks[i];
     const RigidTrack& b = tracks[j];
-    std::optional<Eigen::Matrix3d> q0_inverse;
-    Eigen::Vector3d x0 = Eigen::Vector3d::Zero();
-    double angle_sq = 0.0, shift_sq = 0.0, noise_sq = 0.0;
-    size_t frames = 0, noise_frames = 0;
-    for (size_t t = 0; t < std::min(a.poses.size(), b.poses.size()); ++t) {
-      if (!a.poses[t] || !b.poses[t]) continue;
+    const size_t end = std::min(a.poses.size(), b.poses.size());
+    // Q_t = R_aᵀ R_b and x_t = R_aᵀ (t_b - t_a) of a common frame.
+    const auto relative = [&](size_t t) {
       const Eigen::Matrix3d ra_t = a.poses[t]->linear().transpose();
-      const Eigen::Matrix3d q = ra_t * b.poses[t]->linear();
-      const Eigen::Vector3d x = ra_t * (b.poses[t]->translation() - a.poses[t]->translation());
-      if (!q0_inverse) {
-        q0_inverse = q.transpose();
-        x0 = x;
-      }
-      const double angle = Eigen::AngleAxisd(*q0_inverse * q).angle();
-      angle_sq += angle * angle;
-      shift_sq += (x - x0).squaredNorm();
+      return std::make_pair(Eigen::Matrix3d(ra_t * b.poses[t]->linear()),
+                            Eigen::Vector3d(ra_t * (b.poses[t]->translation() - a.poses[t]->translation())));
+    };
+    // The means first: the chordal mean rotation (the rotation nearest the mean of the Q_t) and
+    // the mean x_t.
+    Eigen::Matrix3d q_sum = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d x_mean = Eigen::Vector3d::Zero();
+    size_t frames = 0;
+    for (size_t t = 0; t < end; ++t) {
+      if (!a.poses[t] || !b.poses[t]) continue;
+      const auto [q, x] = relative(t);
+      q_sum += q;
+      x_mean += x;
       ++frames;
+    }
+    s.noise_turning(i, j) = s.noise_turning(j, i) = std::sqrt(rotation_noise[i] + rotation_noise[j]);
+    if (frames < std::max<size_t>(min_frames, 1)) return;
+    x_mean /= static_cast<double>(frames);
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(q_sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d mean_inverse = svd.matrixV() * svd.matrixU().transpose();
+    if (mean_inverse.determinant() < 0.0) {
+      Eigen::Matrix3d v = svd.matrixV();
+      v.col(2) = -v.col(2);
+      mean_inverse = v * svd.matrixU().transpose();
+    }
+    double angle_sq = 0.0, shift_sq = 0.0, noise_sq = 0.0;
+    size_t noise_frames = 0;
+    for (size_t t = 0; t < end; ++t) {
+      if (!a.poses[t] || !b.poses[t]) continue;
+      const auto [q, x] = relative(t);
+      const double angle = Eigen::AngleAxisd(mean_inverse * q).angle();
+      angle_sq += angle * angle;
+      shift_sq += (x - x_mean).squaredNorm();
       const auto ca = CovarianceAt(a, t), cb = CovarianceAt(b, t);
       if (ca && cb) {
         noise_sq += ca->AtPoint(x).trace() + cb->AtPoint(Eigen::Vector3d::Zero().eval()).trace();
         ++noise_frames;
       }
     }
-    s.noise_turning(i, j) = s.noise_turning(j, i) = std::sqrt(2.0 * (rotation_noise[i] + rotation_noise[j]));
-    if (frames < std::max<size_t>(min_frames, 1)) return;
     s.frames(i, j) = s.frames(j, i) = static_cast<int>(frames);
     const auto f = static_cast<double>(frames);
     s.turning(i, j) = s.turning(j, i) = std::sqrt(angle_sq / f);
     s.shift(i, j) = s.shift(j, i) = std::sqrt(shift_sq / f);
     if (noise_frames > 0) {
-      s.noise_shift(i, j) = s.noise_shift(j, i) = std::sqrt(2.0 * noise_sq / static_cast<double>(noise_frames));
+      s.noise_shift(i, j) = s.noise_shift(j, i) = std::sqrt(noise_sq / static_cast<double>(noise_frames));
     }
   });
   return s;

@@ -367,7 +367,7 @@ TEST(TreeScoring, LockedJointsFoldIntoOneBody) {
   EXPECT_EQ(folded.right, 2u);
   EXPECT_EQ(folded.silent, 0u);
   EXPECT_EQ(folded.flagged_right, 0u);
-  EXPECT_EQ(folded.evidence.size(), 2u);
+  EXPECT_EQ(std::count_if(folded.evidence.begin(), folded.evidence.end(), [](const auto& e) { return !e.inside; }), 2);
   EXPECT_TRUE(folded.Exact());
   // Two edges from B into the body: one stands for the true joint, the other is wrong.
   const TreeScore twice = ScoreSolution(TreeOf({{0, 1}, {1, 2}, {1, 3}}), truth, {{"C", "D"}});

@@ -106,6 +106,21 @@ TEST(RigidGroups, TheNoiseFiguresFollowTheMarkerNoise) {
   EXPECT_NEAR(loud.noise_turning(0, 1) / quiet.noise_turning(0, 1), 3.0, 0.5);
 }
 
+// About the mean relative pose, a still pair's motion is its noise in every recording: measured
+// away from the first frame instead, that one frame's own error moved the figure by a factor of
+// up to 1.4 either way, and a threshold had to sit far above 1 to hold every still pair.
+TEST(RigidGroups, AStillPairMovesAsItsNoiseWhateverItsFirstFrame) {
+  for (const double noise : {1.0, 3.0}) {
+    int close = 0;
+    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+      const auto s = topo::MeasureStillness(LockedSwingingAndSliding(seed, noise), 30);
+      const double turning = s.turning(0, 1) / s.noise_turning(0, 1), shift = s.shift(0, 1) / s.noise_shift(0, 1);
+      close += turning > 0.85 && turning < 1.15 && shift > 0.85 && shift < 1.15;
+    }
+    EXPECT_GE(close, 38) << noise << " mm, of 40";
+  }
+}
+
 TEST(RigidGroups, PairsWithTooFewCommonFramesAreNeverStill) {
   auto tracks = LockedSwingingAndSliding(3, 1.0);
   for (size_t t = 20; t < tracks[1].poses.size(); ++t) tracks[1].poses[t].reset();

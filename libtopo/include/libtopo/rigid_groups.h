@@ -14,16 +14,19 @@ namespace topo {
 
 // Per pair of segments, symmetric, over the frames both are posed in (0 where fewer than
 // min_frames, but for noise_turning, which is the segments' own): how far they move against each
-// other away from the first common frame, and how far the poses' predicted noise
+// other about their mean relative pose, and how far the poses' predicted noise
 // (RigidTrack::pose_covariance) alone would move them. A pair never posed together thus turns 0
-// against a noise that is not: it shows no joint.
+// against a noise that is not: it shows no joint. About the mean, not away from the first common
+// frame: that frame's own noise entered every frame's figure, so that a still pair's rms over
+// its noise's ranged from 0.76 to 1.41 (10th to 95th percentile, the virtual-marker trials'
+// locked joints) as that one frame's error fell.
 struct RelativeStillness {
-  // rms angle of Q_0^T Q_t, Q_t = R_a^T R_b (rad), and of its noise: a relative rotation away
-  // from the first frame carries both frames' pose noise, E|dθ|² = 2 (tr P_a + tr P_b), with each
-  // segment's tr P averaged over its posed frames.
+  // rms angle of Q̄ᵀ Q_t, Q_t = R_aᵀ R_b (rad), Q̄ the rotation nearest the mean of the Q_t, and
+  // of its noise: a relative rotation carries two poses' noise, E|dθ|² = tr P_a + tr P_b, with
+  // each segment's tr P averaged over its posed frames.
   Eigen::MatrixXd turning, noise_turning;
-  // rms distance of x_t = R_a^T (t_b - t_a) (b's origin in a's frame, a the lower index) from
-  // x_0 (mm), and of its noise: E|x_t - x_0|² = 2 mean_t (tr C_a,t(x_t) + tr C_b,t(0)), C the
+  // rms distance of x_t = R_aᵀ (t_b - t_a) (b's origin in a's frame, a the lower index) from
+  // its mean (mm), and of its noise: E|x_t - x̄|² = mean_t (tr C_a,t(x_t) + tr C_b,t(0)), C the
   // covariance of where a frame's pose puts a point (PoseCovariance::AtPoint).
   Eigen::MatrixXd shift, noise_shift;
   Eigen::MatrixXi frames;  // the common frames measured over (0 where fewer than min_frames)

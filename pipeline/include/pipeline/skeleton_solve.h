@@ -64,13 +64,15 @@ struct SkeletonSolveOptions {
   // the weights (replicas 0: none are looked for).
   topo::BootstrapOptions bootstrap;
   double alternative_share = 0.1;
-  // A tree edge whose pair turns (rms) less than this many times the turning the poses' predicted
-  // noise alone gives is undetermined: the data do not show a joint there at all. Measured on the
-  // virtual-marker sessions' trials alone (seeds 1-10, 4 markers, 1 and 3 mm): 2 leaves 0.9-1.0 %
-  // of the edges wrong and unflagged, and flags 37 % (1 mm) to 60 % (3 mm) of the right ones; 1.5
-  // leaves 1.2-1.4 % silent, 3 flags 47-75 %. Bootstrap alternatives alone catch a third of the
-  // wrong edges: they see the weights' spread, not the bias between pairs' noise floors.
-  double undetermined_sigmas = 2.0;
+  // A tree edge whose pair turns (rms, about its mean relative rotation) less than this many
+  // times the turning the poses' predicted noise alone gives is undetermined: the data do not
+  // show a joint there at all. Chosen on the virtual-marker sessions' trials alone (seeds 1-10, 4
+  // markers, each trial's locked joints folded as issue #12 counts): the least value that keeps
+  // the wrong edges left unflagged within 1 % of the edges at 1 mm and 2 % at 3 mm. 1.3 leaves
+  // 1.1 % at 1 mm; 1.4 leaves 0.9 % and 1.7 %, and flags 11 % and 33 % of the right edges; 2
+  // flags 21 % and 47 %. The locked joints' own pairs turn 0.92-1.17 times their noise (10th to
+  // 95th percentile at 1 mm, 1.27 at the 95th at 3 mm): about 1 % of them exceed 1.4.
+  double undetermined_sigmas = 1.4;
   // Segments no pair of which moves against each other beyond the same multiple of the noise
   // (turning and shift, in every trial and over all of them: topo::RigidGroups) are one rigid body
   // in these trials: reported, the tree edges between them marked `rigid`, and (with fit_motion)
