@@ -90,7 +90,7 @@ void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
                    solution.turning[e] * 180.0 / M_PI);
     }
     if (solution.alternatives[e].empty()) continue;
-    spdlog::warn("edge {} -> {} is not decided by the data: in resampled frames these weigh as much: {}",
+    spdlog::warn("edge {} -> {} is not decided by the data: these could replace it: {}",
                  topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child],
                  AlternativesText(topology, solution.alternatives[e]));
   }

@@ -46,19 +46,22 @@ std::optional<int> FindRoot(const std::vector<std::string>& names, const std::st
 std::vector<size_t> ShownFrames(size_t frames) { return {0, frames / 2, frames - 1}; }
 
 // What the data cannot decide: each tree edge's replacements that weigh as much in `replicas`
-// (resamplings of the frames) go into the edge's "alternatives", and into a warning. True for
-// the edges that have some.
+// (resamplings of the frames), and with `exact` (known motion) those that are exact joints as
+// the edge is, go into the edge's "alternatives", and into a warning. True for the edges that
+// have some.
 std::vector<bool> AddAlternatives(const topo::Topology& topology, const std::vector<Eigen::MatrixXd>& replicas,
-                                  nlohmann::json& json) {
+                                  nlohmann::json& json,
+                                  const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>* exact = nullptr) {
   std::vector<topo::UndirectedEdge> tree;
   for (const auto& e : topology.edges) tree.emplace_back(e.parent, e.child);
-  const auto alternatives = topo::EdgeAlternatives(topology.mi, tree, replicas);
+  auto alternatives = topo::EdgeAlternatives(topology.mi, tree, replicas);
+  if (exact) topo::AddExactJointAlternatives(topology.mi, tree, *exact, alternatives);
   std::vector<bool> flagged(tree.size(), false);
   for (size_t e = 0; e < tree.size(); ++e) {
     json["edges"][e]["alternatives"] = AlternativesJson(topology, e, alternatives[e]);
     if (alternatives[e].empty()) continue;
     flagged[e] = true;
-    spdlog::warn("edge {} -> {} is not decided by the data: in resampled frames these weigh as much: {}",
+    spdlog::warn("edge {} -> {} is not decided by the data: these could replace it: {}",
                  topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child],
                  AlternativesText(topology, alternatives[e]));
   }
@@ -127,17 +130,16 @@ int RunBvhTopology(const TopologyArgs& args) {
   json["weights"] = args.weights;
   if (args.weights == "mi") json["mi_method"] = args.rigid_mi.method;
   json["notes"] = bodies.notes;
-  std::vector<bool> flagged(topology.edges.size(), false);
+  std::vector<Eigen::MatrixXd> replicas;
   if (args.replicas > 0) {
     spdlog::info("{} {} of the frames for each edge's alternatives", args.replicas,
                  args.weights == "mi" ? "half-samples" : "bootstrap replicas");
-    flagged = AddAlternatives(
-        topology,
-        args.weights == "mi"
-            ? topo::HalfSampleRigidMutualInformation(bodies.tracks, ToRigidMiOptions(args.rigid_mi), Resamples(args))
-            : topo::BootstrapJointWeights(bodies.tracks, {}, {}, Resamples(args, "bootstrap replica")),
-        json);
+    replicas = args.weights == "mi"
+                   ? topo::HalfSampleRigidMutualInformation(bodies.tracks, ToRigidMiOptions(args.rigid_mi), Resamples(args))
+                   : topo::BootstrapJointWeights(bodies.tracks, {}, {}, Resamples(args, "bootstrap replica"));
   }
+  const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> exact = topo::ExactJoints(bodies.tracks);
+  const std::vector<bool> flagged = AddAlternatives(topology, replicas, json, &exact);
   // Seen from the front (BVH's x and y): bone ends as markers, segment origins as joints.
   std::vector<StickFrame> frames;
   for (const size_t t : ShownFrames(skeleton.num_frames)) {

@@ -41,6 +41,7 @@ nlohmann::json AlternativesJson(const topo::Topology& topology, size_t e,
     const int child = below[alt.a] ? alt.a : alt.b, parent = below[alt.a] ? alt.b : alt.a;
     list.push_back({{"parent", topology.segments[parent]}, {"child", topology.segments[child]},
                     {"weight", alt.weight}, {"share", alt.share}});
+    if (alt.exact_joint) list.back()["exact_joint"] = true;
   }
   return list;
 }
@@ -49,7 +50,10 @@ std::string AlternativesText(const topo::Topology& topology, const std::vector<t
   std::string names;
   for (const auto& alt : alternatives) {
     names += (names.empty() ? "" : ", ") + topology.segments[alt.a] + "-" + topology.segments[alt.b] + " (" +
-             std::to_string(static_cast<int>(std::lround(100 * alt.share))) + " %)";
+             (alt.exact_joint ? "an exact joint as well"
+                              : "weighs as much in " + std::to_string(static_cast<int>(std::lround(100 * alt.share))) +
+                                    " % of resampled frames") +
+             ")";
   }
   return names;
 }

@@ -106,4 +106,25 @@ std::vector<std::vector<EdgeAlternative>> EdgeAlternatives(const Eigen::MatrixXd
   return alternatives;
 }
 
+void AddExactJointAlternatives(const Eigen::MatrixXd& weights, const std::vector<UndirectedEdge>& tree,
+                               const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& exact,
+                               std::vector<std::vector<EdgeAlternative>>& alternatives) {
+  const std::vector<std::vector<UndirectedEdge>> replacements = ReplacementEdges(static_cast<int>(weights.rows()), tree);
+  alternatives.resize(tree.size());
+  for (size_t e = 0; e < tree.size(); ++e) {
+    if (!exact(tree[e].first, tree[e].second)) continue;
+    for (const auto& [a, b] : replacements[e]) {
+      if (!exact(a, b)) continue;
+      const auto listed = std::find_if(alternatives[e].begin(), alternatives[e].end(), [&](const EdgeAlternative& x) {
+        return std::minmax(x.a, x.b) == std::minmax(a, b);
+      });
+      if (listed != alternatives[e].end()) {
+        listed->exact_joint = true;
+      } else {
+        alternatives[e].push_back({a, b, weights(a, b), 0.0, true});
+      }
+    }
+  }
+}
+
 }  // namespace topo

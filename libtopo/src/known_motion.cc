@@ -1,5 +1,8 @@
 #include "libtopo/known_motion.h"
 
+#include "libtopo/joint_centre.h"
+#include "pairwise.h"
+
 #include <cmath>
 
 namespace topo {
@@ -78,6 +81,17 @@ PreparedBodies PrepareKnownMotion(const std::vector<KnownBody>& bodies, double a
     prepared.file_parent.push_back(p >= 0 ? group_of[p] : -1);
   }
   return prepared;
+}
+
+Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> ExactJoints(const std::vector<RigidTrack>& tracks,
+                                                                double angle_tolerance, double length_tolerance) {
+  const auto n = static_cast<int>(tracks.size());
+  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> exact = Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(n, n, false);
+  ForEachPairInParallel(n, [&](int i, int j) {
+    const std::optional<JointCentre> joint = FitJointCentre(tracks[i], tracks[j]);
+    exact(i, j) = exact(j, i) = joint && joint->rotation_rms > angle_tolerance && joint->rms <= length_tolerance;
+  });
+  return exact;
 }
 
 }  // namespace topo

@@ -1,6 +1,7 @@
 // The mocaptopo command line, run as a user would run it.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -591,18 +592,45 @@ std::optional<std::set<std::set<std::string>>> AlternativesOf(const nlohmann::js
 }
 
 // 01_01.bvh's known motion cannot tell the left hand's joint to the upper arm from the true one
-// to the forearm: the report lists the true edge as the wrong one's alternative. (Its other
-// wrong edge, RightFingerBase-RThumb, stays silent: docs/method.md.)
+// to the forearm, nor the right thumb's to the finger base from the true one to the hand: each
+// pair turns about a point fixed in both, exactly. The report lists the true edge among each
+// wrong edge's alternatives: by the half-samples, or as an exact joint as well.
 TEST(CliTopology, BvhWrongEdgeListsTheTrueEdgeAmongItsAlternatives) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;
   const CliRun run = Cli("topology " + (shared / "samples/cmu/01_01.bvh").string() + " --replicas 10 --json " +
                          dir.File("t.json"));
   ASSERT_EQ(run.exit_code, 0) << run.out;
-  const auto alternatives = AlternativesOf(ReadJson(dir.File("t.json")), "LeftArm", "LeftHand");
-  ASSERT_TRUE(alternatives) << "the miss this test pins is gone: " << run.out;
-  EXPECT_TRUE(alternatives->count({"LeftArm", "LeftForeArm"})) << run.out;
-  EXPECT_NE(run.out.find("edge LeftArm -> LeftHand is not decided by the data"), std::string::npos) << run.out;
+  const nlohmann::json report = ReadJson(dir.File("t.json"));
+  // The file's own hierarchy of the arms (its shoulders are merged into Spine1, locked to it).
+  std::set<std::set<std::string>> truth;
+  for (const std::string side : {"Left", "Right"}) {
+    const std::string s = side.substr(0, 1);
+    truth.insert({{"Spine1", side + "Arm"}, {side + "Arm", side + "ForeArm"}, {side + "ForeArm", side + "Hand"},
+                  {side + "Hand", side + "FingerBase"}, {side + "FingerBase", s + "Fingers"}, {side + "Hand", s + "Thumb"}});
+  }
+  const auto in_arms = [](const std::string& name) {
+    for (const char* part : {"Arm", "Hand", "Finger", "Thumb"}) {
+      if (name.find(part) != std::string::npos) return true;
+    }
+    return false;
+  };
+  int wrong = 0;
+  for (const auto& e : report["edges"]) {
+    const std::string parent = e["parent"], child = e["child"];
+    if (!in_arms(parent) || !in_arms(child) || truth.count({parent, child})) continue;
+    ++wrong;
+    const auto alternatives = AlternativesOf(report, parent, child);
+    ASSERT_TRUE(alternatives);
+    EXPECT_TRUE(std::any_of(alternatives->begin(), alternatives->end(), [&](const auto& a) { return truth.count(a) > 0; }))
+        << parent << " -> " << child << ": " << e.dump();
+    EXPECT_NE(run.out.find("edge " + parent + " -> " + child + " is not decided by the data"), std::string::npos) << run.out;
+  }
+  EXPECT_GE(wrong, 1) << "the misses this test pins are gone: " << run.out;
+  const auto thumb = AlternativesOf(report, "RightFingerBase", "RThumb");
+  if (thumb) {
+    EXPECT_TRUE(thumb->count({"RightHand", "RThumb"})) << run.out;
+  }
   // The half-samples take most of the run: the log follows them.
   EXPECT_NE(run.out.find("half-sample 1 of 10 weighed"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("half-sample 10 of 10 weighed"), std::string::npos) << run.out;

@@ -52,6 +52,7 @@ struct EdgeAlternative {
   int a = 0, b = 0;     // the replacing edge
   double weight = 0.0;  // its weight in the data
   double share = 0.0;   // of the replicas, those in which it weighs at least as much as the edge
+  bool exact_joint = false;  // an exact joint of noise-free motion, as the edge is (whatever the share)
 };
 
 // For each tree edge, its replacements (ReplacementEdges) that outweigh it in at least
@@ -60,5 +61,13 @@ std::vector<std::vector<EdgeAlternative>> EdgeAlternatives(const Eigen::MatrixXd
                                                            const std::vector<UndirectedEdge>& tree,
                                                            const std::vector<Eigen::MatrixXd>& replicas,
                                                            double min_share = 0.1);
+
+// `alternatives` (one list a tree edge) with, for each tree edge that is an exact joint, its
+// replacements (ReplacementEdges) that are exact joints too (topo::ExactJoints): the data hold
+// both joints exactly, so none of the weights can say which is the recording's. Those already
+// listed are marked, the others added after them with share 0.
+void AddExactJointAlternatives(const Eigen::MatrixXd& weights, const std::vector<UndirectedEdge>& tree,
+                               const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& exact,
+                               std::vector<std::vector<EdgeAlternative>>& alternatives);
 
 }  // namespace topo

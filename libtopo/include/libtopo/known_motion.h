@@ -33,4 +33,14 @@ struct PreparedBodies {
 PreparedBodies PrepareKnownMotion(const std::vector<KnownBody>& bodies, double angle_tolerance = 1e-4,
                                   double length_tolerance = 1e-3);
 
+// Which pairs of known motion are exact joints: they turn against each other (rms beyond
+// `angle_tolerance` rad) about a point fixed in both (FitJointCentre's rms within
+// `length_tolerance`). Noise-free motion can hold such a joint between segments that are not
+// jointed: CMU 01_01's thumb turns against its finger base about the point it turns about
+// against the hand. No weight can tell those pairs from the true joint, so each is an
+// alternative of the other (ExactJointAlternatives). Symmetric, false on the diagonal.
+Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> ExactJoints(const std::vector<RigidTrack>& tracks,
+                                                                double angle_tolerance = 1e-4,
+                                                                double length_tolerance = 1e-3);
+
 }  // namespace topo
