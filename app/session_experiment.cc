@@ -72,7 +72,7 @@ TreeScore ScoreTree(const topo::Topology& topology, const NamedEdgeSet& truth) {
 }
 
 TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedEdgeSet& truth,
-                        const NamedEdgeSet& locked) {
+                        const NamedEdgeSet& locked, const std::map<std::set<std::string>, double>& true_turning) {
   const topo::Topology& topology = solution.topology;
   // Each segment's body: the smallest name among those the locked joints tie it to.
   std::map<std::string, std::string> body;
@@ -113,8 +113,10 @@ TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedE
     score.silent += !right && !flagged;
     score.flagged_right += right && flagged;
     const double share = solution.alternatives[e].empty() ? 0.0 : solution.alternatives[e].front().share;
+    const auto own = true_turning.find({a, b});
     score.evidence.push_back({right, solution.turning[e] / solution.noise_turning[e], share, solution.undetermined[e],
-                              solution.rigid[e]});
+                              solution.rigid[e], false,
+                              right && own != true_turning.end() ? own->second / solution.noise_turning[e] : NAN});
   }
   score.right = found.size();
   for (const auto& pair : folded) {
@@ -258,7 +260,7 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
       try {
         const pipeline::SkeletonSolution trial = pipeline::SolveSkeleton({trials[k]}, map, options);
         score.alone.push_back(ScoreSolution(trial, sets[k].truth));
-        score.alone_folded.push_back(ScoreSolution(trial, sets[k].truth, sets[k].locked));
+        score.alone_folded.push_back(ScoreSolution(trial, sets[k].truth, sets[k].locked, sets[k].true_turning));
       } catch (const pipeline::SolveError&) {
         TreeScore none;
         none.total = sets[k].truth.size();

@@ -3,6 +3,7 @@
 // clips' own trees and joints. What `virtual-markers` runs with several clips.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -39,6 +40,7 @@ struct TreeScore {
     double turning_over_noise, best_share;
     bool undetermined, rigid;
     bool inside = false;  // inside a body of locked joints: neither right nor wrong, not counted
+    double true_turning_over_noise = NAN;  // a right edge's own turning in the clip, over the noise's
   };
   std::vector<Evidence> evidence;
   bool Exact() const { return right == total && took.empty(); }
@@ -51,7 +53,8 @@ TreeScore ScoreTree(const topo::Topology& topology, const NamedEdgeSet& truth);
 // bodies is right where the folded truth joins them (once: a second edge between the same two
 // bodies is wrong).
 TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedEdgeSet& truth,
-                        const NamedEdgeSet& locked = {});
+                        const NamedEdgeSet& locked = {},
+                        const std::map<std::set<std::string>, double>& true_turning = {});
 
 // The adjusted Rand index (Hubert & Arabie 1985) of two labellings of the same items: 1 when they
 // group alike, about 0 for chance.

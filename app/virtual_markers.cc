@@ -5,6 +5,8 @@
 #include <random>
 #include <stdexcept>
 
+#include <Eigen/SVD>
+
 #include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
 #include "pipeline/rigid_bodies.h"
@@ -80,25 +82,36 @@ VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMa
 namespace {
 
 // The edges of `truth` whose two joints never move against each other in the clip, with the
-// tolerances topo::PrepareKnownMotion merges a locked joint by (its defaults).
-std::set<std::set<std::string>> LockedJoints(const mocap::Skeleton& clip, const std::set<std::set<std::string>>& truth) {
+// tolerances topo::PrepareKnownMotion merges a locked joint by (its defaults), and how far each
+// turns: the rms angle about the chordal mean of its relative rotations.
+void TrueMotion(const mocap::Skeleton& clip, VirtualMarkerSet& set) {
   const std::vector<topo::KnownBody> bodies = pipeline::KnownBodies(clip);
   std::map<std::string, const topo::KnownBody*> by_name;
   for (const auto& b : bodies) by_name[b.name] = &b;
-  std::set<std::set<std::string>> locked;
-  for (const auto& edge : truth) {
+  for (const auto& edge : set.truth) {
     const auto a = by_name.find(*edge.begin()), b = by_name.find(*edge.rbegin());
     if (a == by_name.end() || b == by_name.end() || a->second->poses.empty()) continue;
     const auto relative = [&](size_t t) { return a->second->poses[t].inverse() * b->second->poses[t]; };
     const Eigen::Isometry3d first_inverse = relative(0).inverse();
     bool still = true;
-    for (size_t t = 1; still && t < a->second->poses.size(); ++t) {
+    Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+    for (size_t t = 0; t < a->second->poses.size(); ++t) {
       const Eigen::Isometry3d motion = first_inverse * relative(t);
-      still = Eigen::AngleAxisd(motion.linear()).angle() <= 1e-4 && motion.translation().norm() <= 1e-3;
+      still = still && Eigen::AngleAxisd(motion.linear()).angle() <= 1e-4 && motion.translation().norm() <= 1e-3;
+      sum += relative(t).linear();
     }
-    if (still) locked.insert(edge);
+    if (still) set.locked.insert(edge);
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d v = svd.matrixV();
+    if ((v * svd.matrixU().transpose()).determinant() < 0) v.col(2) = -v.col(2);
+    const Eigen::Matrix3d mean_inverse = v * svd.matrixU().transpose();
+    double angle_sq = 0.0;
+    for (size_t t = 0; t < a->second->poses.size(); ++t) {
+      const double angle = Eigen::AngleAxisd(mean_inverse * relative(t).linear()).angle();
+      angle_sq += angle * angle;
+    }
+    set.true_turning[edge] = std::sqrt(angle_sq / static_cast<double>(a->second->poses.size()));
   }
-  return locked;
 }
 
 }  // namespace
@@ -125,7 +138,7 @@ std::vector<VirtualMarkerSet> MakeVirtualSession(const std::vector<mocap::Skelet
     VirtualMarkerSet trial;
     trial.map = all.map;
     trial.truth = all.truth;
-    trial.locked = LockedJoints(clip, all.truth);
+    TrueMotion(clip, trial);
     trial.mm_per_unit = all.mm_per_unit;
     trial.recording = all.recording;
     trial.recording.rate = clip.frame_time > 0 ? 1.0 / clip.frame_time : 0.0;

@@ -36,6 +36,9 @@ struct VirtualMarkerSet {
   // Of `truth`, the joints this recording holds still (a session trial's standing legs): its two
   // segments are one rigid body there, which no motion can part (issue #12 counts them so).
   std::set<std::set<std::string>> locked;
+  // Of `truth`, how far each joint turns in this recording's own motion: the rms angle of its
+  // relative rotation about their mean (rad), the oracle for what noisy markers can show of it.
+  std::map<std::set<std::string>, double> true_turning;
   // Each segment but the root, by name: its parent and where their joint is in each frame, mm.
   struct Joint {
     std::string parent;

@@ -204,7 +204,8 @@ int RunVirtualSession(const VirtualArgs& args) {
     nlohmann::json alone = nlohmann::json::array(), evidence = nlohmann::json::array();
     const auto add_evidence = [&](const TreeScore& t, bool alone_trial) {
       for (const auto& e : t.evidence) {
-        evidence.push_back({alone_trial, e.right, e.turning_over_noise, e.best_share, e.undetermined, e.rigid, e.inside});
+        evidence.push_back({alone_trial, e.right, e.turning_over_noise, e.best_share, e.undetermined, e.rigid, e.inside,
+                            std::isnan(e.true_turning_over_noise) ? nlohmann::json() : nlohmann::json(e.true_turning_over_noise)});
       }
     };
     add_evidence(score.session, false);
@@ -231,7 +232,8 @@ int RunVirtualSession(const VirtualArgs& args) {
     per_seed.push_back({{"seed", args.first_seed + seed - 1}, {"segments", segments_json}, {"edges_right", score.session.right},
                         {"missed", score.session.missed}, {"took", score.session.took}, {"alone_edges_right", alone},
                         // [alone, right, turning / noise, best alternative's share, undetermined, rigid,
-                        // inside a body of locked joints] a tree edge; a trial's, its locked joints folded
+                        // inside a body of locked joints, a right edge's true turning / noise] a tree
+                        // edge; a trial's, its locked joints folded
                         {"edge_evidence", evidence}});
   }
   std::vector<double> all_errors;
