@@ -288,7 +288,9 @@ void AddTopologyCommand(CLI::App& cli, int* exit_code) {
                   "Resamplings of the frames that decide each edge's \"alternatives\": the edges "
                   "that weigh as much as it in at least 10 % of them, warned of and drawn dashed. "
                   "With an MI, half-samples (half the blocks of 15 frames); with --weights joint, "
-                  "blocks drawn with replacement. 0: none")
+                  "blocks drawn with replacement. 0: none. On a BVH, an edge that is an exact joint "
+                  "of the known motion also lists the replacements that are exact joints as well, "
+                  "whatever this is")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   cmd->add_option("--rotation-sigmas", args->mi.rotation_sigmas,

@@ -21,7 +21,8 @@ nlohmann::json TopologyToJson(const topo::Topology& topology);
 nlohmann::json AlternativesJson(const topo::Topology& topology, size_t e,
                                 const std::vector<topo::EdgeAlternative>& alternatives);
 
-// The alternatives for messages: "a-b (35 %), c-d (10 %)", each with its share of the replicas.
+// The alternatives for messages: "a-b (weighs as much in 35 % of resampled frames), c-d (an
+// exact joint as well)", each with its share of the replicas or why it is listed.
 std::string AlternativesText(const topo::Topology& topology, const std::vector<topo::EdgeAlternative>& alternatives);
 
 // `{"edges": [{"parent": a, "child": b}, ...]}`, as written for truth files.

@@ -5,10 +5,9 @@
 #include <random>
 #include <stdexcept>
 
-#include <Eigen/SVD>
-
 #include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
+#include "libtopo/nearest_rotation.h"
 #include "pipeline/rigid_bodies.h"
 
 namespace app {
@@ -101,10 +100,7 @@ void TrueMotion(const mocap::Skeleton& clip, VirtualMarkerSet& set) {
       sum += relative(t).linear();
     }
     if (still) set.locked.insert(edge);
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d v = svd.matrixV();
-    if ((v * svd.matrixU().transpose()).determinant() < 0) v.col(2) = -v.col(2);
-    const Eigen::Matrix3d mean_inverse = v * svd.matrixU().transpose();
+    const Eigen::Matrix3d mean_inverse = topo::NearestRotation(sum).transpose();
     double angle_sq = 0.0;
     for (size_t t = 0; t < a->second->poses.size(); ++t) {
       const double angle = Eigen::AngleAxisd(mean_inverse * relative(t).linear()).angle();

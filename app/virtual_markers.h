@@ -56,7 +56,8 @@ VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMa
 // A session of trials on one body: the clips (one subject, the same hierarchy and offsets) are
 // taken as one recording for the segments (a joint is merged only where it is locked in every
 // clip) and the marker placement, then split again: one set a clip, the same markers on each,
-// the noise of each drawn apart, and each clip's own locked joints in `locked`. Throws std::invalid_argument for clips of different hierarchies.
+// the noise of each drawn apart; each set has its clip's own locked joints and true turning.
+// Throws std::invalid_argument for clips of different hierarchies.
 std::vector<VirtualMarkerSet> MakeVirtualSession(const std::vector<mocap::Skeleton>& clips,
                                                  const VirtualMarkerOptions& options, std::uint64_t seed);
 

@@ -6,7 +6,8 @@
 #include <optional>
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
+
+#include "libtopo/nearest_rotation.h"
 
 #include "pairwise.h"
 
@@ -63,13 +64,7 @@ RelativeStillness MeasureStillness(const std::vector<RigidTrack>& tracks, size_t
     s.noise_turning(i, j) = s.noise_turning(j, i) = std::sqrt(rotation_noise[i] + rotation_noise[j]);
     if (frames < std::max<size_t>(min_frames, 1)) return;
     x_mean /= static_cast<double>(frames);
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(q_sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d mean_inverse = svd.matrixV() * svd.matrixU().transpose();
-    if (mean_inverse.determinant() < 0.0) {
-      Eigen::Matrix3d v = svd.matrixV();
-      v.col(2) = -v.col(2);
-      mean_inverse = v * svd.matrixU().transpose();
-    }
+    const Eigen::Matrix3d mean_inverse = NearestRotation(q_sum).transpose();
     double angle_sq = 0.0, shift_sq = 0.0, noise_sq = 0.0;
     size_t noise_frames = 0;
     for (size_t t = 0; t < end; ++t) {

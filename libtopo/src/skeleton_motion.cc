@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 
+#include "libtopo/nearest_rotation.h"
+
 namespace topo {
 namespace {
 
@@ -9,14 +11,6 @@ Eigen::Matrix3d Cross(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;
   m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
   return m;
-}
-
-// The rotation nearest (Frobenius) to the sum of rotations: their chordal mean.
-Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& sum) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  return svd.matrixU() * d * svd.matrixV().transpose();
 }
 
 }  // namespace
