@@ -91,15 +91,10 @@ void TrueMotion(const mocap::Skeleton& clip, VirtualMarkerSet& set) {
     const auto a = by_name.find(*edge.begin()), b = by_name.find(*edge.rbegin());
     if (a == by_name.end() || b == by_name.end() || a->second->poses.empty()) continue;
     const auto relative = [&](size_t t) { return a->second->poses[t].inverse() * b->second->poses[t]; };
-    const Eigen::Isometry3d first_inverse = relative(0).inverse();
-    bool still = true;
+    const auto [angle_range, shift_range] = topo::RelativeMotionRange(*a->second, *b->second);
+    if (angle_range <= 1e-4 && shift_range <= 1e-3) set.locked.insert(edge);
     Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-    for (size_t t = 0; t < a->second->poses.size(); ++t) {
-      const Eigen::Isometry3d motion = first_inverse * relative(t);
-      still = still && Eigen::AngleAxisd(motion.linear()).angle() <= 1e-4 && motion.translation().norm() <= 1e-3;
-      sum += relative(t).linear();
-    }
-    if (still) set.locked.insert(edge);
+    for (size_t t = 0; t < a->second->poses.size(); ++t) sum += relative(t).linear();
     const Eigen::Matrix3d mean_inverse = topo::NearestRotation(sum).transpose();
     double angle_sq = 0.0;
     for (size_t t = 0; t < a->second->poses.size(); ++t) {

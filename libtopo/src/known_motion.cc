@@ -1,15 +1,13 @@
 #include "libtopo/known_motion.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "libtopo/joint_centre.h"
 #include "pairwise.h"
 
-#include <cmath>
-
 namespace topo {
-namespace {
 
-// How far b moves against a over the recording: the largest rotation and origin shift of
-// b's pose in a's frame away from the first frame's.
 std::pair<double, double> RelativeMotionRange(const KnownBody& a, const KnownBody& b) {
   const Eigen::Isometry3d first = a.poses[0].inverse() * b.poses[0];
   double angle = 0.0, shift = 0.0;
@@ -20,8 +18,6 @@ std::pair<double, double> RelativeMotionRange(const KnownBody& a, const KnownBod
   }
   return {angle, shift};
 }
-
-}  // namespace
 
 PreparedBodies PrepareKnownMotion(const std::vector<KnownBody>& bodies, double angle_tolerance,
                                   double length_tolerance) {

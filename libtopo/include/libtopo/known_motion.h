@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -25,6 +26,10 @@ struct PreparedBodies {
   std::vector<int> file_parent;           // the file's hierarchy over `tracks` (-1: root)
   std::vector<std::string> notes;         // what was set aside or merged, and why
 };
+
+// How far b moves against a over the recording: the largest rotation (rad) and origin shift of
+// b's pose in a's frame away from the first frame's.
+std::pair<double, double> RelativeMotionRange(const KnownBody& a, const KnownBody& b);
 
 // A root whose only child's origin moves in the root's frame is a ground projection: left out,
 // its child becomes a root. A body that never moves against its parent (rotation within
