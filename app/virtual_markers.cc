@@ -7,7 +7,7 @@
 
 #include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
-#include "libtopo/nearest_rotation.h"
+#include "libtopo/rigid_groups.h"
 #include "pipeline/rigid_bodies.h"
 
 namespace app {
@@ -82,7 +82,7 @@ namespace {
 
 // The edges of `truth` whose two joints never move against each other in the clip, with the
 // tolerances topo::PrepareKnownMotion merges a locked joint by (its defaults), and how far each
-// turns: the rms angle about the chordal mean of its relative rotations.
+// turns: topo::MeasureStillness's turning of their noise-free motion.
 void TrueMotion(const mocap::Skeleton& clip, VirtualMarkerSet& set) {
   const std::vector<topo::KnownBody> bodies = pipeline::KnownBodies(clip);
   std::map<std::string, const topo::KnownBody*> by_name;
@@ -90,18 +90,12 @@ void TrueMotion(const mocap::Skeleton& clip, VirtualMarkerSet& set) {
   for (const auto& edge : set.truth) {
     const auto a = by_name.find(*edge.begin()), b = by_name.find(*edge.rbegin());
     if (a == by_name.end() || b == by_name.end() || a->second->poses.empty()) continue;
-    const auto relative = [&](size_t t) { return a->second->poses[t].inverse() * b->second->poses[t]; };
     const auto [angle_range, shift_range] = topo::RelativeMotionRange(*a->second, *b->second);
     if (angle_range <= 1e-4 && shift_range <= 1e-3) set.locked.insert(edge);
-    Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-    for (size_t t = 0; t < a->second->poses.size(); ++t) sum += relative(t).linear();
-    const Eigen::Matrix3d mean_inverse = topo::NearestRotation(sum).transpose();
-    double angle_sq = 0.0;
-    for (size_t t = 0; t < a->second->poses.size(); ++t) {
-      const double angle = Eigen::AngleAxisd(mean_inverse * relative(t).linear()).angle();
-      angle_sq += angle * angle;
-    }
-    set.true_turning[edge] = std::sqrt(angle_sq / static_cast<double>(a->second->poses.size()));
+    std::vector<topo::RigidTrack> pair(2);
+    for (const Eigen::Isometry3d& pose : a->second->poses) pair[0].poses.emplace_back(pose);
+    for (const Eigen::Isometry3d& pose : b->second->poses) pair[1].poses.emplace_back(pose);
+    set.true_turning[edge] = topo::MeasureStillness(pair, 1).turning(0, 1);
   }
 }
 

@@ -49,8 +49,9 @@ RelativeStillness MeasureStillness(const std::vector<RigidTrack>& tracks, size_t
       return std::make_pair(Eigen::Matrix3d(ra_t * b.poses[t]->linear()),
                             Eigen::Vector3d(ra_t * (b.poses[t]->translation() - a.poses[t]->translation())));
     };
-    // The means first: the chordal mean rotation (the rotation nearest the mean of the Q_t) and
-    // the mean x_t.
+    // Two passes, Q_t and x_t made afresh in each rather than kept: memory stays flat however
+    // long the recording. The means first: the chordal mean rotation (the rotation nearest the
+    // mean of the Q_t) and the mean x_t.
     Eigen::Matrix3d q_sum = Eigen::Matrix3d::Zero();
     Eigen::Vector3d x_mean = Eigen::Vector3d::Zero();
     size_t frames = 0;
