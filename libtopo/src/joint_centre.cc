@@ -102,6 +102,10 @@ std::optional<RobustJointFit> FitRobustly(const RigidTrack& a, const RigidTrack&
   fit.weights.assign(n, 1.0);
   fit.residuals.resize(n);
   std::vector<double> norms(n), sorted(n);
+  // Single-precision coordinates (C3D's float data) hold 6e-8 of their size.
+  for (size_t k = 0; k < n; ++k) norms[k] = fit.eq.u[k].norm();
+  std::nth_element(norms.begin(), norms.begin() + n / 2, norms.end());
+  const double precision = std::max(1e-7 * norms[n / 2], 1e-9);
   for (int round = 0; round <= options.robust_iterations; ++round) {
     double total = 0.0;
     Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
@@ -120,7 +124,10 @@ std::optional<RobustJointFit> FitRobustly(const RigidTrack& a, const RigidTrack&
     }
     sorted = norms;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double scale = std::max(options.huber_scale * sorted[sorted.size() / 2], 1e-9);
+    // Floored at the precision positions are known to: with exact markers the median residual
+    // is rounding error (1e-12 mm), the frames that do turn then weigh as outliers, and the ridge
+    // takes the centre (60 mm off for a standing trial's hips, whose frames are most of them).
+    const double scale = std::max(options.huber_scale * sorted[sorted.size() / 2], precision);
     for (size_t k = 0; k < n; ++k) fit.weights[k] = norms[k] <= scale ? 1.0 : scale / norms[k];  // Huber
   }
   return fit;

@@ -26,6 +26,25 @@ TEST(FitJointCentre, FindsThePointFixedInBothFrames) {
   EXPECT_EQ(joint->frames, 200u);
 }
 
+// A standing trial: exact poses, and most frames hold the pair still against each other. Their
+// residuals are then rounding error at any centre, and the Huber scale must not follow them down,
+// or the frames that do turn weigh as outliers and the solver's ridge places the centre.
+TEST(FitJointCentre, ExactMotionThatMostlyHoldsStillStaysExact) {
+  auto tracks = topo_test::RigidChain(2, 200, 4);
+  const Eigen::Isometry3d held = tracks[0].poses[199]->inverse() * *tracks[1].poses[199];
+  for (size_t t = 0; t < 800; ++t) {
+    const Eigen::Isometry3d a = *tracks[0].poses[t % 200];
+    tracks[0].poses.push_back(a);
+    tracks[1].poses.push_back(a * held);
+  }
+  const auto joint = topo::FitJointCentre(tracks[0], tracks[1]);
+  ASSERT_TRUE(joint);
+  // The ridge grows with all 1 000 frames, the information with the 200 that turn: 4e-4 here
+  // (108 mm before the scale's floor).
+  EXPECT_LT((joint->in_a - Eigen::Vector3d(300, 0, 0)).norm(), 1e-3);
+  EXPECT_LT(joint->in_b.norm(), 1e-3);
+}
+
 TEST(FitJointCentre, APairWithoutAJointLeavesAResidual) {
   const auto tracks = topo_test::RigidChain(3, 200, 2);
   const auto skipped = topo::FitJointCentre(tracks[0], tracks[2]);
