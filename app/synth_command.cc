@@ -50,8 +50,8 @@ mocap::Points2d ToPoints2d(const topo::SyntheticRecording& rec) {
     size_t column = 0;
     for (const topo::SegmentPoints2d& segment : rec.points) {
       for (const auto& p : segment.frames[t]) {
-        points.recording.At(t, column, 0) = p->x();
-        points.recording.At(t, column, 1) = p->y();
+        points.recording.Set(t, column, 0, p->x());
+        points.recording.Set(t, column, 1, p->y());
         ++column;
       }
     }

@@ -69,7 +69,7 @@ VirtualMarkerSet MakeVirtualMarkers(const mocap::Skeleton& clip, const VirtualMa
         const bool drop = unit(rng) < options.missing;
         for (int axis = 0; axis < 3; ++axis) {
           const double noisy = p[axis] + options.noise_mm * gauss(rng);
-          if (!drop) set.recording.At(t, column, axis) = noisy;
+          if (!drop) set.recording.Set(t, column, axis, noisy);
         }
         ++column;
       }
@@ -118,7 +118,6 @@ std::vector<VirtualMarkerSet> MakeVirtualSession(const std::vector<mocap::Skelet
   const VirtualMarkerSet all = MakeVirtualMarkers(whole, options, seed);
   std::vector<VirtualMarkerSet> trials;
   size_t begin = 0;
-  const size_t row = all.recording.NumPoints() * 3;
   for (const mocap::Skeleton& clip : clips) {
     VirtualMarkerSet trial;
     trial.map = all.map;
@@ -127,8 +126,7 @@ std::vector<VirtualMarkerSet> MakeVirtualSession(const std::vector<mocap::Skelet
     trial.mm_per_unit = all.mm_per_unit;
     trial.recording = all.recording;
     trial.recording.rate = clip.frame_time > 0 ? 1.0 / clip.frame_time : 0.0;
-    trial.recording.samples.assign(all.recording.samples.begin() + static_cast<std::ptrdiff_t>(begin * row),
-                                   all.recording.samples.begin() + static_cast<std::ptrdiff_t>((begin + clip.num_frames) * row));
+    trial.recording.KeepFrames(begin, clip.num_frames);
     for (const auto& [child, joint] : all.true_joints) {
       trial.true_joints[child] = {joint.parent, std::vector<Eigen::Vector3d>(joint.place.begin() + begin,
                                                                              joint.place.begin() + begin + clip.num_frames)};

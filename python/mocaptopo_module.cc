@@ -53,15 +53,24 @@ struct Recording {
   std::vector<std::string> warnings;
 };
 
-// The points as a numpy array frames x points x dims over the recording's own samples (no copy);
-// the array keeps the recording alive.
-py::array Points(const py::object& self) {
-  Recording& r = self.cast<Recording&>();
+// The points as a numpy array frames x points x dims over the recording's own samples (no copy),
+// in their own precision (float32 from a C3D, float64 otherwise); the array keeps the recording
+// alive.
+template <typename T>
+py::array PointsAs(T* samples, const Recording& r, const py::object& self) {
   const auto frames = static_cast<py::ssize_t>(r.markers.NumFrames());
   const auto points = static_cast<py::ssize_t>(r.markers.NumPoints());
   const auto dims = static_cast<py::ssize_t>(r.markers.dims);
-  const auto d = static_cast<py::ssize_t>(sizeof(double));
-  return py::array_t<double>({frames, points, dims}, {points * dims * d, dims * d, d}, r.markers.samples.data(), self);
+  const auto d = static_cast<py::ssize_t>(sizeof(T));
+  return py::array_t<T>({frames, points, dims}, {points * dims * d, dims * d, d}, samples, self);
+}
+
+py::array Points(const py::object& self) {
+  Recording& r = self.cast<Recording&>();
+  if (r.markers.precision() == mocap::MarkerRecording::Precision::kSingle) {
+    return PointsAs(r.markers.floats().data(), r, self);
+  }
+  return PointsAs(r.markers.doubles().data(), r, self);
 }
 
 std::shared_ptr<Recording> Read(const std::string& path) {
@@ -299,8 +308,9 @@ PYBIND11_MODULE(mocaptopo, m) {
                     [](Recording& r, const std::string& name) { r.name = name; },
                     "The trial's name in a session (the file's name without its extension)")
       .def_property_readonly("points", &Points,
-                             "numpy float64 array, frames x points x 3 (2 for points2d), NaN where missing; a view of "
-                             "the recording's own samples, not a copy")
+                             "numpy array, frames x points x 3 (2 for points2d), NaN where missing; a view of the "
+                             "recording's own samples, not a copy, in their own precision: float32 from a C3D (the "
+                             "file holds no more), float64 otherwise")
       .def("__repr__", [](const Recording& r) {
         return "<mocaptopo.Recording " + r.name + ": " + std::to_string(r.markers.NumPoints()) + " points, " +
                std::to_string(r.markers.NumFrames()) + " frames>";

@@ -310,19 +310,26 @@ void MakeLabelsUnique(std::vector<std::string>& labels, std::vector<std::string>
   }
 }
 
-template <typename Decode>
+// Straight into the recording's samples (`out`: its floats or its doubles), a window of frames
+// at a time when the file is mapped in windows: 4 MiB of the file resident at most beside them.
+template <typename T, typename Decode>
 void DecodePoints(const Bytes& bytes, size_t data_at, size_t frames, size_t points,
-                  size_t stride, size_t value_size, double scale, MarkerRecording& rec,
-                  Decode decode) {
+                  size_t stride, size_t value_size, double scale, std::span<T> samples,
+                  const FileBytes* windows, Decode decode) {
+  const size_t window = std::max<size_t>(1, (size_t{4} << 20) / std::max<size_t>(stride, 1));
   for (size_t t = 0; t < frames; ++t) {
+    if (windows && t % window == 0) {
+      if (t > 0) windows->Release(data_at + (t - window) * stride, data_at + t * stride);
+      windows->Load(data_at + t * stride, data_at + std::min(frames, t + window) * stride);
+    }
     const std::uint8_t* frame = bytes.Data(data_at + t * stride);
-    double* out = &rec.samples[t * points * 3];
+    T* out = &samples[t * points * 3];
     for (size_t k = 0; k < points; ++k, frame += 4 * value_size, out += 3) {
       // The fourth word: camera bits over the residual; negative marks an invalid sample.
       if (decode(frame + 3 * value_size) < 0) continue;
-      out[0] = decode(frame) * scale;
-      out[1] = decode(frame + value_size) * scale;
-      out[2] = decode(frame + 2 * value_size) * scale;
+      out[0] = static_cast<T>(decode(frame) * scale);
+      out[1] = static_cast<T>(decode(frame + value_size) * scale);
+      out[2] = static_cast<T>(decode(frame + 2 * value_size) * scale);
     }
   }
 }
@@ -410,9 +417,8 @@ std::pair<size_t, size_t> FirstFrameAndCount(const Header& header, const C3dFile
   return {first_frame, frames};
 }
 
-}  // namespace
-
-C3dFile ParseC3d(std::span<const std::uint8_t> data, const std::string& name) {
+// ParseC3d, and with `windows` (the mapping `data` lies in) the points read a window at a time.
+C3dFile ParseC3dFrom(std::span<const std::uint8_t> data, const std::string& name, const FileBytes* windows) {
   Bytes bytes(data, name);
   C3dFile file;
   const Header header = ReadHeaderAndParameters(bytes, data, file);
@@ -504,15 +510,27 @@ C3dFile ParseC3d(std::span<const std::uint8_t> data, const std::string& name) {
   rec.file_units = units && !units->strings.empty() ? units->strings[0] : "mm";
   rec.units = rec.file_units;
 
-  rec.ResizeMissing(frames);
-  if (points > 0 && frames > 0) {
+  // Single precision loses nothing of points in millimetres (or in units kept as stored): a
+  // float file's values are its own, bit for bit, and a 16-bit integer times the scale keeps its
+  // integer (2^-24 of the value, against a step of the scale). Converting other units to
+  // millimetres would round them again, so they are held as double.
+  const bool in_millimetres = MillimetresPerUnit(rec.file_units).value_or(1.0) == 1.0;
+  rec.ResizeMissing(frames, in_millimetres ? MarkerRecording::Precision::kSingle : MarkerRecording::Precision::kDouble);
+  const auto decode = [&](auto samples) {
     if (file.float_data) {
       const C3dProcessor processor = file.processor;
-      DecodePoints(bytes, data_at, frames, points, stride, 4, 1.0, rec,
+      DecodePoints(bytes, data_at, frames, points, stride, 4, 1.0, samples, windows,
                    [processor](const std::uint8_t* p) { return Bytes::DecodeFloatAs(processor, p); });
     } else {
-      DecodePoints(bytes, data_at, frames, points, stride, 2, int_scale, rec,
+      DecodePoints(bytes, data_at, frames, points, stride, 2, int_scale, samples, windows,
                    [&bytes](const std::uint8_t* p) { return bytes.DecodeInt16(p); });
+    }
+  };
+  if (points > 0 && frames > 0) {
+    if (in_millimetres) {
+      decode(rec.floats());
+    } else {
+      decode(rec.doubles());
     }
   }
   if (!NormaliseToMillimetres(rec)) {
@@ -521,9 +539,15 @@ C3dFile ParseC3d(std::span<const std::uint8_t> data, const std::string& name) {
   return file;
 }
 
+}  // namespace
+
+C3dFile ParseC3d(std::span<const std::uint8_t> data, const std::string& name) {
+  return ParseC3dFrom(data, name, nullptr);
+}
+
 C3dFile ReadC3d(const std::string& path) {
-  const FileBytes file(path);
-  return ParseC3d(file.bytes(), path);
+  const FileBytes file(path, FileBytes::Use::kInWindows);
+  return ParseC3dFrom(file.bytes(), path, &file);
 }
 
 size_t C3dDeclaredFrames(const std::string& path) {

@@ -2,6 +2,7 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 
@@ -17,16 +18,49 @@ void AdviseHugePages(void* data, size_t bytes) {
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
+template <typename T>
+void FillMissing(std::vector<T>& samples, size_t count) {
+  if (count > samples.capacity()) {
+    std::vector<T>().swap(samples);
+    samples.reserve(count);  // allocated, not yet touched
+    AdviseHugePages(samples.data(), count * sizeof(T));
+  }
+  samples.assign(count, std::numeric_limits<T>::quiet_NaN());
+}
+
 }  // namespace
 
-void MarkerRecording::ResizeMissing(size_t frames) {
-  const size_t count = frames * labels.size() * dims;
-  if (count > samples.capacity()) {
-    std::vector<double>().swap(samples);
-    samples.reserve(count);  // allocated, not yet touched
-    AdviseHugePages(samples.data(), count * sizeof(double));
+void MarkerRecording::ResizeMissing(size_t frames, Precision precision) {
+  const size_t count = frames * labels.size() * static_cast<size_t>(dims);
+  single_ = precision == Precision::kSingle;
+  if (single_) {
+    std::vector<double>().swap(doubles_);
+    FillMissing(floats_, count);
+  } else {
+    std::vector<float>().swap(floats_);
+    FillMissing(doubles_, count);
   }
-  samples.assign(count, std::numeric_limits<double>::quiet_NaN());
+}
+
+void MarkerRecording::AssignDoubles(std::vector<double> samples) {
+  single_ = false;
+  std::vector<float>().swap(floats_);
+  doubles_ = std::move(samples);
+}
+
+void MarkerRecording::Scale(double factor) {
+  for (double& v : doubles_) v *= factor;
+  for (float& v : floats_) v = static_cast<float>(v * factor);
+}
+
+void MarkerRecording::KeepFrames(size_t begin, size_t count) {
+  const size_t row = labels.size() * static_cast<size_t>(dims);
+  const auto keep = [&](auto& samples) {
+    samples.erase(samples.begin() + static_cast<std::ptrdiff_t>(std::min(samples.size(), (begin + count) * row)), samples.end());
+    samples.erase(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(std::min(samples.size(), begin * row)));
+  };
+  keep(doubles_);
+  keep(floats_);
 }
 
 }  // namespace mocap

@@ -114,8 +114,8 @@ Points2d ReadPoints2d(const std::string& path) {
   if (!seen_columns) throw IoError(path, "", "no column line '" + std::string(kColumns) + "'");
   result.recording.ResizeMissing(static_cast<size_t>(max_frame + 1));
   for (const Sample& s : samples) {
-    result.recording.At(s.frame, s.point, 0) = s.x;
-    result.recording.At(s.frame, s.point, 1) = s.y;
+    result.recording.Set(s.frame, s.point, 0, s.x);
+    result.recording.Set(s.frame, s.point, 1, s.y);
   }
   return result;
 }

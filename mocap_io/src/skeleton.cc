@@ -104,7 +104,7 @@ MarkerRecording JointPositions(const Skeleton& skeleton) {
   for (size_t t = 0; t < skeleton.num_frames; ++t) {
     const std::vector<Eigen::Isometry3d> global = GlobalPoses(skeleton, t);
     for (size_t j = 0; j < global.size(); ++j) {
-      for (int axis = 0; axis < 3; ++axis) rec.At(t, j, axis) = global[j].translation()[axis];
+      for (int axis = 0; axis < 3; ++axis) rec.Set(t, j, axis, global[j].translation()[axis]);
     }
   }
   return rec;

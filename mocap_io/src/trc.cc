@@ -212,7 +212,7 @@ TrcFile ParseTrc(std::string_view text, const std::string& name) {
     file.warnings.push_back("NumFrames says " + std::to_string(*declared_frames) +
                             ", the file holds " + std::to_string(frames) + " rows");
   }
-  rec.samples = std::move(samples);
+  rec.AssignDoubles(std::move(samples));
   NormaliseToMillimetres(rec);
   return file;
 }

@@ -30,9 +30,7 @@ std::optional<double> MillimetresPerUnit(const std::string& units) {
 bool NormaliseToMillimetres(MarkerRecording& recording) {
   const std::optional<double> scale = MillimetresPerUnit(recording.file_units);
   if (!scale) return false;
-  if (*scale != 1.0) {
-    for (double& v : recording.samples) v *= *scale;
-  }
+  if (*scale != 1.0) recording.Scale(*scale);
   recording.file_unit_scale = *scale;
   recording.units = "mm";
   return true;

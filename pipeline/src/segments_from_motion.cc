@@ -55,10 +55,10 @@ class PairSpreads {
         for (std::ptrdiff_t fi = 0; fi < frames; ++fi) {
           const auto f = static_cast<size_t>(fi);
           if (global[p] == kUnused || !rec.Present(f, p)) continue;
-          const double* a = &rec.samples[(f * points + p) * 3];
+          const double a[3] = {rec.At(f, p, 0), rec.At(f, p, 1), rec.At(f, p, 2)};
           for (size_t q = 0; q < points; ++q) {
             if (global[q] == kUnused || global[q] <= global[p] || !rec.Present(f, q)) continue;
-            const double* b = &rec.samples[(f * points + q) * 3];
+            const double b[3] = {rec.At(f, q, 0), rec.At(f, q, 1), rec.At(f, q, 2)};
             const double d = std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
                                        (a[2] - b[2]) * (a[2] - b[2]));
             const size_t k = global[p] * n_ + global[q];

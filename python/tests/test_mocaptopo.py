@@ -77,7 +77,7 @@ def test_points_are_a_view_with_nan_where_missing(tmp_path):
     recording = mocaptopo.read(str(trc))
     points = recording.points
     assert points.shape == (120, 60, 3)
-    assert points.dtype == np.float64
+    assert points.dtype == np.float64  # text holds more digits than float32
     assert not points.flags["OWNDATA"]  # the recording's own samples, not a copy
     missing = np.isnan(points).any(axis=2)
     assert np.isnan(points[missing]).all()  # a missing point is missing on every axis

@@ -107,7 +107,7 @@ TEST(SessionSolve, MarkersAreMatchedByLabelNotColumn) {
   const size_t n = rec.NumPoints();
   for (size_t t = 0; t < rec.NumFrames(); ++t) {
     for (size_t p = 0; p < n; ++p) {
-      for (int a = 0; a < 3; ++a) reversed.At(t, n - 1 - p, a) = rec.At(t, p, a);
+      for (int a = 0; a < 3; ++a) reversed.Set(t, n - 1 - p, a, rec.At(t, p, a));
     }
   }
   rec = std::move(reversed);
@@ -129,7 +129,7 @@ TEST(SessionSolve, AStaticTrialIsLeftOutAndTheRestSolved) {
   still.name = "still";
   for (size_t t = 1; t < still.recording.NumFrames(); ++t) {
     for (size_t p = 0; p < still.recording.NumPoints(); ++p) {
-      for (int a = 0; a < 3; ++a) still.recording.At(t, p, a) = still.recording.At(0, p, a);
+      for (int a = 0; a < 3; ++a) still.recording.Set(t, p, a, still.recording.At(0, p, a));
     }
   }
   trials.push_back(still);

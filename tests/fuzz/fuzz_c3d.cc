@@ -10,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const mocap::C3dFile c3d = mocap::ParseC3d({data, size}, "fuzz.c3d");
     // Touch every sample, so that a wrong size would show.
     double sum = 0.0;
-    for (const double v : c3d.recording.samples) sum += v;
+    for (const float v : c3d.recording.floats()) sum += v;
+    for (const double v : c3d.recording.doubles()) sum += v;
     (void)sum;
   } catch (const mocap::IoError&) {
   }

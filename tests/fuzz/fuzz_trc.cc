@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const mocap::TrcFile trc =
         mocap::ParseTrc(std::string(reinterpret_cast<const char*>(data), size), "fuzz.trc");
-    if (trc.recording.samples.size() != trc.recording.NumFrames() * trc.recording.NumPoints() * 3) {
+    if (trc.recording.NumSamples() != trc.recording.NumFrames() * trc.recording.NumPoints() * 3) {
       __builtin_trap();
     }
   } catch (const mocap::IoError&) {

@@ -46,12 +46,23 @@ TEST_P(C3dEveryFormat, DecodesPointsLabelsAndMissingSamples) {
   EXPECT_EQ(rec.labels, (std::vector<std::string>{"M1", "M2", "M3"}));
   EXPECT_EQ(rec.rate, 100.0);
   const double tolerance = spec.float_data ? 1e-4 : spec.scale / 2;
+  // Held in single precision, which loses nothing here: a float file's values bit for bit, an
+  // integer file's integers.
+  EXPECT_EQ(rec.precision(), MarkerRecording::Precision::kSingle);
   for (int t = 0; t < 10; ++t) {
     for (int k = 0; k < 3; ++k) {
       const auto p = spec.position(t, k);
       ASSERT_EQ(rec.Present(t, k), p.has_value());
       if (!p) continue;
-      for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR(rec.At(t, k, axis), (*p)[axis], tolerance);
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_NEAR(rec.At(t, k, axis), (*p)[axis], tolerance);
+        if (spec.float_data) {
+          EXPECT_EQ(rec.At(t, k, axis), static_cast<double>(static_cast<float>((*p)[axis])));
+        } else {
+          const double steps = rec.At(t, k, axis) / spec.scale;
+          EXPECT_NEAR(steps, std::round((*p)[axis] / spec.scale), 1e-3);
+        }
+      }
     }
   }
 }
@@ -154,6 +165,42 @@ TEST(C3d, UnitsAreNormalisedToMillimetres) {
   EXPECT_EQ(c3d.recording.file_units, "m");
   EXPECT_EQ(c3d.recording.file_unit_scale, 1000.0);
   EXPECT_NEAR(c3d.recording.At(2, 1, 0), 1000.0 * (10.0 + 2), 1e-3);
+  // Metres to millimetres rounds again, and a float would round once more: held as double.
+  EXPECT_EQ(c3d.recording.precision(), MarkerRecording::Precision::kDouble);
+}
+
+// ReadC3d maps the file's data a 4 MiB window at a time and lets each go once read: the
+// recording must be the one parsed from the whole file in memory.
+TEST(C3d, AFileReadInWindowsIsTheFileParsedWhole) {
+  for (const bool float_data : {true, false}) {
+    C3dSpec spec;
+    spec.float_data = float_data;
+    spec.points = 135;
+    spec.frames = 5000;  // 10.8 MB of float points, 5.4 MB of integers: more than one window
+    spec.position = [](int t, int k) -> std::optional<std::array<double, 3>> {
+      if ((t + k) % 97 == 0) return std::nullopt;
+      return std::array<double, 3>{0.37 * t + k, 1000.0 - 0.11 * t * k / 50.0, 3.0 * k - 0.5 * t};
+    };
+    const std::vector<std::uint8_t> bytes = C3dBuilder(spec).Build();
+    testing_files::ScratchDir dir;
+    const std::string path = dir.Write("big.c3d", std::string(bytes.begin(), bytes.end()));
+    const MarkerRecording windowed = ReadC3d(path).recording;
+    const MarkerRecording whole = ParseC3d(bytes, path).recording;
+    ASSERT_EQ(windowed.NumFrames(), 5000u);
+    ASSERT_EQ(windowed.NumSamples(), whole.NumSamples());
+    size_t differ = 0, present = 0;
+    for (size_t t = 0; t < 5000; ++t) {
+      for (size_t k = 0; k < 135; ++k) {
+        present += whole.Present(t, k);
+        for (int axis = 0; axis < 3; ++axis) {
+          const double a = windowed.At(t, k, axis), b = whole.At(t, k, axis);
+          differ += !(a == b || (std::isnan(a) && std::isnan(b)));
+        }
+      }
+    }
+    EXPECT_EQ(differ, 0u) << (float_data ? "float" : "integer");
+    EXPECT_GT(present, 5000u * 130);
+  }
 }
 
 TEST(C3d, DuplicateAndBlankLabelsAreMadeUniqueDeterministically) {

@@ -27,7 +27,7 @@ MarkerRecording Made(size_t points, size_t frames, unsigned seed) {
   for (size_t f = 0; f < frames; ++f) {
     for (size_t p = 0; p < points; ++p) {
       if (chance(random) < 0.05) continue;  // missing
-      for (int axis = 0; axis < 3; ++axis) rec.At(f, p, axis) = coordinate(random);
+      for (int axis = 0; axis < 3; ++axis) rec.Set(f, p, axis, coordinate(random));
     }
   }
   return rec;

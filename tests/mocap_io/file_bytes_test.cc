@@ -23,6 +23,24 @@ TEST(FileBytes, AMappedFileHoldsItsBytes) {
   EXPECT_EQ(file.bytes()[1], 7);
 }
 
+// Windows loaded and released in any order and alignment: the bytes read the same after, since a
+// released page is mapped again from the page cache when read.
+TEST(FileBytes, ReleasedWindowsReadTheSameAgain) {
+  testing_files::ScratchDir dir;
+  std::string content(1000003, '\0');
+  for (size_t k = 0; k < content.size(); ++k) content[k] = static_cast<char>(k * 13 % 251);
+  const FileBytes file(dir.Write("w.bin", content), FileBytes::Use::kInWindows);
+  for (size_t begin = 0; begin < content.size(); begin += 300001) {
+    const size_t end = std::min(content.size(), begin + 300001);
+    file.Load(begin, end);
+    EXPECT_EQ(file.text().substr(begin, end - begin), std::string_view(content).substr(begin, end - begin));
+    file.Release(begin, end);
+  }
+  file.Release(0, content.size());
+  file.Load(content.size() - 5, content.size() + 4096);  // past the end: clamped
+  EXPECT_EQ(file.text(), content);
+}
+
 TEST(FileBytes, AnEmptyFileHasNoBytes) {
   testing_files::ScratchDir dir;
   const FileBytes file(dir.Write("empty.bvh", ""));

@@ -49,9 +49,9 @@ TEST(Points2d, WriteThenReadRoundTrips) {
   const Points2d back = ReadPoints2d(dir.Write("b.csv", out.str()));
   EXPECT_EQ(back.recording.labels, original.recording.labels);
   EXPECT_EQ(back.recording.rate, original.recording.rate);
-  ASSERT_EQ(back.recording.samples.size(), original.recording.samples.size());
-  for (size_t k = 0; k < back.recording.samples.size(); ++k) {
-    const double a = original.recording.samples[k], b = back.recording.samples[k];
+  ASSERT_EQ(back.recording.NumSamples(), original.recording.NumSamples());
+  for (size_t k = 0; k < back.recording.NumSamples(); ++k) {
+    const double a = original.recording.doubles()[k], b = back.recording.doubles()[k];
     EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || a == b) << k;
   }
 }

@@ -50,7 +50,7 @@ TEST(Trc, WrittenFileReadsBackTheSameSamples) {
   for (size_t t = 0; t < 4; ++t) {
     for (size_t p = 0; p < 3; ++p) {
       if (t == 2 && p == 1) continue;  // a gap
-      for (int axis = 0; axis < 3; ++axis) rec.At(t, p, axis) = 1000.0 * axis - 37.123456 * t + 0.5 * p;
+      for (int axis = 0; axis < 3; ++axis) rec.Set(t, p, axis, 1000.0 * axis - 37.123456 * t + 0.5 * p);
     }
   }
   std::ostringstream out;

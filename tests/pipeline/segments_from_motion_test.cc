@@ -82,7 +82,7 @@ Bodies MakeBodies(const std::vector<int>& sizes, size_t frames, double noise_mm,
       for (int k = 0; k < sizes[b]; ++k, ++m) {
         if (uniform(random) < missing) continue;
         const Eigen::Vector3d p = pose * local[b][static_cast<size_t>(k)];
-        for (int axis = 0; axis < 3; ++axis) rec.At(f, m, axis) = p(axis) + noise_mm * gauss(random);
+        for (int axis = 0; axis < 3; ++axis) rec.Set(f, m, axis, p(axis) + noise_mm * gauss(random));
       }
     }
   }
@@ -140,7 +140,7 @@ TEST(FindSegments, APairSeenTogetherOnlyInPartUsesTheFramesBothHave) {
   ASSERT_NE(second, nullptr);
   const size_t a = 0, b = static_cast<size_t>(second - bodies.recording.labels.data());
   for (size_t f = 0; f < 1200; ++f) {
-    for (int axis = 0; axis < 3; ++axis) bodies.recording.At(f, f < 600 ? b : a, axis) = NAN;
+    for (int axis = 0; axis < 3; ++axis) bodies.recording.Set(f, f < 600 ? b : a, axis, NAN);
   }
   const FoundSegments found = FindSegments({&bodies.recording});
   EXPECT_EQ(Index(found, bodies), 1.0);
@@ -156,12 +156,12 @@ TEST(FindSegments, LeavesOutAMarkerThatKeepsItsDistanceToNoneAndGroupsTooSmall) 
   grown.ResizeMissing(rec.NumFrames());
   for (size_t f = 0; f < rec.NumFrames(); ++f) {
     for (size_t p = 0; p < loose; ++p) {
-      for (int axis = 0; axis < 3; ++axis) grown.At(f, p, axis) = rec.At(f, p, axis);
+      for (int axis = 0; axis < 3; ++axis) grown.Set(f, p, axis, rec.At(f, p, axis));
     }
     const double t = 0.013 * static_cast<double>(f);
-    grown.At(f, loose, 0) = 400.0 * std::sin(t);
-    grown.At(f, loose, 1) = 300.0 * std::cos(1.7 * t);
-    grown.At(f, loose, 2) = 700.0 + 200.0 * std::sin(2.3 * t);
+    grown.Set(f, loose, 0, 400.0 * std::sin(t));
+    grown.Set(f, loose, 1, 300.0 * std::cos(1.7 * t));
+    grown.Set(f, loose, 2, 700.0 + 200.0 * std::sin(2.3 * t));
   }
   const FoundSegments found = FindSegments({&grown});
   EXPECT_EQ(found.map.segments.size(), 3u);
@@ -188,7 +188,7 @@ TEST(FindSegments, NothingMovingIsAnErrorThatSaysSo) {
   }
   mocap::MarkerRecording flat = bodies.recording;
   flat.dims = 2;
-  flat.samples.resize(flat.NumFrames() * flat.labels.size() * 2);
+  flat.ResizeMissing(bodies.recording.NumFrames());
   try {
     FindSegments({&flat});
     FAIL() << "no error";

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -18,23 +19,54 @@ struct MarkerRecording {
   // (file value = sample / file_unit_scale).
   std::string file_units = "mm";
   double file_unit_scale = 1.0;
-  // frames x labels x dims, row-major; NaN marks a missing sample.
-  std::vector<double> samples;
+  // How the samples are held: a C3D's points in millimetres in single precision, which is all its
+  // float data hold and keeps its 16-bit integers (half the memory: issue #14); the rest in double.
+  enum class Precision { kDouble, kSingle };
 
-  size_t NumFrames() const { return labels.empty() ? 0 : samples.size() / (labels.size() * dims); }
+  size_t NumFrames() const { return labels.empty() ? 0 : NumSamples() / (labels.size() * dims); }
   size_t NumPoints() const { return labels.size(); }
-  // Coordinate `axis` of point `point` in frame `frame`.
-  double& At(size_t frame, size_t point, int axis) {
-    return samples[(frame * labels.size() + point) * dims + axis];
-  }
+  size_t NumSamples() const { return single_ ? floats_.size() : doubles_.size(); }
+  Precision precision() const { return single_ ? Precision::kSingle : Precision::kDouble; }
+
+  // Coordinate `axis` of point `point` in frame `frame`; NaN marks a missing sample.
   double At(size_t frame, size_t point, int axis) const {
-    return samples[(frame * labels.size() + point) * dims + axis];
+    const size_t i = Index(frame, point, axis);
+    return single_ ? floats_[i] : doubles_[i];
+  }
+  void Set(size_t frame, size_t point, int axis, double value) {
+    const size_t i = Index(frame, point, axis);
+    if (single_) {
+      floats_[i] = static_cast<float>(value);
+    } else {
+      doubles_[i] = value;
+    }
   }
   bool Present(size_t frame, size_t point) const { return !std::isnan(At(frame, point, 0)); }
+
   // Resizes to `frames` frames with every sample missing. A large recording's samples are put on
   // transparent huge pages where the system allows it: first touching a 65 MB recording a 4 KiB
   // page at a time cost 16 000 page faults, most of `info`'s time on a 43 MB C3D.
-  void ResizeMissing(size_t frames);
+  void ResizeMissing(size_t frames, Precision precision = Precision::kDouble);
+  // The samples in bulk (frames x labels x dims, row-major), for readers filling them: the span
+  // of the other precision is empty.
+  std::span<double> doubles() { return doubles_; }
+  std::span<const double> doubles() const { return doubles_; }
+  std::span<float> floats() { return floats_; }
+  std::span<const float> floats() const { return floats_; }
+  // Takes double samples as they are (frames x labels x dims).
+  void AssignDoubles(std::vector<double> samples);
+  // Multiplies every sample by `factor`.
+  void Scale(double factor);
+  // Keeps frames [begin, begin + count) alone.
+  void KeepFrames(size_t begin, size_t count);
+
+ private:
+  size_t Index(size_t frame, size_t point, int axis) const {
+    return (frame * labels.size() + point) * static_cast<size_t>(dims) + static_cast<size_t>(axis);
+  }
+  bool single_ = false;
+  std::vector<double> doubles_;
+  std::vector<float> floats_;
 };
 
 }  // namespace mocap
