@@ -54,8 +54,8 @@ struct Recording {
 };
 
 // The points as a numpy array frames x points x dims over the recording's own samples (no copy),
-// in their own precision (float32 from a C3D, float64 otherwise); the array keeps the recording
-// alive.
+// in their own precision (float32 from a float C3D in millimetres, float64 otherwise); the array
+// keeps the recording alive.
 template <typename T>
 py::array PointsAs(T* samples, const Recording& r, const py::object& self) {
   const auto frames = static_cast<py::ssize_t>(r.markers.NumFrames());
@@ -309,8 +309,8 @@ PYBIND11_MODULE(mocaptopo, m) {
                     "The trial's name in a session (the file's name without its extension)")
       .def_property_readonly("points", &Points,
                              "numpy array, frames x points x 3 (2 for points2d), NaN where missing; a view of the "
-                             "recording's own samples, not a copy, in their own precision: float32 from a C3D (the "
-                             "file holds no more), float64 otherwise")
+                             "recording's own samples, not a copy, in their own precision: float32 from a float C3D in "
+                             "millimetres (the file holds no more), float64 otherwise")
       .def("__repr__", [](const Recording& r) {
         return "<mocaptopo.Recording " + r.name + ": " + std::to_string(r.markers.NumPoints()) + " points, " +
                std::to_string(r.markers.NumFrames()) + " frames>";

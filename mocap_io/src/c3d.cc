@@ -510,12 +510,12 @@ C3dFile ParseC3dFrom(std::span<const std::uint8_t> data, const std::string& name
   rec.file_units = units && !units->strings.empty() ? units->strings[0] : "mm";
   rec.units = rec.file_units;
 
-  // Single precision loses nothing of points in millimetres (or in units kept as stored): a
-  // float file's values are its own, bit for bit, and a 16-bit integer times the scale keeps its
-  // integer (2^-24 of the value, against a step of the scale). Converting other units to
-  // millimetres would round them again, so they are held as double.
-  const bool in_millimetres = MillimetresPerUnit(rec.file_units).value_or(1.0) == 1.0;
-  rec.ResizeMissing(frames, in_millimetres ? MarkerRecording::Precision::kSingle : MarkerRecording::Precision::kDouble);
+  // Single precision loses nothing of float points in millimetres (or in units kept as stored):
+  // they are the file's own values, bit for bit. A 16-bit integer times the scale would round
+  // (below the scale's step, but a TRC written from it would show it), and so would converting
+  // other units to millimetres: those are held as double.
+  const bool single = file.float_data && MillimetresPerUnit(rec.file_units).value_or(1.0) == 1.0;
+  rec.ResizeMissing(frames, single ? MarkerRecording::Precision::kSingle : MarkerRecording::Precision::kDouble);
   const auto decode = [&](auto samples) {
     if (file.float_data) {
       const C3dProcessor processor = file.processor;
@@ -527,7 +527,7 @@ C3dFile ParseC3dFrom(std::span<const std::uint8_t> data, const std::string& name
     }
   };
   if (points > 0 && frames > 0) {
-    if (in_millimetres) {
+    if (single) {
       decode(rec.floats());
     } else {
       decode(rec.doubles());

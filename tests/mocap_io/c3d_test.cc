@@ -46,9 +46,9 @@ TEST_P(C3dEveryFormat, DecodesPointsLabelsAndMissingSamples) {
   EXPECT_EQ(rec.labels, (std::vector<std::string>{"M1", "M2", "M3"}));
   EXPECT_EQ(rec.rate, 100.0);
   const double tolerance = spec.float_data ? 1e-4 : spec.scale / 2;
-  // Held in single precision, which loses nothing here: a float file's values bit for bit, an
-  // integer file's integers.
-  EXPECT_EQ(rec.precision(), MarkerRecording::Precision::kSingle);
+  // A float file's points in single precision, its own values bit for bit; an integer file's
+  // exactly, in double.
+  EXPECT_EQ(rec.precision(), spec.float_data ? MarkerRecording::Precision::kSingle : MarkerRecording::Precision::kDouble);
   for (int t = 0; t < 10; ++t) {
     for (int k = 0; k < 3; ++k) {
       const auto p = spec.position(t, k);
@@ -59,8 +59,9 @@ TEST_P(C3dEveryFormat, DecodesPointsLabelsAndMissingSamples) {
         if (spec.float_data) {
           EXPECT_EQ(rec.At(t, k, axis), static_cast<double>(static_cast<float>((*p)[axis])));
         } else {
-          const double steps = rec.At(t, k, axis) / spec.scale;
-          EXPECT_NEAR(steps, std::round((*p)[axis] / spec.scale), 1e-3);
+          // The file's integer times its scale, which the file holds as a float.
+          const double scale = static_cast<float>(spec.scale);
+          EXPECT_EQ(rec.At(t, k, axis), std::round((*p)[axis] / spec.scale) * scale);
         }
       }
     }

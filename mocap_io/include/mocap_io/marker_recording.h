@@ -19,8 +19,8 @@ struct MarkerRecording {
   // (file value = sample / file_unit_scale).
   std::string file_units = "mm";
   double file_unit_scale = 1.0;
-  // How the samples are held: a C3D's points in millimetres in single precision, which is all its
-  // float data hold and keeps its 16-bit integers (half the memory: issue #14); the rest in double.
+  // How the samples are held: a float C3D's points in millimetres in single precision, which is
+  // all the file holds (half the memory: issue #14); the rest in double.
   enum class Precision { kDouble, kSingle };
 
   size_t NumFrames() const { return labels.empty() ? 0 : NumSamples() / (labels.size() * dims); }
