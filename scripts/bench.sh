@@ -69,7 +69,7 @@ info_s=$(median_seconds 5 "$bin/mocaptopo" -q info "$work/big.c3d")
 /usr/bin/time -f %M -o "$work/rss" "$bin/mocaptopo" -q info "$work/big.c3d" >/dev/null
 points_mb=$(awk -v b="$bytes" 'BEGIN {printf "%.1f", b / 1e6}')
 echo "  $points_mb MB (20 000 frames, 135 markers): cat ${cat_s} s, info ${info_s} s: $(ratio "$info_s" "$cat_s")x cat"
-echo "  info's peak memory $(awk -v k="$(cat "$work/rss")" 'BEGIN {printf "%.0f", k / 1024}') MiB against $(awk -v b="$bytes" 'BEGIN {printf "%.0f", b / 1048576}') MiB of file"
+echo "  info's peak memory $(awk -v k="$(cat "$work/rss")" 'BEGIN {printf "%.0f", k / 1024}') MiB against $(awk -v b="$bytes" 'BEGIN {printf "%.0f", b / 1048576}') MiB of file: $(ratio "$(($(cat "$work/rss") * 1024))" "$bytes")x the point data"
 
 echo "== 3. info on a BVH clip"
 clip="$shared/samples/bvh/bandai/dataset-1_dance-short_normal_001.bvh"
