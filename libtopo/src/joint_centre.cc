@@ -102,7 +102,8 @@ std::optional<RobustJointFit> FitRobustly(const RigidTrack& a, const RigidTrack&
   fit.weights.assign(n, 1.0);
   fit.residuals.resize(n);
   std::vector<double> norms(n), sorted(n);
-  // Single-precision coordinates (C3D's float data) hold 6e-8 of their size.
+  // What positions are known to: 1e-7 of the distances in the equations (a float C3D's
+  // coordinates hold 6e-8 of their size).
   for (size_t k = 0; k < n; ++k) norms[k] = fit.eq.u[k].norm();
   std::nth_element(norms.begin(), norms.begin() + n / 2, norms.end());
   const double precision = std::max(1e-7 * norms[n / 2], 1e-9);

@@ -310,7 +310,7 @@ void MakeLabelsUnique(std::vector<std::string>& labels, std::vector<std::string>
   }
 }
 
-// Straight into the recording's samples (`out`: its floats or its doubles), a window of frames
+// Straight into the recording's samples (`samples`: its floats or its doubles), a window of frames
 // at a time when the file is mapped in windows: 4 MiB of the file resident at most beside them.
 template <typename T, typename Decode>
 void DecodePoints(const Bytes& bytes, size_t data_at, size_t frames, size_t points,

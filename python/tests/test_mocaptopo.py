@@ -85,6 +85,14 @@ def test_points_are_a_view_with_nan_where_missing(tmp_path):
     assert missing.mean() == pytest.approx(info["missing_fraction"], abs=1e-12)
     del recording  # the array keeps the recording alive
     assert np.isfinite(points[~missing]).all()
+    # A float C3D in millimetres holds no more than float32: its points are a float32 view.
+    c3d = tmp_path / "h.c3d"
+    cli("convert", trc, c3d)
+    floats = mocaptopo.read(str(c3d)).points
+    assert floats.dtype == np.float32
+    assert not floats.flags["OWNDATA"]
+    assert np.array_equal(np.isnan(floats), np.isnan(points))
+    assert np.allclose(floats[~missing], points[~missing], rtol=1e-6, atol=1e-4)
 
 
 def test_written_files_read_back(tmp_path):
