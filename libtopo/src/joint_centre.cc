@@ -77,6 +77,11 @@ struct RobustJointFit {
   std::vector<double> weights;
   Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();  // (c_a; c_b)
   std::vector<Eigen::Vector3d> residuals;                               // c_a - Q c_b - u
+  // The least Huber scale: what positions are known to, 1e-7 of the distances in the equations
+  // (a float C3D's coordinates hold 6e-8 of their size). With exact markers the median residual
+  // is rounding error (1e-12 mm); a scale that followed it would weigh the frames that turn as
+  // outliers, and the ridge would take the centre (60 mm off for a standing trial's hips).
+  double scale_floor = 1e-9;
 };
 
 // The 6x6 normal equations of sum_t w_t |c_a - Q_t c_b - u_t|² from the sums W = sum w,
@@ -102,11 +107,9 @@ std::optional<RobustJointFit> FitRobustly(const RigidTrack& a, const RigidTrack&
   fit.weights.assign(n, 1.0);
   fit.residuals.resize(n);
   std::vector<double> norms(n), sorted(n);
-  // What positions are known to: 1e-7 of the distances in the equations (a float C3D's
-  // coordinates hold 6e-8 of their size).
   for (size_t k = 0; k < n; ++k) norms[k] = fit.eq.u[k].norm();
   std::nth_element(norms.begin(), norms.begin() + n / 2, norms.end());
-  const double precision = std::max(1e-7 * norms[n / 2], 1e-9);
+  fit.scale_floor = std::max(1e-7 * norms[n / 2], 1e-9);
   for (int round = 0; round <= options.robust_iterations; ++round) {
     double total = 0.0;
     Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
@@ -125,10 +128,7 @@ std::optional<RobustJointFit> FitRobustly(const RigidTrack& a, const RigidTrack&
     }
     sorted = norms;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    // Floored at the precision positions are known to: with exact markers the median residual
-    // is rounding error (1e-12 mm), the frames that do turn then weigh as outliers, and the ridge
-    // takes the centre (60 mm off for a standing trial's hips, whose frames are most of them).
-    const double scale = std::max(options.huber_scale * sorted[sorted.size() / 2], precision);
+    const double scale = std::max(options.huber_scale * sorted[sorted.size() / 2], fit.scale_floor);
     for (size_t k = 0; k < n; ++k) fit.weights[k] = norms[k] <= scale ? 1.0 : scale / norms[k];  // Huber
   }
   return fit;
@@ -394,7 +394,7 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
         drawn_norms.insert(drawn_norms.end(), static_cast<size_t>(drawn[k]), norms[k]);
       }
       std::nth_element(drawn_norms.begin(), drawn_norms.begin() + drawn_norms.size() / 2, drawn_norms.end());
-      const double scale = std::max(options.huber_scale * drawn_norms[drawn_norms.size() / 2], 1e-9);
+      const double scale = std::max(options.huber_scale * drawn_norms[drawn_norms.size() / 2], fit->scale_floor);
       pair = ResampleSums{};
       for (size_t k = 0; k < common; ++k) {
         if (drawn[k] > 0) {
