@@ -29,24 +29,31 @@ double MissingFraction(const mocap::MarkerRecording& rec) {
 
 int RunInfo(const InfoArgs& args) {
   mocap::LoadedRecording loaded;
+  // A BVH's joints are present in every frame, so describing it needs no frame but the one shown;
+  // its whole motion and forward kinematics were most of `info`'s time (issue #14).
+  mocap::FrameWindow keep;
   try {
-    loaded = mocap::LoadRecording(args.input);
+    if (mocap::DetectFormat(args.input) == mocap::FileFormat::kBvh) {
+      keep = {static_cast<size_t>(std::max(args.frame.value_or(0), 0L)), args.frame ? 1U : 0U};
+    }
+    loaded = mocap::LoadRecording(args.input, keep);
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;
   }
   for (const std::string& w : loaded.warnings) spdlog::warn("{}: {}", args.input, w);
   const mocap::MarkerRecording& rec = loaded.recording;
-  if (args.frame && (*args.frame < 0 || static_cast<size_t>(*args.frame) >= rec.NumFrames())) {
+  const bool bvh = loaded.format == mocap::FileFormat::kBvh;
+  const size_t frames = bvh ? loaded.frames : rec.NumFrames();
+  if (args.frame && (*args.frame < 0 || static_cast<size_t>(*args.frame) >= frames)) {
     if (rec.NumPoints() == 0) {
       spdlog::error("{}: --frame: the file has no points", args.input);
       return kExitBadInput;
     }
     spdlog::error("{}: --frame {} is out of range: the file has frames 0 to {}", args.input,
-                  *args.frame, static_cast<long>(rec.NumFrames()) - 1);
+                  *args.frame, static_cast<long>(frames) - 1);
     return kExitBadInput;
   }
-  const bool bvh = loaded.format == mocap::FileFormat::kBvh;
   nlohmann::json info{{"file", args.input},
                       {"format", mocap::ToString(loaded.format)},
                       {"frames", loaded.frames},
@@ -64,7 +71,7 @@ int RunInfo(const InfoArgs& args) {
                       {"units", loaded.analog->units}};
   }
   if (args.frame) {
-    const auto t = static_cast<size_t>(*args.frame);
+    const auto t = static_cast<size_t>(*args.frame) - keep.first;
     nlohmann::json xyz = nlohmann::json::array();
     for (size_t p = 0; p < rec.NumPoints(); ++p) {
       if (!rec.Present(t, p)) {
@@ -75,7 +82,7 @@ int RunInfo(const InfoArgs& args) {
       xyz.push_back({rec.At(t, p, 0) / rec.file_unit_scale, rec.At(t, p, 1) / rec.file_unit_scale,
                      rec.dims > 2 ? rec.At(t, p, 2) / rec.file_unit_scale : 0.0});
     }
-    info["frame"] = t;
+    info["frame"] = *args.frame;
     info["xyz"] = std::move(xyz);
   }
   if (args.json) {

@@ -41,9 +41,11 @@ mocaptopo_test(mocap_io_tests
   mocap_io/c3d_reference_test.cc
   mocap_io/c3d_test.cc
   mocap_io/c3d_writer_test.cc
+  mocap_io/decimal_test.cc
   mocap_io/file_bytes_test.cc
   mocap_io/marker_recording_test.cc
   mocap_io/points2d_test.cc
+  mocap_io/recording_file_test.cc
   mocap_io/segment_map_test.cc
   mocap_io/trc_test.cc
 )

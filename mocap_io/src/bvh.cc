@@ -6,8 +6,9 @@
 #include <map>
 #include <sstream>
 
-#include "mocap_io/io_error.h"
+#include "decimal.h"
 #include "file_bytes.h"
+#include "mocap_io/io_error.h"
 
 namespace mocap {
 namespace {
@@ -38,12 +39,28 @@ class Tokens {
     const std::string_view got = Next(std::string(word).c_str());
     if (got != word) Fail("expected '" + std::string(word) + "', found '" + std::string(got) + "'");
   }
+  // The next token as a number, false at the end of the text. A plain decimal is read where it
+  // stands; any other token takes Number's path, which reads it or names the fault.
+  bool NextNumber(const char* what, double* v) {
+    Skip();
+    if (pos_ >= text_.size()) return false;
+    const char* const end = text_.data() + text_.size();
+    const char* const stop = ReadDecimal(text_.data() + pos_, end, v);
+    if (stop != nullptr && (stop == end || IsSpace(*stop))) {
+      last_token_line_ = line_;
+      pos_ = static_cast<size_t>(stop - text_.data());
+    } else {
+      *v = Number(what);
+    }
+    return true;
+  }
   double Number(const char* what) {
     const std::string_view token = Next(what);
     double v = 0.0;
     const char* begin = token.data();
     const char* end = begin + token.size();
-    if (begin != end && *begin == '+') ++begin;
+    // One sign: from_chars takes '-' alone, so a '+' is skipped, but never before another sign.
+    if (end - begin > 1 && *begin == '+' && begin[1] != '-') ++begin;
     const auto [ptr, ec] = std::from_chars(begin, end, v);
     if (ec != std::errc() || ptr != end || !std::isfinite(v)) {
       Fail(std::string(what) + ": '" + std::string(token) + "' is not a number");
@@ -173,7 +190,7 @@ void WriteJoint(std::ostream& out, const Skeleton& skeleton,
 
 }  // namespace
 
-Skeleton ParseBvh(std::string_view text, const std::string& name) {
+Skeleton ParseBvh(std::string_view text, const std::string& name, FrameWindow keep, size_t* file_frames) {
   Tokens tokens(text, name);
   if (tokens.Done()) throw IoError(name, "", "the file is empty");
   tokens.Expect("HIERARCHY");
@@ -198,25 +215,30 @@ Skeleton ParseBvh(std::string_view text, const std::string& name) {
   tokens.Expect("Time:");
   skeleton.frame_time = tokens.Number("the frame time");
   if (skeleton.frame_time < 0) tokens.Fail("the frame time is negative");
-  skeleton.num_frames = static_cast<size_t>(frames);
+  const auto declared = static_cast<size_t>(frames);
   const size_t channels = skeleton.NumChannels();
-  const size_t values = skeleton.num_frames * channels;
+  skeleton.num_frames = keep.KeptOf(declared);
   // Never trust the count for the allocation: a value takes at least 2 bytes of text.
-  skeleton.motion.reserve(std::min(values, text.size() / 2));
-  for (size_t k = 0; k < values; ++k) {
-    if (tokens.Done()) {
-      tokens.FailAtLastToken("truncated: the motion ends after " + std::to_string(k / std::max<size_t>(channels, 1)) +
-                  " whole frames of the " + std::to_string(skeleton.num_frames) + " declared");
+  skeleton.motion.reserve(std::min(skeleton.num_frames * channels, text.size() / 2));
+  for (size_t t = 0; t < declared; ++t) {
+    const bool kept = keep.Holds(t);
+    for (size_t c = 0; c < channels; ++c) {
+      double v = 0.0;
+      if (!tokens.NextNumber("a motion value", &v)) {
+        tokens.FailAtLastToken("truncated: the motion ends after " + std::to_string(t) + " whole frames of the " +
+                               std::to_string(declared) + " declared");
+      }
+      if (kept) skeleton.motion.push_back(v);
     }
-    skeleton.motion.push_back(tokens.Number("a motion value"));
   }
   if (!tokens.Done()) tokens.Fail("more motion values than the declared frames hold");
+  if (file_frames != nullptr) *file_frames = declared;
   return skeleton;
 }
 
-Skeleton ReadBvh(const std::string& path) {
+Skeleton ReadBvh(const std::string& path, FrameWindow keep, size_t* file_frames) {
   const FileBytes file(path);
-  return ParseBvh(file.text(), path);
+  return ParseBvh(file.text(), path, keep, file_frames);
 }
 
 void WriteBvh(std::ostream& out, const Skeleton& skeleton) {

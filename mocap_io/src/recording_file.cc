@@ -47,7 +47,7 @@ FileFormat DetectFormat(const std::string& path) {
   throw IoError(path, "", "not a C3D, TRC, BVH or points2d file");
 }
 
-LoadedRecording LoadRecording(const std::string& path) {
+LoadedRecording LoadRecording(const std::string& path, FrameWindow keep) {
   LoadedRecording loaded;
   loaded.format = DetectFormat(path);
   switch (loaded.format) {
@@ -69,10 +69,10 @@ LoadedRecording LoadRecording(const std::string& path) {
       break;
     }
     case FileFormat::kBvh: {
-      loaded.skeleton = ReadBvh(path);
+      loaded.skeleton = ReadBvh(path, keep, &loaded.frames);
       loaded.recording = JointPositions(*loaded.skeleton);
       loaded.stated_labels = loaded.recording.labels;
-      break;
+      return loaded;
     }
     case FileFormat::kPoints2d: {
       Points2d points = ReadPoints2d(path);
@@ -82,6 +82,8 @@ LoadedRecording LoadRecording(const std::string& path) {
     }
   }
   if (loaded.format != FileFormat::kC3d) loaded.frames = loaded.recording.NumFrames();
+  const size_t held = loaded.recording.NumFrames();
+  if (keep.KeptOf(held) != held) loaded.recording.KeepFrames(std::min(keep.first, held), keep.KeptOf(held));
   return loaded;
 }
 

@@ -43,7 +43,8 @@ std::optional<double> Number(const std::string& cell) {
   double v = 0.0;
   const char* begin = cell.data();
   const char* end = begin + cell.size();
-  if (begin != end && *begin == '+') ++begin;
+  // One sign: from_chars takes '-' alone, so a '+' is skipped, but never before another sign.
+  if (end - begin > 1 && *begin == '+' && begin[1] != '-') ++begin;
   const auto [ptr, ec] = std::from_chars(begin, end, v);
   if (ec != std::errc() || ptr != end) return std::nullopt;
   return v;

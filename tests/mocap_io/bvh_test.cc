@@ -90,6 +90,30 @@ TEST(Bvh, SkeletonsNotInDepthFirstOrderWriteTheirMotionInFileOrder) {
   }
 }
 
+// A window keeps its frames alone and still reads and checks the rest: a fault outside it is
+// named all the same, and the file's frame count is the file's.
+TEST(Bvh, AWindowKeepsItsFramesAndChecksEveryOther) {
+  const Skeleton whole = ParseBvh(kSmall, "small.bvh");
+  size_t file_frames = 0;
+  const Skeleton second = ParseBvh(kSmall, "small.bvh", {1, 1}, &file_frames);
+  EXPECT_EQ(file_frames, 2u);
+  ASSERT_EQ(second.num_frames, 1u);
+  EXPECT_EQ(second.motion, std::vector<double>(whole.motion.begin() + 12, whole.motion.end()));
+  const Skeleton none = ParseBvh(kSmall, "small.bvh", {0, 0});
+  EXPECT_EQ(none.num_frames, 0u);
+  EXPECT_TRUE(none.motion.empty());
+  EXPECT_EQ(ParseBvh(kSmall, "small.bvh", {5, 1}).num_frames, 0u);  // past the end: nothing kept
+  std::string bad = kSmall;
+  bad.replace(bad.rfind("7 8 9"), 5, "7 8 q");
+  try {
+    ParseBvh(bad, "bad.bvh", {0, 1});
+    FAIL() << "expected IoError";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.where(), "line 25");
+    EXPECT_NE(e.reason().find("'q' is not a number"), std::string::npos) << e.what();
+  }
+}
+
 struct BadBvh {
   const char* text;
   const char* where;
@@ -120,6 +144,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadBvh{"HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 1\n1 2\n",
                "line 10", "more motion values"},
         BadBvh{"HIERARCHY\nROOT A\n{\nOFFSET 0 0 x\n", "line 4", "not a number"},
+        // Motion values that are not plain decimals take the checked path, which names them.
+        BadBvh{"HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: 2\nFrame Time: 1\n1\n\n2x\n",
+               "line 12", "'2x' is not a number"},
+        BadBvh{"HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 1\n1e400\n",
+               "line 10", "'1e400' is not a number"},
+        BadBvh{"HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 1\nnan\n",
+               "line 10", "'nan' is not a number"},
+        BadBvh{"HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 1\n+-1\n",
+               "line 10", "'+-1' is not a number"},
         BadBvh{"HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 99999 Xrotation\n", "line 5", "channel count"},
         BadBvh{"HIERARCHY\nMOTION\nFrames: 0\nFrame Time: 1\n", "line 2", "no ROOT"}),
     [](const auto& info) { return testing_names::Indexed(info.index, info.param.reason); });

@@ -115,6 +115,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadTrc{"PathFileType\t4\nUnits\nfurlongs\nFrame#\tTime\tA\n\t\tX1\n", "line 3", "units"},
         BadTrc{"PathFileType\t4\nUnits\nmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\tx\t3\n",
                "line 6", "not a number"},
+        BadTrc{"PathFileType\t4\nUnits\nmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t+-2\t3\n",
+               "line 6", "not a number"},
         BadTrc{"PathFileType\t4\nUnits\nmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\nx\t0\t1\t2\t3\n",
                "line 6", "frame number"},
         // Cut short: 2 of the 3 frames the header declares.

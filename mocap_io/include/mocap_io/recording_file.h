@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mocap_io/c3d.h"
+#include "mocap_io/frame_window.h"
 #include "mocap_io/marker_recording.h"
 #include "mocap_io/skeleton.h"
 
@@ -31,8 +32,9 @@ struct LoadedRecording {
   std::vector<std::string> warnings;
 };
 
-// Throws IoError naming the file, the place and the reason.
-LoadedRecording LoadRecording(const std::string& path);
+// Throws IoError naming the file, the place and the reason. The recording (and a BVH's skeleton)
+// holds the frames `keep` names; `frames` still counts the file's.
+LoadedRecording LoadRecording(const std::string& path, FrameWindow keep = {});
 
 // Writes a 3-D recording as C3D or TRC, by the path's extension (.c3d or .trc, any case),
 // atomically. Throws IoError naming the path for another extension, a 2-D recording or a file
