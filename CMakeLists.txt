@@ -22,8 +22,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(assimp 5 REQUIRED)
 
-# The Python module (python/): on by default where pybind11 is found. Its libraries are linked
-# into a shared module, so everything is built position-independent then.
+# The Python module (python/): on by default where pybind11 is found.
 find_package(Python COMPONENTS Interpreter Development.Module QUIET)
 find_package(pybind11 CONFIG QUIET)
 set(MOCAPTOPO_PYTHON_DEFAULT OFF)
@@ -31,9 +30,9 @@ if(pybind11_FOUND AND Python_FOUND)
   set(MOCAPTOPO_PYTHON_DEFAULT ON)
 endif()
 option(MOCAPTOPO_PYTHON "Build the Python module 'mocaptopo' (pybind11)" ${MOCAPTOPO_PYTHON_DEFAULT})
-if(MOCAPTOPO_PYTHON)
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-endif()
+# Everything is built position-independent: the Python module and the CLI's commands module
+# (app/) link the libraries into shared objects.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Warnings for our own targets only.
 add_library(mocaptopo_warnings INTERFACE)

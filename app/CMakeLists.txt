@@ -1,5 +1,13 @@
 # The mocaptopo command line: parses options, wires mocap_io to libtopo, owns logging.
 # The subcommands are a library of their own so that tests can call the conversions they use.
+
+# `info` needs only the readers: the program runs it without loading the solver (Ceres and its
+# linear algebra), assimp or OpenMP, whose 30 shared libraries took 17 of its 24 ms (issue #14).
+add_library(mocaptopo_info STATIC info_command.cc)
+target_include_directories(mocaptopo_info PUBLIC .)
+target_link_libraries(mocaptopo_info
+  PUBLIC mocap_io CLI11::CLI11 spdlog::spdlog PRIVATE nlohmann_json::nlohmann_json mocaptopo_warnings)
+
 add_library(mocaptopo_app STATIC
   batch.cc
   batch_command.cc
@@ -8,7 +16,6 @@ add_library(mocaptopo_app STATIC
   figures.cc
   found_segments.cc
   graphviz_dot.cc
-  info_command.cc
   skeleton_command.cc
   session_experiment.cc
   segments_command.cc
@@ -32,7 +39,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 target_link_libraries(mocaptopo_app
-  PUBLIC mocaptopo_pipeline libtopo mocap_io CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog
+  PUBLIC mocaptopo_info mocaptopo_pipeline libtopo mocap_io mocap_io_assimp CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog
   PRIVATE OpenMP::OpenMP_CXX PkgConfig::XXHASH Boost::headers mocaptopo_warnings ${CMAKE_DL_LIBS})
 
 # The PNG renderer (librsvg, Cairo) is a module the figures load when they write a PNG, so that
@@ -43,5 +50,15 @@ set_target_properties(mocaptopo_png PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_
 target_compile_definitions(mocaptopo_app PRIVATE MOCAPTOPO_PNG_MODULE="$<TARGET_FILE:mocaptopo_png>")
 add_dependencies(mocaptopo_app mocaptopo_png)
 
+# Every other command is in a module the program loads when one of them runs, beside it in
+# build/bin. Its static libraries' symbols stay inside it (--exclude-libs): it exports only
+# mocaptopo_add_commands, and its load binds nothing else.
+add_library(mocaptopo_commands MODULE commands_module.cc)
+target_link_libraries(mocaptopo_commands PRIVATE mocaptopo_app mocaptopo_warnings)
+target_link_options(mocaptopo_commands PRIVATE -Wl,--exclude-libs,ALL)
+set_target_properties(mocaptopo_commands PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 add_executable(mocaptopo main.cc)
-target_link_libraries(mocaptopo PRIVATE mocaptopo_app mocaptopo_warnings)
+target_link_libraries(mocaptopo PRIVATE mocaptopo_info mocaptopo_warnings ${CMAKE_DL_LIBS})
+target_compile_definitions(mocaptopo PRIVATE MOCAPTOPO_COMMANDS_MODULE="$<TARGET_FILE:mocaptopo_commands>")
+add_dependencies(mocaptopo mocaptopo_commands)

@@ -1,5 +1,11 @@
 // mocaptopo: recovers the articulated topology of a moving body from its rigid segments' motion.
+#include <dlfcn.h>
 #include <malloc.h>
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -7,6 +13,37 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
+
+namespace {
+
+// The subcommand: the first argument that is not a flag (the program's own flags take no value).
+std::string_view Subcommand(int argc, char** argv) {
+  for (int k = 1; k < argc; ++k) {
+    if (argv[k][0] != '-') return argv[k];
+  }
+  return {};
+}
+
+// The commands module (app/CMakeLists.txt): beside the running program (build/bin holds both),
+// else where the build put it. NULL with the reasons in `why` when it cannot be loaded.
+using AddCommands = void (*)(CLI::App*, int*);
+AddCommands LoadCommands(std::string& why) {
+  std::vector<std::string> places;
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) places.push_back((self.parent_path() / std::filesystem::path(MOCAPTOPO_COMMANDS_MODULE).filename()).string());
+  places.emplace_back(MOCAPTOPO_COMMANDS_MODULE);
+  for (const std::string& place : places) {
+    // Never closed: the commands it adds live as long as the program.
+    if (void* module = dlopen(place.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+      if (void* add = dlsym(module, "mocaptopo_add_commands")) return reinterpret_cast<AddCommands>(add);
+    }
+    why += (why.empty() ? "" : "; ") + std::string(dlerror());
+  }
+  return nullptr;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // Freed buffers stay in the heap for the next ones rather than going back to the kernel: glibc
@@ -38,14 +75,17 @@ int main(int argc, char** argv) {
 
   int exit_code = app::kExitOk;
   app::AddInfoCommand(cli, &exit_code);
-  app::AddSkeletonCommand(cli, &exit_code);
-  app::AddBatchCommand(cli, &exit_code);
-  app::AddSegmentsCommand(cli, &exit_code);
-  app::AddConvertCommand(cli, &exit_code);
-  app::AddSynthCommand(cli, &exit_code);
-  app::AddVirtualMarkersCommand(cli, &exit_code);
-  app::AddTopologyCommand(cli, &exit_code);
-  app::AddEvalCommand(cli, &exit_code);
+  // `info` runs without the module, whose libraries (the solver's, assimp's) would be most of its
+  // time (issue #14); anything else, --help included, has every command.
+  if (Subcommand(argc, argv) != "info") {
+    std::string why;
+    const AddCommands add_commands = LoadCommands(why);
+    if (add_commands == nullptr) {
+      spdlog::error("mocaptopo: cannot load its commands module: {}", why);
+      return app::kExitBadInput;
+    }
+    add_commands(&cli, &exit_code);
+  }
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,5 @@
 # mocap_io: motion-capture files in and out. Knows nothing of topology.
 add_library(mocap_io
-  src/assimp_bridge.cc
   src/atomic_file.cc
   src/bvh.cc
   src/c3d.cc
@@ -16,4 +15,9 @@ add_library(mocap_io
   src/units.cc
 )
 target_include_directories(mocap_io PUBLIC include)
-target_link_libraries(mocap_io PUBLIC Eigen3::Eigen PRIVATE assimp::assimp nlohmann_json::nlohmann_json mocaptopo_warnings)
+target_link_libraries(mocap_io PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json mocaptopo_warnings)
+
+# The assimp bridge (glTF, FBX ...) apart: a program that reads only our own formats does not load
+# assimp and its libraries, which were a third of `info`'s start-up (issue #14).
+add_library(mocap_io_assimp src/assimp_bridge.cc)
+target_link_libraries(mocap_io_assimp PUBLIC mocap_io PRIVATE assimp::assimp mocaptopo_warnings)

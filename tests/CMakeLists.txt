@@ -49,7 +49,7 @@ mocaptopo_test(mocap_io_tests
   mocap_io/segment_map_test.cc
   mocap_io/trc_test.cc
 )
-target_link_libraries(mocap_io_tests PRIVATE mocap_io nlohmann_json::nlohmann_json assimp::assimp)
+target_link_libraries(mocap_io_tests PRIVATE mocap_io mocap_io_assimp nlohmann_json::nlohmann_json assimp::assimp)
 # file_bytes_test reaches the private FileBytes the readers parse from.
 target_include_directories(mocap_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/mocap_io/src)
 

@@ -228,6 +228,39 @@ TEST(CliInfo, TrcAndBvhGiveTheSameFields) {
   EXPECT_NEAR(b["rate"].get<double>(), 120.0, 0.01);
 }
 
+// `info` on a BVH holds only the frame it shows, and the program runs it without loading the
+// commands module, whose solver and assimp libraries were most of its time (issue #14): the
+// dynamic loader's own list of what it loaded says so. The frame shown is the whole clip's.
+TEST(CliInfo, ABvhIsDescribedWithoutTheSolverAndItsFrameIsTheClips) {
+  testing_files::ScratchDir dir;
+  const std::string clip = dir.Write(
+      "w.bvh",
+      "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "\tJOINT Knee\n\t{\n\t\tOFFSET 0 -10 0\n\t\tCHANNELS 1 Zrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 -5 0\n"
+      "\t\t}\n\t}\n}\nMOTION\nFrames: 3\nFrame Time: 0.25\n1 2 3 0 0 0 0\n4 5 6 90 0 0 0\n7 8 9 0 0 0 45\n");
+  const CliRun run = testing_cli::Shell("LD_DEBUG=files LD_DEBUG_OUTPUT=" + dir.File("ld") + " " + MOCAPTOPO_CLI +
+                                        " -q info --json --frame 1 " + clip);
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const nlohmann::json info = nlohmann::json::parse(run.out);
+  EXPECT_EQ(info["frames"], 3);
+  EXPECT_EQ(info["frame"], 1);
+  // Frame 1: the hips at (4, 5, 6) turned 90 degrees about Z; the knee, 10 below, swings to +X.
+  EXPECT_EQ(info["xyz"][0], nlohmann::json::array({4.0, 5.0, 6.0}));
+  EXPECT_NEAR(info["xyz"][1][0].get<double>(), 14.0, 1e-12);
+  EXPECT_NEAR(info["xyz"][1][1].get<double>(), 5.0, 1e-12);
+  std::string loaded;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    if (entry.path().filename().string().rfind("ld.", 0) == 0) loaded += testing_files::ReadAll(entry.path().string());
+  }
+  ASSERT_NE(loaded.find("libspdlog"), std::string::npos) << loaded;  // the list is the program's
+  for (const char* library : {"mocaptopo_commands", "libceres", "libcholmod", "libassimp", "libgomp"}) {
+    EXPECT_EQ(loaded.find(library), std::string::npos) << library;
+  }
+  const CliRun past = Cli("info --frame 3 " + clip);
+  EXPECT_EQ(past.exit_code, 1);
+  EXPECT_NE(past.out.find("the file has frames 0 to 2"), std::string::npos) << past.out;
+}
+
 // A C3D's analog channels (force plates, EMG), as info describes them.
 TEST(CliInfo, C3dAnalogChannelsAreDescribed) {
   REQUIRE_SHARED_DATA(shared);
