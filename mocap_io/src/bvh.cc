@@ -220,7 +220,7 @@ Skeleton ParseBvh(std::string_view text, const std::string& name, FrameWindow ke
   skeleton.num_frames = keep.KeptOf(declared);
   // Never trust the count for the allocation: a value takes at least 2 bytes of text.
   skeleton.motion.reserve(std::min(skeleton.num_frames * channels, text.size() / 2));
-  for (size_t t = 0; t < declared; ++t) {
+  for (size_t t = 0; channels > 0 && t < declared; ++t) {  // no channels: no values to read
     const bool kept = keep.Holds(t);
     for (size_t c = 0; c < channels; ++c) {
       double v = 0.0;
