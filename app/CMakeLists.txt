@@ -8,6 +8,11 @@ target_include_directories(mocaptopo_info PUBLIC .)
 target_link_libraries(mocaptopo_info
   PUBLIC mocap_io CLI11::CLI11 spdlog::spdlog PRIVATE nlohmann_json::nlohmann_json mocaptopo_warnings)
 
+# Finding and loading the program's own modules (the PNG renderer, the commands).
+add_library(mocaptopo_modules STATIC module_symbol.cc)
+target_include_directories(mocaptopo_modules PUBLIC .)
+target_link_libraries(mocaptopo_modules PUBLIC ${CMAKE_DL_LIBS} PRIVATE mocaptopo_warnings)
+
 add_library(mocaptopo_app STATIC
   batch.cc
   batch_command.cc
@@ -40,7 +45,7 @@ pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 target_link_libraries(mocaptopo_app
   PUBLIC mocaptopo_info mocaptopo_pipeline libtopo mocap_io mocap_io_assimp CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog
-  PRIVATE OpenMP::OpenMP_CXX PkgConfig::XXHASH Boost::headers mocaptopo_warnings ${CMAKE_DL_LIBS})
+  PRIVATE OpenMP::OpenMP_CXX PkgConfig::XXHASH Boost::headers mocaptopo_modules mocaptopo_warnings)
 
 # The PNG renderer (librsvg, Cairo) is a module the figures load when they write a PNG, so that
 # no other run loads its many libraries; it sits beside the executables in build/bin.
@@ -59,6 +64,6 @@ target_link_options(mocaptopo_commands PRIVATE -Wl,--exclude-libs,ALL)
 set_target_properties(mocaptopo_commands PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_executable(mocaptopo main.cc)
-target_link_libraries(mocaptopo PRIVATE mocaptopo_info mocaptopo_warnings ${CMAKE_DL_LIBS})
+target_link_libraries(mocaptopo PRIVATE mocaptopo_info mocaptopo_modules mocaptopo_warnings)
 target_compile_definitions(mocaptopo PRIVATE MOCAPTOPO_COMMANDS_MODULE="$<TARGET_FILE:mocaptopo_commands>")
 add_dependencies(mocaptopo mocaptopo_commands)

@@ -1,7 +1,5 @@
 #include "figures.h"
 
-#include <dlfcn.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -13,6 +11,7 @@
 
 #include "mocap_io/atomic_file.h"
 #include "mocap_io/io_error.h"
+#include "module_symbol.h"
 #include "png_render.h"
 
 namespace app {
@@ -214,24 +213,11 @@ std::string FramesSvg(const std::vector<StickFrame>& frames) {
 
 namespace {
 
-// The renderer module: beside the running program (build/bin holds both), else where the build put
-// it. Loaded once; NULL with the reason in `why` when it cannot be.
+// The renderer module, loaded once; NULL with the reason in `why` when it cannot be.
 decltype(&mocaptopo_svg_to_png) PngRenderer(std::string& why) {
   static std::string reason;
-  static const auto render = [] {
-    std::vector<std::string> places;
-    std::error_code ec;
-    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (!ec) places.push_back((self.parent_path() / std::filesystem::path(MOCAPTOPO_PNG_MODULE).filename()).string());
-    places.emplace_back(MOCAPTOPO_PNG_MODULE);
-    for (const std::string& place : places) {
-      if (void* module = dlopen(place.c_str(), RTLD_NOW | RTLD_LOCAL)) {
-        return reinterpret_cast<decltype(&mocaptopo_svg_to_png)>(dlsym(module, "mocaptopo_svg_to_png"));
-      }
-      reason += (reason.empty() ? "" : "; ") + std::string(dlerror());
-    }
-    return static_cast<decltype(&mocaptopo_svg_to_png)>(nullptr);
-  }();
+  static const auto render =
+      reinterpret_cast<decltype(&mocaptopo_svg_to_png)>(ModuleSymbol(MOCAPTOPO_PNG_MODULE, "mocaptopo_svg_to_png", reason));
   why = reason;
   return render;
 }

@@ -1,11 +1,8 @@
 // mocaptopo: recovers the articulated topology of a moving body from its rigid segments' motion.
-#include <dlfcn.h>
 #include <malloc.h>
 
-#include <filesystem>
 #include <string>
 #include <string_view>
-#include <vector>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -13,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
+#include "module_symbol.h"
 
 namespace {
 
@@ -22,25 +20,6 @@ std::string_view Subcommand(int argc, char** argv) {
     if (argv[k][0] != '-') return argv[k];
   }
   return {};
-}
-
-// The commands module (app/CMakeLists.txt): beside the running program (build/bin holds both),
-// else where the build put it. NULL with the reasons in `why` when it cannot be loaded.
-using AddCommands = void (*)(CLI::App*, int*);
-AddCommands LoadCommands(std::string& why) {
-  std::vector<std::string> places;
-  std::error_code ec;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) places.push_back((self.parent_path() / std::filesystem::path(MOCAPTOPO_COMMANDS_MODULE).filename()).string());
-  places.emplace_back(MOCAPTOPO_COMMANDS_MODULE);
-  for (const std::string& place : places) {
-    // Never closed: the commands it adds live as long as the program.
-    if (void* module = dlopen(place.c_str(), RTLD_NOW | RTLD_LOCAL)) {
-      if (void* add = dlsym(module, "mocaptopo_add_commands")) return reinterpret_cast<AddCommands>(add);
-    }
-    why += (why.empty() ? "" : "; ") + std::string(dlerror());
-  }
-  return nullptr;
 }
 
 }  // namespace
@@ -78,8 +57,10 @@ int main(int argc, char** argv) {
   // `info` runs without the module, whose libraries (the solver's, assimp's) would be most of its
   // time (issue #14); anything else, --help included, has every command.
   if (Subcommand(argc, argv) != "info") {
+    // The module app/CMakeLists.txt builds: every other command.
     std::string why;
-    const AddCommands add_commands = LoadCommands(why);
+    const auto add_commands = reinterpret_cast<void (*)(CLI::App*, int*)>(
+        app::ModuleSymbol(MOCAPTOPO_COMMANDS_MODULE, "mocaptopo_add_commands", why));
     if (add_commands == nullptr) {
       spdlog::error("mocaptopo: cannot load its commands module: {}", why);
       return app::kExitBadInput;

@@ -57,8 +57,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FIGURE_CHECKS REQUIRED IMPORTED_TARGET tinyxml2 cairo)
 mocaptopo_test(app_tests app/batch_shards_test.cc app/figures_test.cc app/session_solve_test.cc app/skeleton_recovery_test.cc
   pipeline/segments_from_motion_test.cc
-  app/synthetic_humanoid_test.cc)
-target_link_libraries(app_tests PRIVATE mocaptopo_app PkgConfig::FIGURE_CHECKS)
+  app/module_symbol_test.cc app/synthetic_humanoid_test.cc)
+target_link_libraries(app_tests PRIVATE mocaptopo_app mocaptopo_modules PkgConfig::FIGURE_CHECKS)
+target_compile_definitions(app_tests PRIVATE MOCAPTOPO_COMMANDS_MODULE="$<TARGET_FILE:mocaptopo_commands>")
+add_dependencies(app_tests mocaptopo_commands)
 
 mocaptopo_test(cli_tests app/batch_test.cc app/cli_test.cc app/gltf_clients_test.cc app/segments_cli_test.cc
   app/slurm_test.cc)
