@@ -2,7 +2,7 @@
 # The subcommands are a library of their own so that tests can call the conversions they use.
 
 # `info` needs only the readers: the program runs it without loading the solver (Ceres and its
-# linear algebra), assimp or OpenMP, whose 30 shared libraries took 17 of its 24 ms (issue #14).
+# linear algebra), assimp or OpenMP: their 25 more shared libraries took 14 of its 24 ms (issue #14).
 add_library(mocaptopo_info STATIC info_command.cc)
 target_include_directories(mocaptopo_info PUBLIC .)
 target_link_libraries(mocaptopo_info
