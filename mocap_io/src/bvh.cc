@@ -1,6 +1,5 @@
 #include "mocap_io/bvh.h"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -56,16 +55,9 @@ class Tokens {
   }
   double Number(const char* what) {
     const std::string_view token = Next(what);
-    double v = 0.0;
-    const char* begin = token.data();
-    const char* end = begin + token.size();
-    // One sign: from_chars takes '-' alone, so a '+' is skipped, but never before another sign.
-    if (end - begin > 1 && *begin == '+' && begin[1] != '-') ++begin;
-    const auto [ptr, ec] = std::from_chars(begin, end, v);
-    if (ec != std::errc() || ptr != end || !std::isfinite(v)) {
-      Fail(std::string(what) + ": '" + std::string(token) + "' is not a number");
-    }
-    return v;
+    const std::optional<double> v = ReadNumber(token);
+    if (!v || !std::isfinite(*v)) Fail(std::string(what) + ": '" + std::string(token) + "' is not a number");
+    return *v;
   }
   // The rest of the current line (a joint name may hold spaces).
   std::string RestOfLine() {

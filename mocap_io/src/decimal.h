@@ -4,6 +4,8 @@
 
 #include <charconv>
 #include <cstdint>
+#include <optional>
+#include <string_view>
 
 namespace mocap {
 
@@ -59,6 +61,21 @@ inline const char* ReadDecimal(const char* begin, const char* end, double* v) {
   }
   const auto [ptr, ec] = std::from_chars(negative ? number - 1 : number, p, *v);
   return ec == std::errc() && ptr == p ? p : nullptr;
+}
+
+// A whole token as a number, as std::from_chars reads it (nan and inf included, for the caller to
+// refuse or keep) with one leading '+' allowed; nullopt for anything else. The readers' one rule.
+inline std::optional<double> ReadNumber(std::string_view token) {
+  if (token.empty()) return std::nullopt;
+  const char* begin = token.data();
+  const char* const end = begin + token.size();
+  double v = 0.0;
+  if (ReadDecimal(begin, end, &v) == end) return v;
+  // One sign: from_chars takes '-' alone, so a '+' is skipped, but never before another sign.
+  if (end - begin > 1 && *begin == '+' && begin[1] != '-') ++begin;
+  const auto [ptr, ec] = std::from_chars(begin, end, v);
+  if (ec != std::errc() || ptr != end) return std::nullopt;
+  return v;
 }
 
 }  // namespace mocap

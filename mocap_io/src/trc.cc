@@ -1,6 +1,5 @@
 #include "mocap_io/trc.h"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -9,8 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "mocap_io/io_error.h"
+#include "decimal.h"
 #include "file_bytes.h"
+#include "mocap_io/io_error.h"
 #include "mocap_io/units.h"
 
 namespace mocap {
@@ -39,16 +39,7 @@ std::vector<std::string> Cells(const std::string& line) {
   return cells;
 }
 
-std::optional<double> Number(const std::string& cell) {
-  double v = 0.0;
-  const char* begin = cell.data();
-  const char* end = begin + cell.size();
-  // One sign: from_chars takes '-' alone, so a '+' is skipped, but never before another sign.
-  if (end - begin > 1 && *begin == '+' && begin[1] != '-') ++begin;
-  const auto [ptr, ec] = std::from_chars(begin, end, v);
-  if (ec != std::errc() || ptr != end) return std::nullopt;
-  return v;
-}
+std::optional<double> Number(const std::string& cell) { return ReadNumber(cell); }
 
 // Lines 2 and 3 of the header: its keys and their values.
 std::map<std::string, std::string> HeaderFields(const std::string& keys_line, const std::string& values_line) {
