@@ -49,7 +49,10 @@ nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution) {
   report["weights"] = pipeline::ToString(solution.weights);
   if (solution.rigid_mi) {
     report["mi_method"] = topo::ToString(solution.rigid_mi->method);
-    if (solution.rigid_mi->method == topo::MiMethod::kSampled) report["mi_references"] = solution.rigid_mi->reference_frames;
+    if (solution.rigid_mi->method == topo::MiMethod::kSampled) {
+      report["mi_tolerance"] = solution.rigid_mi->sampled.tolerance;
+      report["mi_references"] = solution.rigid_mi->sampled.most;
+    }
   }
   report["model"] = pipeline::ToString(solution.model);
   const topo::JointChainSummary chain = topo::SummariseJointChain(skeleton, solution.tracks);

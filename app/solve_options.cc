@@ -50,21 +50,31 @@ void AddSolveOptions(CLI::App* cmd, SolveArgs& args) {
 void AddRigidMiOptions(CLI::App* cmd, RigidMiArgs& args) {
   cmd->add_option("--mi", args.method,
                   "How the MI's density at each frame (3-D, or the paper's 2-D) sums the kernel "
-                  "over the other frames (every frame is used either way): sampled (default: over "
-                  "--mi-references of them drawn at random with a fixed seed, scaled to all; "
-                  "linear in frames, each MI within 0.1 nat of exact on 4 000 frames) or exact "
-                  "(over all of them: quadratic in frames, for small data and checks)")
+                  "over the other frames (every frame's density is evaluated either way): sampled "
+                  "(default: over references drawn at random with a fixed seed, each mean scaled "
+                  "to all, as many as --mi-tolerance asks; linear in frames) or exact (over all of "
+                  "them: quadratic in frames, for small data and checks)")
       ->check(CLI::IsMember({"sampled", "exact"}))
       ->capture_default_str();
-  cmd->add_option("--mi-references", args.references, "Frames each density sums over with --mi sampled")
-      ->check(CLI::Range(size_t{16}, size_t{1} << 24))
+  cmd->add_option("--mi-tolerance", args.tolerance,
+                  "With --mi sampled: the standard error (nats) that drawing the references may "
+                  "leave in each entropy, measured from a first draw of 64 and met by a second "
+                  "draw where needed; an MI, a difference of three entropies, is then within "
+                  "about 1.2 times it")
+      ->check(CLI::Range(1e-6, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--mi-references", args.references,
+                  "With --mi sampled: the most references a density sums over (where even these "
+                  "leave more than --mi-tolerance, the error is larger)")
+      ->check(CLI::Range(size_t{64}, size_t{1} << 24))
       ->capture_default_str();
 }
 
 topo::RigidMutualInformationOptions ToRigidMiOptions(const RigidMiArgs& args) {
   topo::RigidMutualInformationOptions options;
   options.method = args.method == "exact" ? topo::MiMethod::kExact : topo::MiMethod::kSampled;
-  options.reference_frames = args.references;
+  options.sampled.tolerance = args.tolerance;
+  options.sampled.most = args.references;
   return options;
 }
 

@@ -11,10 +11,11 @@
 
 namespace app {
 
-// --mi and --mi-references: how the 3-D MI's kernel sums run over the frames.
+// --mi, --mi-tolerance and --mi-references: how the MI's kernel sums run over the frames.
 struct RigidMiArgs {
   std::string method = "sampled";
-  size_t references = topo::RigidMutualInformationOptions{}.reference_frames;
+  double tolerance = topo::SampledSumOptions{}.tolerance;
+  size_t references = topo::SampledSumOptions{}.most;
 };
 
 struct SolveArgs {
@@ -28,7 +29,7 @@ struct SolveArgs {
 
 // --segments and --markerset (one excludes the other), and the options of --segments auto.
 void AddSegmentMapOptions(CLI::App* cmd, SolveArgs& args);
-// --model, --weights, --mi, --mi-references, --root, --view.
+// --model, --weights, --mi, --mi-tolerance, --mi-references, --root, --view.
 void AddSolveOptions(CLI::App* cmd, SolveArgs& args);
 void AddRigidMiOptions(CLI::App* cmd, RigidMiArgs& args);
 topo::RigidMutualInformationOptions ToRigidMiOptions(const RigidMiArgs& args);

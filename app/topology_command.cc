@@ -209,7 +209,7 @@ int RunTopology(const TopologyArgs& args) {
   topo::TopologyOptions options;
   options.mutual_information = args.mi;
   options.mutual_information.entropy.method = ToRigidMiOptions(args.rigid_mi).method;
-  options.mutual_information.entropy.reference_frames = args.rigid_mi.references;
+  options.mutual_information.entropy.sampled = ToRigidMiOptions(args.rigid_mi).sampled;
   if (!args.root.empty()) {
     std::vector<std::string> names;
     for (const auto& t : tracks) names.push_back(t.name);

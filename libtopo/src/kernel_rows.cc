@@ -1,6 +1,7 @@
 #include "kernel_rows.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <cstdint>
@@ -11,43 +12,75 @@
 
 namespace topo {
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-void AxisLineSquaredDistances(const double* const* columns, const double* features, std::size_t n,
-                              double parallel_sin2, float* __restrict out) {
-  const double* const* c = columns;
-  const double* f = features;
-  for (std::size_t r = 0; r < n; ++r) {
-    const double cosine = f[0] * c[0][r] + f[1] * c[1][r] + f[2] * c[2][r];
-    const double reciprocal = f[0] * c[3][r] + f[1] * c[4][r] + f[2] * c[5][r] +
-                              f[3] * c[0][r] + f[4] * c[1][r] + f[5] * c[2][r];
-    const double sin2 = 1.0 - cosine * cosine;
-    const double w_dot_p = f[0] * c[6][r] + f[1] * c[7][r] + f[2] * c[8][r];
-    const double parallel =
-        std::max(f[9] + c[9][r] - 2.0 * (f[6] * c[6][r] + f[7] * c[7][r] + f[8] * c[8][r]) - w_dot_p * w_dot_p, 0.0);
-    const double crossing = reciprocal * reciprocal / std::max(sin2, parallel_sin2);
-    out[r] = static_cast<float>(0.5 * (sin2 > parallel_sin2 ? crossing : parallel) + f[10] + c[10][r]);
-  }
+namespace {
+
+// d² of two axis lines, features f (one line) and c[.][r] (another), as AxisLineSquaredDistances
+// states it.
+inline float AxisLineSquaredDistance(const double* f, const double* const* c, std::size_t r, double parallel_sin2) {
+  const double cosine = f[0] * c[0][r] + f[1] * c[1][r] + f[2] * c[2][r];
+  const double reciprocal =
+      f[0] * c[3][r] + f[1] * c[4][r] + f[2] * c[5][r] + f[3] * c[0][r] + f[4] * c[1][r] + f[5] * c[2][r];
+  const double sin2 = 1.0 - cosine * cosine;
+  const double w_dot_p = f[0] * c[6][r] + f[1] * c[7][r] + f[2] * c[8][r];
+  const double parallel =
+      std::max(f[9] + c[9][r] - 2.0 * (f[6] * c[6][r] + f[7] * c[7][r] + f[8] * c[8][r]) - w_dot_p * w_dot_p, 0.0);
+  const double crossing = reciprocal * reciprocal / std::max(sin2, parallel_sin2);
+  return static_cast<float>(0.5 * (sin2 > parallel_sin2 ? crossing : parallel) + f[10] + c[10][r]);
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-void AxisAngleSquared(const float* const* columns, const float* u, std::size_t n, float* __restrict out) {
-  // asin(x) for 0 <= x <= 1/2 as x + x z P(z), z = x², P the minimax polynomial of Cephes' asinf
-  // (relative error about 2.5e-7); above 1/2 from asin(x) = pi/2 - 2 asin(sqrt((1 - x) / 2)).
+// The squared angle between the axes of unit vectors u and v, as AxisAngleSquared states it:
+// asin(x) for 0 <= x <= 1/2 as x + x z P(z), z = x², P the minimax polynomial of Cephes' asinf
+// (relative error about 2.5e-7); above 1/2 from asin(x) = pi/2 - 2 asin(sqrt((1 - x) / 2)).
+inline float AxisAngleSquaredOf(float ux, float uy, float uz, float vx, float vy, float vz) {
   const auto asin_small = [](float x) {
     const float z = x * x;
     return x + x * z * ((((4.2163199048e-2F * z + 2.4181311049e-2F) * z + 4.5470025998e-2F) * z + 7.4953002686e-2F) * z +
                         1.6666752422e-1F);
   };
   constexpr float kHalfPi = 1.57079632679F;
+  const float dx = ux - vx, dy = uy - vy, dz = uz - vz;
+  const float sx = ux + vx, sy = uy + vy, sz = uz + vz;
+  const float half_chord = 0.5F * std::sqrt(std::min(dx * dx + dy * dy + dz * dz, sx * sx + sy * sy + sz * sz));
+  const float x = std::min(half_chord, 1.0F);
+  const float far = kHalfPi - 2.0F * asin_small(std::sqrt(0.5F * (1.0F - x)));
+  const float angle = 2.0F * (x > 0.5F ? far : asin_small(x));
+  return angle * angle;
+}
+
+}  // namespace
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void AxisLineSquaredDistances(const double* const* columns, const double* features, std::size_t n,
+                              double parallel_sin2, float* __restrict out) {
+  for (std::size_t r = 0; r < n; ++r) out[r] = AxisLineSquaredDistance(features, columns, r, parallel_sin2);
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void AxisLinePairSquaredDistances(const double* const* columns, const std::size_t* a, const std::size_t* b, std::size_t n,
+                                  double parallel_sin2, float* __restrict out) {
+  std::array<const double*, kAxisLineFeatures> at;
   for (std::size_t r = 0; r < n; ++r) {
-    const float dx = u[0] - columns[0][r], dy = u[1] - columns[1][r], dz = u[2] - columns[2][r];
-    const float sx = u[0] + columns[0][r], sy = u[1] + columns[1][r], sz = u[2] + columns[2][r];
-    const float half_chord = 0.5F * std::sqrt(std::min(dx * dx + dy * dy + dz * dz, sx * sx + sy * sy + sz * sz));
-    const float x = std::min(half_chord, 1.0F);
-    const float far = kHalfPi - 2.0F * asin_small(std::sqrt(0.5F * (1.0F - x)));
-    const float angle = 2.0F * (x > 0.5F ? far : asin_small(x));
-    out[r] = angle * angle;
+    std::array<double, kAxisLineFeatures> f;
+    for (int c = 0; c < kAxisLineFeatures; ++c) {
+      f[c] = columns[c][a[r]];
+      at[c] = columns[c] + b[r];
+    }
+    out[r] = AxisLineSquaredDistance(f.data(), at.data(), 0, parallel_sin2);
   }
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void AxisAngleSquared(const float* const* columns, const float* u, std::size_t n, float* __restrict out) {
+  for (std::size_t r = 0; r < n; ++r) {
+    out[r] = AxisAngleSquaredOf(u[0], u[1], u[2], columns[0][r], columns[1][r], columns[2][r]);
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void AxisAnglePairSquared(const float* const* columns, const std::size_t* a, const std::size_t* b, std::size_t n,
+                          float* __restrict out) {
+  const float *x = columns[0], *y = columns[1], *z = columns[2];
+  for (std::size_t r = 0; r < n; ++r) out[r] = AxisAngleSquaredOf(x[a[r]], y[a[r]], z[a[r]], x[b[r]], y[b[r]], z[b[r]]);
 }
 
 __attribute__((target_clones("arch=x86-64-v3", "default")))

@@ -19,11 +19,17 @@ inline constexpr int kAxisLineFeatures = 11;
 // scene, which single precision would blur to 1e-4 and a bandwidth of 1e-6 would then see as far.
 void AxisLineSquaredDistances(const double* const* columns, const double* features, std::size_t n,
                               double parallel_sin2, float* __restrict out);
+// out[r] = the same d² between lines a[r] and b[r] of `columns`.
+void AxisLinePairSquaredDistances(const double* const* columns, const std::size_t* a, const std::size_t* b, std::size_t n,
+                                  double parallel_sin2, float* __restrict out);
 
 // out[r] = the squared angle between the axes (both ways one axis) of unit vector u and of unit
 // vector r of `columns` (3 arrays of n): 2 asin(min(|u - v|, |u + v|) / 2), from the chord so
 // that small angles keep their precision, where acos(|u.v|) would lose it near 1.
 void AxisAngleSquared(const float* const* columns, const float* u, std::size_t n, float* __restrict out);
+// out[r] = the same between unit vectors a[r] and b[r] of `columns`.
+void AxisAnglePairSquared(const float* const* columns, const std::size_t* a, const std::size_t* b, std::size_t n,
+                          float* __restrict out);
 
 // out[r] = (x[r] - x0)² + (y[r] - y0)², differenced in double precision (an exact joint's centres
 // agree to rounding, and the 2-D bandwidth's floor is 1e-6).

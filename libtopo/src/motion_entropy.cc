@@ -29,7 +29,7 @@ class ScaledCentres {
     for (size_t k = 0; k < centres.size(); ++k) xy_.row(k) << centres[k].x() / hx, centres[k].y() / hy;
   }
   size_t size() const { return static_cast<size_t>(xy_.rows()); }
-  ScaledCentres Subset(const std::vector<size_t>& indices) const { return ScaledCentres(xy_(indices, Eigen::all)); }
+  ScaledCentres Subset(const std::vector<size_t>& indices) const { return ScaledCentres(RowsOf(xy_, indices)); }
   void RowSquaredDistances(size_t k, const ScaledCentres& o, Eigen::ArrayXf& d2) const {
     d2.resize(o.xy_.rows());
     const auto row = static_cast<Eigen::Index>(k);
@@ -48,7 +48,7 @@ class DoubledAngles {
   explicit DoubledAngles(const std::vector<double>& angles)
       : a_(Eigen::Map<const Eigen::ArrayXd>(angles.data(), static_cast<Eigen::Index>(angles.size()))) {}
   size_t size() const { return static_cast<size_t>(a_.size()); }
-  DoubledAngles Subset(const std::vector<size_t>& indices) const { return DoubledAngles(Eigen::ArrayXd(a_(indices))); }
+  DoubledAngles Subset(const std::vector<size_t>& indices) const { return DoubledAngles(RowsOf(a_, indices)); }
   void RowSquaredDistances(size_t k, const DoubledAngles& o, Eigen::ArrayXf& d2) const {
     d2.resize(o.a_.size());
     WrappedAngleSquared(o.a_.data(), a_(static_cast<Eigen::Index>(k)), o.size(), d2.data());
@@ -60,7 +60,7 @@ class DoubledAngles {
 };
 
 KernelSumOptions SumOptions(const EntropyOptions& options) {
-  return {options.method, options.reference_frames, options.leave_one_out};
+  return {options.method, options.sampled, options.leave_one_out};
 }
 
 // K_R: a product Gaussian on the centres (u_x, u_y), bandwidth per axis by Silverman's rule.
@@ -78,7 +78,8 @@ double CentreLogDensitySum(const std::vector<Eigen::Vector2d>& centres, size_t n
     hy = std::max(hy, SilvermanBandwidth(ys, 2));
   }
   return SumLogDensity(ScaledCentres(centres, hx, hy), -std::log(2.0 * std::numbers::pi * hx * hy), -0.5F, n,
-                       SumOptions(options));
+                       SumOptions(options))
+      .sum;
 }
 
 // K_T: a Gaussian on the direction of translation. A prismatic joint slides both ways along its
@@ -100,7 +101,8 @@ double DirectionLogDensitySum(const std::vector<double>& axis_angles, size_t n,
     h = std::clamp(1.06 * sigma * std::pow(static_cast<double>(m), -0.2), h, std::numbers::pi);
   }
   return SumLogDensity(DoubledAngles(axis_angles), -std::log(std::sqrt(2.0 * std::numbers::pi) * h),
-                       static_cast<float>(-0.5 / (h * h)), n, SumOptions(options));
+                       static_cast<float>(-0.5 / (h * h)), n, SumOptions(options))
+      .sum;
 }
 
 }  // namespace

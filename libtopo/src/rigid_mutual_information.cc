@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 
 #include <Eigen/Dense>
 
@@ -14,14 +15,6 @@
 
 namespace topo {
 namespace {
-
-// Up to max_frames of `frames`, evenly spread, first and last kept.
-std::vector<size_t> Spread(const std::vector<size_t>& frames, size_t max_frames) {
-  if (frames.size() <= max_frames || max_frames < 2) return frames;
-  std::vector<size_t> picked;
-  for (size_t k = 0; k < max_frames; ++k) picked.push_back(frames[k * (frames.size() - 1) / (max_frames - 1)]);
-  return picked;
-}
 
 float Median(std::vector<float> values) {
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
@@ -62,7 +55,7 @@ class AxisLines {
     }
   }
   size_t size() const { return static_cast<size_t>(f_.rows()); }
-  AxisLines Subset(const std::vector<size_t>& indices) const { return AxisLines(f_(indices, Eigen::all)); }
+  AxisLines Subset(const std::vector<size_t>& indices) const { return AxisLines(RowsOf(f_, indices)); }
   void RowSquaredDistances(size_t k, const AxisLines& o, Eigen::ArrayXf& d2) const {
     std::array<double, kAxisLineFeatures> row;
     std::array<const double*, kAxisLineFeatures> columns;
@@ -73,7 +66,13 @@ class AxisLines {
     d2.resize(o.f_.rows());
     AxisLineSquaredDistances(columns.data(), row.data(), o.size(), kParallelSin2, d2.data());
   }
-
+  // d² of line a[r] from line b[r], for every r.
+  void PairSquaredDistances(const std::vector<size_t>& a, const std::vector<size_t>& b, Eigen::ArrayXf& d2) const {
+    std::array<const double*, kAxisLineFeatures> columns;
+    for (int c = 0; c < kAxisLineFeatures; ++c) columns[c] = f_.col(c).data();
+    d2.resize(static_cast<Eigen::Index>(a.size()));
+    AxisLinePairSquaredDistances(columns.data(), a.data(), b.data(), a.size(), kParallelSin2, d2.data());
+  }
  private:
   // Below this sin² of the angle between two axes, w1.m2 + w2.m1 over |w1 x w2| is all rounding.
   static constexpr double kParallelSin2 = 1e-9;
@@ -95,7 +94,7 @@ class ShiftAxes {
     for (size_t k = 0; k < directions.size(); ++k) u_.row(k) = directions[k].transpose().cast<float>();
   }
   size_t size() const { return static_cast<size_t>(u_.rows()); }
-  ShiftAxes Subset(const std::vector<size_t>& indices) const { return ShiftAxes(u_(indices, Eigen::all)); }
+  ShiftAxes Subset(const std::vector<size_t>& indices) const { return ShiftAxes(RowsOf(u_, indices)); }
   void RowSquaredDistances(size_t k, const ShiftAxes& o, Eigen::ArrayXf& d2) const {
     const std::array<float, 3> u{u_(static_cast<Eigen::Index>(k), 0), u_(static_cast<Eigen::Index>(k), 1),
                                  u_(static_cast<Eigen::Index>(k), 2)};
@@ -103,30 +102,49 @@ class ShiftAxes {
     d2.resize(o.u_.rows());
     AxisAngleSquared(columns.data(), u.data(), o.size(), d2.data());
   }
-
+  void PairSquaredDistances(const std::vector<size_t>& a, const std::vector<size_t>& b, Eigen::ArrayXf& d2) const {
+    const std::array<const float*, 3> columns{u_.col(0).data(), u_.col(1).data(), u_.col(2).data()};
+    d2.resize(static_cast<Eigen::Index>(a.size()));
+    AxisAnglePairSquared(columns.data(), a.data(), b.data(), a.size(), d2.data());
+  }
  private:
   explicit ShiftAxes(Eigen::ArrayXXf directions) : u_(std::move(directions)) {}
   Eigen::ArrayXXf u_;
 };
 
-// Silverman's rule in `dims` dimensions for m samples, on the scale of the pairwise squared
-// distances among up to kScaleSamples of them, evenly spread: for a Gaussian of per-axis sigma,
-// the distance between two samples has median sigma * sqrt(2 * median chi²_dims).
+// Silverman's rule in `dims` dimensions for m samples, on the scale of the median squared
+// distance between two of them: for a Gaussian of per-axis sigma, the distance between two
+// samples has median sigma * sqrt(2 * median chi²_dims). The median is taken over every pair of
+// up to kAllPairsUpTo samples, and beyond over kScalePairs pairs drawn at random (a fixed seed)
+// from all m: independent pairs, whose median's relative scatter is about 1 / sqrt(kScalePairs)
+// in d², half that (0.4 %) in h.
 template <typename Samples>
 double Bandwidth(const Samples& samples, int dims, double floor) {
-  constexpr size_t kScaleSamples = 1024;  // half a million pairs: the median's scatter ~0.2 %
+  constexpr size_t kAllPairsUpTo = 1024, kScalePairs = 16384;
   const size_t m = samples.size();
   if (m < 2) return floor;
-  const Samples picked = samples.Subset(Spread(AllOf(m), kScaleSamples));
-  std::vector<float> upper;
-  upper.reserve(picked.size() * (picked.size() - 1) / 2);
+  std::vector<float> pairs;
   Eigen::ArrayXf d2;
-  for (size_t t = 0; t + 1 < picked.size(); ++t) {
-    picked.RowSquaredDistances(t, picked, d2);
-    upper.insert(upper.end(), d2.begin() + static_cast<Eigen::Index>(t) + 1, d2.end());
+  if (m <= kAllPairsUpTo) {
+    pairs.reserve(m * (m - 1) / 2);
+    for (size_t t = 0; t + 1 < m; ++t) {
+      samples.RowSquaredDistances(t, samples, d2);
+      pairs.insert(pairs.end(), d2.begin() + static_cast<Eigen::Index>(t) + 1, d2.end());
+    }
+  } else {
+    std::vector<size_t> a(kScalePairs), b(kScalePairs);
+    std::mt19937_64 rng(m);
+    std::uniform_int_distribution<size_t> any(0, m - 1), other(0, m - 2);
+    for (size_t k = 0; k < kScalePairs; ++k) {
+      a[k] = any(rng);
+      const size_t j = other(rng);
+      b[k] = j >= a[k] ? j + 1 : j;
+    }
+    samples.PairSquaredDistances(a, b, d2);
+    pairs.assign(d2.begin(), d2.end());
   }
   const double chi2_median = dims == 3 ? 2.366 : 0.455;
-  const double sigma = std::sqrt(Median(std::move(upper)) / (2.0 * chi2_median));
+  const double sigma = std::sqrt(Median(std::move(pairs)) / (2.0 * chi2_median));
   return std::max(floor, sigma * std::pow(4.0 / (static_cast<double>(m) * (dims + 2.0)), 1.0 / (dims + 4.0)));
 }
 
@@ -137,7 +155,8 @@ double KindLogDensitySum(const Samples& samples, int dims, double floor, size_t 
   if (samples.size() == 0) return 0.0;
   const double h = Bandwidth(samples, dims, floor);
   return SumLogDensity(samples, -0.5 * dims * std::log(2.0 * std::numbers::pi * h * h),
-                       static_cast<float>(-1.0 / (2.0 * h * h)), n, {options.method, options.reference_frames});
+                       static_cast<float>(-1.0 / (2.0 * h * h)), n, {options.method, options.sampled})
+      .sum;
 }
 
 }  // namespace

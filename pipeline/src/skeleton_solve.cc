@@ -360,7 +360,7 @@ Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, co
   solution.rigid_mi = options.rigid_mi;
   topo::MutualInformationOptions mi;
   mi.entropy.method = options.rigid_mi.method;
-  mi.entropy.reference_frames = options.rigid_mi.reference_frames;
+  mi.entropy.sampled = options.rigid_mi.sampled;
   return topo::MutualInformationMatrix(solution.spm_tracks, mi);
 }
 

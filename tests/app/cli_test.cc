@@ -493,7 +493,8 @@ TEST(CliSkeleton, ModelsAndWeights) {
   EXPECT_EQ(json["model"], "auto");
   EXPECT_EQ(json["weights"], "mi");
   EXPECT_EQ(json["mi_method"], "sampled");
-  EXPECT_EQ(json["mi_references"], 1024);
+  EXPECT_EQ(json["mi_tolerance"], 0.05);
+  EXPECT_EQ(json["mi_references"], 4096);
   EXPECT_EQ(json["segment_fits"]["Shank_L"]["model"], "rigid");
   EXPECT_EQ(json["mi"].size(), 15u);
   run = Cli("-q skeleton " + trc + " --markerset cmu41 --weights mi --mi exact -o " + bvh + " --json " + report);
@@ -501,6 +502,7 @@ TEST(CliSkeleton, ModelsAndWeights) {
   json = ReadJson(report);
   EXPECT_EQ(json["mi_method"], "exact");
   EXPECT_FALSE(json.contains("mi_references"));
+  EXPECT_FALSE(json.contains("mi_tolerance"));
 }
 
 // skeleton on a shared recording that it must refuse: the exit code, the messages, no output.
@@ -591,8 +593,10 @@ double LargestMiDifference(const nlohmann::json& a, const nlohmann::json& b) {
   return worst;
 }
 
-// The dance clip's 1901 frames are more than --mi sampled's 1 024 references, so the two ways
-// differ, by little: the same tree, every MI within 0.1 nat.
+// The dance clip's 1901 frames are more than --mi sampled sums exactly (1 024), so the two ways
+// differ, by little: the same tree, and every MI within four of its standard errors (an MI is a
+// difference of three entropies, each drawn to --mi-tolerance: 1.22 tolerances), at the default
+// tolerance (0.05) and at 0.01.
 TEST(CliTopology, SampledMiGivesTheExactTreeOnEveryFrame) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;
@@ -605,9 +609,14 @@ TEST(CliTopology, SampledMiGivesTheExactTreeOnEveryFrame) {
   EXPECT_EQ(exact["edges"].size(), 20u);
   EXPECT_EQ(UndirectedEdges(sampled), UndirectedEdges(exact));
   EXPECT_GT(LargestMiDifference(exact, sampled), 0.0);
-  EXPECT_LT(LargestMiDifference(exact, sampled), 0.1);
+  EXPECT_LT(LargestMiDifference(exact, sampled), 4.0 * 1.22 * 0.05);
+  ASSERT_EQ(Cli("-q topology " + clip + " --replicas 0 --mi-tolerance 0.01 --json " + dir.File("finer.json")).exit_code, 0);
+  const nlohmann::json finer = ReadJson(dir.File("finer.json"));
+  EXPECT_EQ(UndirectedEdges(finer), UndirectedEdges(exact));
+  EXPECT_LT(LargestMiDifference(exact, finer), 4.0 * 1.22 * 0.01);
   EXPECT_EQ(Cli("-q topology " + clip + " --mi fast").exit_code, 2);
   EXPECT_EQ(Cli("-q topology " + clip + " --mi-references 8").exit_code, 2);
+  EXPECT_EQ(Cli("-q topology " + clip + " --mi-tolerance 0").exit_code, 2);
 }
 
 // The alternatives of a topology report's edge parent -> child, each as the set of its two ends;
@@ -692,8 +701,8 @@ TEST(CliTopology, Points2dEdgesTheDataCannotDecideListTheirAlternatives) {
   EXPECT_FALSE(ReadJson(dir.File("none.json"))["edges"][0].contains("alternatives"));
 }
 
-// The paper's 2-D MI sums the same two ways: a random 8-segment body over 3 000 frames, three
-// times the references.
+// The paper's 2-D MI sums the same two ways: a random 8-segment body over 3 000 frames, within
+// the same four standard errors at the default tolerance.
 TEST(CliTopology, SampledMiOnPoints2dKeepsTheTrueTree) {
   testing_files::ScratchDir dir;
   const std::string points = dir.File("r.csv"), truth = dir.File("truth.json");
@@ -706,7 +715,7 @@ TEST(CliTopology, SampledMiOnPoints2dKeepsTheTrueTree) {
   EXPECT_EQ(UndirectedEdges(exact), UndirectedEdges(ReadJson(truth)));
   EXPECT_EQ(UndirectedEdges(sampled), UndirectedEdges(exact));
   EXPECT_GT(LargestMiDifference(exact, sampled), 0.0);
-  EXPECT_LT(LargestMiDifference(exact, sampled), 0.1);
+  EXPECT_LT(LargestMiDifference(exact, sampled), 4.0 * 1.22 * 0.05);
 }
 
 }  // namespace

@@ -218,18 +218,30 @@ TEST(MotionEntropy, ExactSumsEqualTheScalarEstimator) {
   // An exact joint: every centre the same to rounding, on the bandwidth's 1e-6 floor.
   std::vector<ScaledTwist> joint(300, Rotation(0.4, {321.5, -87.25}));
   for (size_t k = 0; k < joint.size(); k += 2) joint[k].u.x() += 1e-7;
-  EXPECT_NEAR(ScaledTwistEntropy(joint, {.method = MiMethod::kExact}), ScalarScaledTwistEntropy(joint, {}), 1e-4);
+  EntropyOptions exact;
+  exact.method = MiMethod::kExact;
+  EXPECT_NEAR(ScaledTwistEntropy(joint, exact), ScalarScaledTwistEntropy(joint, {}), 1e-4);
 }
 
-TEST(MotionEntropy, SampledSumsAreExactUpToTheReferenceCountAndCloseBeyond) {
+// Up to SampledSumOptions::exact_up_to samples a kind is summed exactly. Beyond, the drawn
+// references keep each entropy within its stated standard error (the tolerance): over 20 seeds of
+// 6 000 twists, within twice the tolerance in at least 17 (about 19 expected) and never beyond four
+// times it, at the default tolerance and at a fifth of it.
+TEST(MotionEntropy, SampledSumsAreExactUpToTheirLimitAndWithinTheToleranceBeyond) {
+  EntropyOptions exact, sampled;
+  exact.method = MiMethod::kExact;
   const auto small = MixedTwists(31, 900);  // no kind has more than 1 024 samples
-  EXPECT_DOUBLE_EQ(ScaledTwistEntropy(small, {.method = MiMethod::kSampled}),
-                   ScaledTwistEntropy(small, {.method = MiMethod::kExact}));
-  for (std::uint64_t seed = 32; seed <= 35; ++seed) {
-    const auto taus = MixedTwists(seed, 6000);
-    EXPECT_NEAR(ScaledTwistEntropy(taus, {.method = MiMethod::kSampled}),
-                ScaledTwistEntropy(taus, {.method = MiMethod::kExact}), 0.02)
-        << "seed " << seed;
+  EXPECT_DOUBLE_EQ(ScaledTwistEntropy(small, sampled), ScaledTwistEntropy(small, exact));
+  for (const double tolerance : {sampled.sampled.tolerance, sampled.sampled.tolerance / 5.0}) {
+    sampled.sampled.tolerance = tolerance;
+    int within_two = 0;
+    for (std::uint64_t seed = 32; seed < 52; ++seed) {
+      const auto taus = MixedTwists(seed, 6000);
+      const double error = std::abs(ScaledTwistEntropy(taus, sampled) - ScaledTwistEntropy(taus, exact));
+      within_two += error <= 2.0 * tolerance;
+      EXPECT_LE(error, 4.0 * tolerance) << "seed " << seed << ", tolerance " << tolerance;
+    }
+    EXPECT_GE(within_two, 17) << "tolerance " << tolerance;
   }
 }
 

@@ -58,8 +58,9 @@ TEST(MutualInformation, UsesOnlyFramesBothSegmentsHave) {
   EXPECT_EQ(MutualInformation(tracks[0], tracks[1]), 0.0);
 }
 
-// The sampled sums against the exact ones where the samples outnumber the references four to
-// one: random 10-segment bodies over 4 000 frames (seeds not used to choose the 1 024 references).
+// The sampled sums against the exact ones on random 10-segment bodies over 4 000 frames: the
+// same trees, and each MI within four of its standard errors (an MI is a difference of three
+// entropies, each sampled to within the tolerance: sqrt(1/4 + 1/4 + 1) = 1.22 tolerances).
 TEST(MutualInformation, SampledSumsKeepTheExactTreeOn4000Frames) {
   for (std::uint64_t seed = 301; seed <= 303; ++seed) {
     const SyntheticRecording rec = SimulatePreset({"random", 10, 4000, 1.0}, seed);
@@ -70,7 +71,8 @@ TEST(MutualInformation, SampledSumsKeepTheExactTreeOn4000Frames) {
     sampled.entropy.method = MiMethod::kSampled;
     const Eigen::MatrixXd mi_exact = MutualInformationMatrix(tracks, exact);
     const Eigen::MatrixXd mi_sampled = MutualInformationMatrix(tracks, sampled);
-    EXPECT_LT((mi_exact - mi_sampled).cwiseAbs().maxCoeff(), 0.1) << "seed " << seed;
+    EXPECT_LT((mi_exact - mi_sampled).cwiseAbs().maxCoeff(), 4.0 * 1.22 * sampled.entropy.sampled.tolerance)
+        << "seed " << seed;
     std::vector<std::string> names;
     for (const auto& t : tracks) names.push_back(t.name);
     const auto edges = [](const Topology& t) {

@@ -194,24 +194,30 @@ std::set<std::pair<int, int>> Joints(const topo::Topology& tree) {
   return joints;
 }
 
-// kSampled (1 024 references) against kExact on 4 000 frames: every MI within 0.1 nat (under 1 %
-// of a joint's, 13-21 nats here; measured worst 0.055), and the same trees.
+// kSampled against kExact on 4 000 frames: the same trees, every MI within four of its standard
+// errors (1.22 tolerances, as in mutual_information_test.cc; a joint's MI is 13-21 nats here),
+// and nine in ten within two.
 TEST(RigidMotionEntropy, SampledIsCloseToExactAndGivesTheSameTrees) {
   topo::RigidMutualInformationOptions exact, sampled;
   exact.method = topo::MiMethod::kExact;
+  const double standard_error = 1.22 * sampled.sampled.tolerance;
   double worst = 0.0;
-  int same_trees = 0;
+  int same_trees = 0, pairs = 0, within_two = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     auto tracks = topo_test::RigidChain(5, 4000, 200 + seed, 0.002);
     for (auto& t : tracks) t.rms = 0.002 * 300.0;
     const Eigen::MatrixXd a = topo::RigidMutualInformationMatrix(tracks, exact);
     const Eigen::MatrixXd b = topo::RigidMutualInformationMatrix(tracks, sampled);
+    for (int i = 0; i < a.rows(); ++i) {
+      for (int j = i + 1; j < a.cols(); ++j, ++pairs) within_two += std::abs(a(i, j) - b(i, j)) <= 2.0 * standard_error;
+    }
     worst = std::max(worst, (a - b).cwiseAbs().maxCoeff());
     std::vector<std::string> names;
     for (const auto& t : tracks) names.push_back(t.name);
     same_trees += Joints(topo::TreeFromWeights(names, a)) == Joints(topo::TreeFromWeights(names, b));
   }
-  EXPECT_LT(worst, 0.1);
+  EXPECT_LT(worst, 4.0 * standard_error);
+  EXPECT_GE(within_two, 0.9 * pairs);
   EXPECT_EQ(same_trees, 4);
 }
 

@@ -8,12 +8,23 @@ namespace topo {
 
 enum class MiMethod {
   kExact,    // over every other sample: quadratic in frames
-  kSampled,  // over a fixed number of them drawn at random (fixed seed), scaled to all: an
-             // unbiased estimate of the exact sum, linear in frames; exact when a kind of motion
-             // has no more samples than that
+  kSampled,  // over references drawn at random (fixed seed), each mean scaled to all others: an
+             // unbiased estimate of the exact sum, linear in frames, with as many references as
+             // the tolerance below asks
 };
 
-inline constexpr std::size_t kDefaultReferenceFrames = 1024;
+// kSampled's references. Every sample's density is still evaluated; only the sums over the
+// others are sampled. A kind of motion of at most `exact_up_to` samples is summed exactly (cheap
+// there, and what every small recording's figures were measured with). Beyond, `first`
+// references are drawn, the standard error they leave in the entropy is measured from the draw
+// itself, and where it exceeds `tolerance` (nats) as many more are drawn as that error says are
+// needed, at most `most`.
+struct SampledSumOptions {
+  double tolerance = 0.05;
+  std::size_t exact_up_to = 1024;
+  std::size_t first = 64;
+  std::size_t most = 4096;
+};
 
 inline const char* ToString(MiMethod method) { return method == MiMethod::kExact ? "exact" : "sampled"; }
 

@@ -20,7 +20,7 @@ struct EntropyOptions {
   bool leave_one_out = true;
   // How each density sums the kernel over the other samples (see mi_method.h).
   MiMethod method = MiMethod::kSampled;
-  size_t reference_frames = kDefaultReferenceFrames;  // with kSampled
+  SampledSumOptions sampled;  // with kSampled
 };
 
 // Silverman's rule of thumb for a Gaussian kernel in `dims` dimensions (Silverman 1986,

@@ -21,8 +21,8 @@
 // squared distance D between them. So d² = D²/2 + (slide1 / s1)² + (slide2 / s2)², and D² comes
 // from dot products of the axes' directions w and moments m = p x w (Plücker coordinates): D =
 // |w1.m2 + w2.m1| / |w1 x w2|. Each frame's kernel sum is then one vectorised pass over the
-// other frames (MiMethod::kExact, quadratic in frames) or over a fixed random sample of them
-// (kSampled, linear).
+// other frames (MiMethod::kExact, quadratic in frames) or over references drawn at random, as
+// many as the tolerance on the entropy's standard error asks (kSampled, linear; mi_method.h).
 #pragma once
 
 #include <vector>
@@ -37,7 +37,7 @@ namespace topo {
 
 struct RigidMutualInformationOptions {
   MiMethod method = MiMethod::kSampled;
-  size_t reference_frames = kDefaultReferenceFrames;  // with kSampled
+  SampledSumOptions sampled;  // with kSampled
   size_t min_common_frames = 10;
   double rotation_sigmas = 2.0;  // as the 2-D estimator's defaults
   double shift_sigmas = 0.6;

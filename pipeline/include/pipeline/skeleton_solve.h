@@ -56,8 +56,8 @@ struct SkeletonSolveOptions {
   // motion recording turns some pair far more.
   double min_rotation = 0.1;
   topo::JointFitOptions joint_fit;
-  // With EdgeWeights::kMi: how the kernel sums run over the frames. Its method and
-  // reference_frames serve the SPM poses' 2-D MI as well.
+  // With EdgeWeights::kMi: how the kernel sums run over the frames. Its method and sampled
+  // references serve the SPM poses' 2-D MI as well.
   topo::RigidMutualInformationOptions rigid_mi;
   // What the data cannot decide, with the joint weights: each tree edge's alternatives are the
   // replacements that outweigh it in at least `alternative_share` of the bootstrap replicas of
