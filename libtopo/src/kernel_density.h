@@ -42,68 +42,80 @@ struct KernelSumOptions {
   bool leave_one_out = true;
 };
 
-// A kind of motion's summed log density and the variance that drawing its references leaves in
-// it (zero when every other sample is summed).
-struct LogDensitySum {
-  double sum = 0.0;
-  double variance = 0.0;
-};
-
 namespace kernel_density_detail {
 
-// The sum over the m samples of log density against `drawn` (indices of samples) alone.
+// Each sample's kernel sums over references order[0, r): of K (s1) and, with r < m, of K² (s2),
+// itself left out.
+struct RowSums {
+  explicit RowSums(size_t m) : s1(m, 0.0), s2(m, 0.0) {}
+  std::vector<double> s1, s2;
+};
+
+// One sample's log density from its sums over `summed` references scaled to all m - 1 others,
+// and d log(density) / d others_sum (0 where the density sits on its floor, 1 / n). A sampled
+// mean's log is low by about var(mean) / (2 mean²) (second order): with 64 references, by 0.15-0.2
+// nat of a 2-D entropy (motion_entropy_test.cc), several standard errors, so it is put back from
+// the drawn values' own variance.
+struct LogDensity {
+  double value, weight;
+};
+inline LogDensity LogDensityOf(double s1, double s2, double summed, size_t m, size_t n, bool leave_one_out) {
+  const double nd = static_cast<double>(n), others = static_cast<double>(m) - 1.0;
+  const double mean = summed > 0.0 ? s1 / summed : 0.0, others_sum = mean * others;
+  double density = (others_sum + 1.0) / nd, weight = 1.0 / (others_sum + 1.0);
+  if (leave_one_out) {
+    density = others_sum / (nd - 1.0);
+    weight = 1.0 / others_sum;
+    if (density < 1.0 / nd) return {std::log(1.0 / nd), 0.0};
+  }
+  double value = std::log(density);
+  if (summed < others && summed > 1.0) {
+    const double var_kernel = std::max(0.0, (s2 / summed - mean * mean) * summed / (summed - 1.0));
+    const double var_mean = var_kernel / summed * (1.0 - summed / others);
+    value += 0.5 * var_mean * (others * weight) * (others * weight);
+  }
+  return {value, weight};
+}
+
+// Adds to `sums` each sample's kernel over references order[begin, end), where position[t] is
+// sample t's place in `order` (its own term is left out). With `variance`, also the variance
+// that drawing order[0, end) leaves in the summed log density, all of whose sums these are then.
 //
 // Each sample t's density is a mean over the references scaled to all m - 1 others. Its error,
-// to first order, is sum_t w_t (others_t' - others_t) with w_t = d log(density_t) / d others_t,
-// and others_t' = (m - 1) / r sum_{s drawn} K(t, s). So the summed error is (m - 1) / r times a
-// sum over the r drawn references of b_s = sum_t w_t K(t, s): a mean of r draws without
-// replacement from m, whose variance is (m - 1)² var(b) / r (1 - r / m). Samples whose density
-// sits on its floor (1 / n) carry none of it.
+// to first order, is w_t (others_t' - others_t) with w_t = d log(density_t) / d others_t, and
+// others_t' = (m - 1) / r sum_{s drawn} K(t, s). So the summed error is (m - 1) / r times a sum
+// over the r drawn references of b_s = sum_t w_t K(t, s): a mean of r draws without replacement
+// from m, whose variance is (m - 1)² var(b) / r (1 - r / m).
 template <typename Samples>
-LogDensitySum SumAgainst(const Samples& samples, const std::vector<size_t>& drawn, double log_self, float scale,
-                         size_t n, bool leave_one_out) {
-  const size_t m = samples.size(), r = drawn.size();
-  const Samples references = samples.Subset(drawn);
-  std::vector<Eigen::Index> as_reference(m, -1);
-  for (size_t k = 0; k < r; ++k) as_reference[drawn[k]] = static_cast<Eigen::Index>(k);
-  const double nd = static_cast<double>(n), others = static_cast<double>(m) - 1.0;
-  LogDensitySum result;
+void AddRowSums(const Samples& samples, const std::vector<size_t>& order, const std::vector<size_t>& position,
+                size_t begin, size_t end, float scale, size_t n, bool leave_one_out, RowSums& sums,
+                double* variance) {
+  const size_t m = samples.size(), r = end - begin;
+  const Samples references =
+      samples.Subset(std::vector<size_t>(order.begin() + static_cast<std::ptrdiff_t>(begin),
+                                         order.begin() + static_cast<std::ptrdiff_t>(end)));
   Eigen::ArrayXf kernel;
-  Eigen::ArrayXf influence = Eigen::ArrayXf::Zero(static_cast<Eigen::Index>(r));
+  Eigen::ArrayXf influence = Eigen::ArrayXf::Zero(variance ? static_cast<Eigen::Index>(r) : 0);
   for (size_t t = 0; t < m; ++t) {
     samples.RowSquaredDistances(t, references, kernel);
     // A term that underflows (below e^-88) is far below the 1 / n bound.
     ExpScaled(kernel.data(), r, scale);
-    if (as_reference[t] >= 0) kernel(as_reference[t]) = 0.0F;
-    const double summed = static_cast<double>(r) - (as_reference[t] >= 0 ? 1.0 : 0.0);
-    const double mean = summed > 0.0 ? static_cast<double>(kernel.sum()) / summed : 0.0;
-    const double others_sum = mean * others;
-    double density = (others_sum + 1.0) / nd, weight = 1.0 / (others_sum + 1.0);
-    if (leave_one_out) {
-      density = others_sum / (nd - 1.0);
-      weight = 1.0 / others_sum;
-      if (density < 1.0 / nd) density = 1.0 / nd, weight = 0.0;
+    if (position[t] >= begin && position[t] < end) kernel(static_cast<Eigen::Index>(position[t] - begin)) = 0.0F;
+    sums.s1[t] += static_cast<double>(kernel.sum());
+    if (end < m) sums.s2[t] += static_cast<double>(kernel.square().sum());  // for the bias, when sampled
+    if (variance) {
+      const double summed = static_cast<double>(end) - (position[t] < end ? 1.0 : 0.0);
+      const double weight = LogDensityOf(sums.s1[t], sums.s2[t], summed, m, n, leave_one_out).weight;
+      if (weight > 0.0) influence += static_cast<float>(weight) * kernel;
     }
-    double log_density = std::log(density);
-    if (weight > 0.0 && summed < others) {
-      influence += static_cast<float>(weight) * kernel;
-      // The log of a sampled mean is low by about var(mean) / (2 mean²) (second order): with 64
-      // references, by 0.15-0.2 nat of a 2-D entropy (motion_entropy_test.cc), several standard
-      // errors, so it is put back from the drawn values' own variance.
-      const double mean_square = static_cast<double>(kernel.square().sum()) / summed;
-      const double var_kernel = std::max(0.0, (mean_square - mean * mean) * summed / (summed - 1.0));
-      const double var_mean = var_kernel / summed * (1.0 - summed / others);
-      log_density += 0.5 * var_mean * (others * weight) * (others * weight);
-    }
-    result.sum += log_self + log_density;
   }
-  if (r < m && r > 1) {
+  if (variance) {
     const Eigen::ArrayXd b = influence.cast<double>();
-    const double var_b = (b - b.mean()).square().sum() / static_cast<double>(r - 1);
-    const double rd = static_cast<double>(r);
-    result.variance = others * others * var_b / rd * (1.0 - rd / static_cast<double>(m));
+    const double rd = static_cast<double>(end), others = static_cast<double>(m) - 1.0;
+    *variance = end < m && end > 1 ? others * others * (b - b.mean()).square().sum() / (rd - 1.0) / rd *
+                                         (1.0 - rd / static_cast<double>(m))
+                                   : 0.0;
   }
-  return result;
 }
 
 }  // namespace kernel_density_detail
@@ -116,42 +128,50 @@ LogDensitySum SumAgainst(const Samples& samples, const std::vector<size_t>& draw
 // kExact sums over every other sample. kSampled sums over references drawn at random (a fixed
 // seed) and scales each mean to all m - 1 others; the self term is left out inside that sum,
 // never subtracted afterwards. It first draws sampled.first references, measures the variance
-// they leave (SumAgainst), and if the kind's share of the entropy (sum / n) is then less certain
+// they leave (AddRowSums), and if the kind's share of the entropy (sum / n) is then less certain
 // than the tolerance allows it, sampled.tolerance sqrt(m / n) (so that the kinds of one entropy
-// add up to at most the tolerance), draws as many as that variance says are needed, at most
-// sampled.most, and sums again over those.
+// add up to at most the tolerance), draws as many more as that variance says are needed, up to
+// sampled.most in all.
 //
 // Samples provide size(), Subset(indices) and RowSquaredDistances(t, others, d2): d² of sample t
 // from each of `others`, in single precision (the kernel needs d² to a relative 1e-7, not to an
 // absolute one).
 template <typename Samples>
-LogDensitySum SumLogDensity(const Samples& samples, double log_self, float scale, size_t n,
-                            const KernelSumOptions& options) {
+double SumLogDensity(const Samples& samples, double log_self, float scale, size_t n, const KernelSumOptions& options) {
   const size_t m = samples.size();
-  if (m == 0) return {};
+  if (m == 0) return 0.0;
   const SampledSumOptions& sampled = options.sampled;
-  if (options.method == MiMethod::kExact || m <= std::max<size_t>({sampled.exact_up_to, sampled.first, 2})) {
-    return kernel_density_detail::SumAgainst(samples, AllOf(m), log_self, scale, n, options.leave_one_out);
-  }
   std::vector<size_t> order = AllOf(m);
-  std::mt19937_64 rng(m);
-  std::shuffle(order.begin(), order.end(), rng);
-  const auto first = [&](size_t r) {
-    return std::vector<size_t>(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(std::min(r, m)));
-  };
-  LogDensitySum result =
-      kernel_density_detail::SumAgainst(samples, first(sampled.first), log_self, scale, n, options.leave_one_out);
-  const double nd = static_cast<double>(n);
-  const double allowed = sampled.tolerance * sampled.tolerance * static_cast<double>(m) * nd;  // of the sum
-  if (result.variance <= allowed || sampled.most <= sampled.first) return result;
-  // var ~ 1 / r - 1 / m: the references that bring it to the allowed variance, with a margin for
-  // the variance's own scatter.
-  const double md = static_cast<double>(m);
-  const double per_inverse_r = result.variance / (1.0 / static_cast<double>(sampled.first) - 1.0 / md);
-  const double inverse_r = allowed / (1.25 * per_inverse_r) + 1.0 / md;
-  const auto wanted = static_cast<size_t>(std::ceil(1.0 / inverse_r));
-  const size_t r = std::min({m, sampled.most, std::max(wanted, 2 * sampled.first)});
-  return kernel_density_detail::SumAgainst(samples, first(r), log_self, scale, n, options.leave_one_out);
+  size_t r = m;
+  if (options.method == MiMethod::kSampled && m > std::max<size_t>({sampled.exact_up_to, sampled.first, 2})) {
+    std::mt19937_64 rng(m);
+    std::shuffle(order.begin(), order.end(), rng);
+    r = sampled.first;
+  }
+  std::vector<size_t> position(m);
+  for (size_t k = 0; k < m; ++k) position[order[k]] = k;
+  kernel_density_detail::RowSums sums(m);
+  double variance = 0.0;
+  kernel_density_detail::AddRowSums(samples, order, position, 0, r, scale, n, options.leave_one_out, sums,
+                                    r < m ? &variance : nullptr);
+  const double nd = static_cast<double>(n), md = static_cast<double>(m);
+  const double allowed = sampled.tolerance * sampled.tolerance * md * nd;  // of the sum
+  if (r < m && variance > allowed && sampled.most > r) {
+    // var ~ 1 / r - 1 / m: the references that bring it to the allowed variance, with a margin
+    // for the variance's own scatter.
+    const double per_inverse_r = variance / (1.0 / static_cast<double>(r) - 1.0 / md);
+    const auto wanted = static_cast<size_t>(std::ceil(1.0 / (allowed / (1.25 * per_inverse_r) + 1.0 / md)));
+    const size_t more = std::min({m, sampled.most, std::max(wanted, 2 * r)});
+    kernel_density_detail::AddRowSums(samples, order, position, r, more, scale, n, options.leave_one_out, sums,
+                                      nullptr);
+    r = more;
+  }
+  double sum = 0.0;
+  for (size_t t = 0; t < m; ++t) {
+    const double summed = static_cast<double>(r) - (position[t] < r ? 1.0 : 0.0);
+    sum += log_self + kernel_density_detail::LogDensityOf(sums.s1[t], sums.s2[t], summed, m, n, options.leave_one_out).value;
+  }
+  return sum;
 }
 
 }  // namespace topo

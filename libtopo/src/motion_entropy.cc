@@ -13,12 +13,17 @@
 namespace topo {
 namespace {
 
-double Quantile(std::vector<double> sorted, double q) {
-  std::sort(sorted.begin(), sorted.end());
-  const double pos = q * static_cast<double>(sorted.size() - 1);
+// The q quantile of `values`, interpolated between the two nearest order statistics (as from
+// the sorted values, by selection: linear, not n log n). Reorders `values`.
+double Quantile(std::vector<double>& values, double q) {
+  const double pos = q * static_cast<double>(values.size() - 1);
   const auto lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(lo), values.end());
+  const double below = values[lo];
+  const double above = lo + 1 < values.size()
+                           ? *std::min_element(values.begin() + static_cast<std::ptrdiff_t>(lo) + 1, values.end())
+                           : below;
+  return below + (pos - static_cast<double>(lo)) * (above - below);
 }
 
 // K_R's samples: the centres (u_x, u_y) divided by the per-axis bandwidths, so that the product
@@ -78,8 +83,7 @@ double CentreLogDensitySum(const std::vector<Eigen::Vector2d>& centres, size_t n
     hy = std::max(hy, SilvermanBandwidth(ys, 2));
   }
   return SumLogDensity(ScaledCentres(centres, hx, hy), -std::log(2.0 * std::numbers::pi * hx * hy), -0.5F, n,
-                       SumOptions(options))
-      .sum;
+                       SumOptions(options));
 }
 
 // K_T: a Gaussian on the direction of translation. A prismatic joint slides both ways along its
@@ -101,8 +105,7 @@ double DirectionLogDensitySum(const std::vector<double>& axis_angles, size_t n,
     h = std::clamp(1.06 * sigma * std::pow(static_cast<double>(m), -0.2), h, std::numbers::pi);
   }
   return SumLogDensity(DoubledAngles(axis_angles), -std::log(std::sqrt(2.0 * std::numbers::pi) * h),
-                       static_cast<float>(-0.5 / (h * h)), n, SumOptions(options))
-      .sum;
+                       static_cast<float>(-0.5 / (h * h)), n, SumOptions(options));
 }
 
 }  // namespace

@@ -155,8 +155,7 @@ double KindLogDensitySum(const Samples& samples, int dims, double floor, size_t 
   if (samples.size() == 0) return 0.0;
   const double h = Bandwidth(samples, dims, floor);
   return SumLogDensity(samples, -0.5 * dims * std::log(2.0 * std::numbers::pi * h * h),
-                       static_cast<float>(-1.0 / (2.0 * h * h)), n, {options.method, options.sampled})
-      .sum;
+                       static_cast<float>(-1.0 / (2.0 * h * h)), n, {options.method, options.sampled});
 }
 
 }  // namespace
