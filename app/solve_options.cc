@@ -58,9 +58,10 @@ void AddRigidMiOptions(CLI::App* cmd, RigidMiArgs& args) {
       ->capture_default_str();
   cmd->add_option("--mi-tolerance", args.tolerance,
                   "With --mi sampled: the standard error (nats) that drawing the references may "
-                  "leave in each entropy, measured from a first draw of 64 and met by a second "
-                  "draw where needed; an MI, a difference of three entropies, is then within "
-                  "about 1.2 times it")
+                  "leave in each entropy, measured from a first draw of 128 and met by further "
+                  "draws where needed (kinds of motion of at most 1 024 frames are summed "
+                  "exactly); the 3-D MI, a difference of three entropies, then has a standard "
+                  "error of at most 1.22 times it, the paper's 2-D MI (four) of at most it")
       ->check(CLI::Range(1e-6, 10.0))
       ->capture_default_str();
   cmd->add_option("--mi-references", args.references,

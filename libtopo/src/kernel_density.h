@@ -53,9 +53,9 @@ struct RowSums {
 
 // One sample's log density from its sums over `summed` references scaled to all m - 1 others,
 // and d log(density) / d others_sum (0 where the density sits on its floor, 1 / n). A sampled
-// mean's log is low by about var(mean) / (2 mean²) (second order): with 64 references, by 0.15-0.2
-// nat of a 2-D entropy (motion_entropy_test.cc), several standard errors, so it is put back from
-// the drawn values' own variance.
+// mean's log is low by about var(mean) / (2 mean²) (second order): with 64 references, by
+// 0.15-0.2 nat of a 2-D entropy (measured on motion_entropy_test.cc's twists), several standard
+// errors, so it is put back from the drawn values' own variance.
 struct LogDensity {
   double value, weight;
 };
@@ -78,44 +78,42 @@ inline LogDensity LogDensityOf(double s1, double s2, double summed, size_t m, si
 }
 
 // Adds to `sums` each sample's kernel over references order[begin, end), where position[t] is
-// sample t's place in `order` (its own term is left out). With `variance`, also the variance
-// that drawing order[0, end) leaves in the summed log density, all of whose sums these are then.
+// sample t's place in `order` (its own term is left out), and returns the variance that drawing
+// order[0, end) leaves in the summed log density, measured on the references just added.
 //
 // Each sample t's density is a mean over the references scaled to all m - 1 others. Its error,
 // to first order, is w_t (others_t' - others_t) with w_t = d log(density_t) / d others_t, and
 // others_t' = (m - 1) / r sum_{s drawn} K(t, s). So the summed error is (m - 1) / r times a sum
 // over the r drawn references of b_s = sum_t w_t K(t, s): a mean of r draws without replacement
-// from m, whose variance is (m - 1)² var(b) / r (1 - r / m).
+// from m, whose variance is (m - 1)² var(b) / r (1 - r / m). var(b) is estimated from the
+// references order[begin, end), with each w_t from the sums over all of order[0, end).
 template <typename Samples>
-void AddRowSums(const Samples& samples, const std::vector<size_t>& order, const std::vector<size_t>& position,
-                size_t begin, size_t end, float scale, size_t n, bool leave_one_out, RowSums& sums,
-                double* variance) {
+double AddRowSums(const Samples& samples, const std::vector<size_t>& order, const std::vector<size_t>& position,
+                  size_t begin, size_t end, float scale, size_t n, bool leave_one_out, RowSums& sums) {
   const size_t m = samples.size(), r = end - begin;
   const Samples references =
       samples.Subset(std::vector<size_t>(order.begin() + static_cast<std::ptrdiff_t>(begin),
                                          order.begin() + static_cast<std::ptrdiff_t>(end)));
+  const bool sampled = end < m;
   Eigen::ArrayXf kernel;
-  Eigen::ArrayXf influence = Eigen::ArrayXf::Zero(variance ? static_cast<Eigen::Index>(r) : 0);
+  Eigen::ArrayXf influence = Eigen::ArrayXf::Zero(sampled ? static_cast<Eigen::Index>(r) : 0);
   for (size_t t = 0; t < m; ++t) {
     samples.RowSquaredDistances(t, references, kernel);
     // A term that underflows (below e^-88) is far below the 1 / n bound.
     ExpScaled(kernel.data(), r, scale);
     if (position[t] >= begin && position[t] < end) kernel(static_cast<Eigen::Index>(position[t] - begin)) = 0.0F;
     sums.s1[t] += static_cast<double>(kernel.sum());
-    if (end < m) sums.s2[t] += static_cast<double>(kernel.square().sum());  // for the bias, when sampled
-    if (variance) {
-      const double summed = static_cast<double>(end) - (position[t] < end ? 1.0 : 0.0);
-      const double weight = LogDensityOf(sums.s1[t], sums.s2[t], summed, m, n, leave_one_out).weight;
-      if (weight > 0.0) influence += static_cast<float>(weight) * kernel;
-    }
+    if (!sampled) continue;
+    sums.s2[t] += static_cast<double>(kernel.square().sum());  // for the log's bias
+    const double summed = static_cast<double>(end) - (position[t] < end ? 1.0 : 0.0);
+    const double weight = LogDensityOf(sums.s1[t], sums.s2[t], summed, m, n, leave_one_out).weight;
+    if (weight > 0.0) influence += static_cast<float>(weight) * kernel;
   }
-  if (variance) {
-    const Eigen::ArrayXd b = influence.cast<double>();
-    const double rd = static_cast<double>(end), others = static_cast<double>(m) - 1.0;
-    *variance = end < m && end > 1 ? others * others * (b - b.mean()).square().sum() / (rd - 1.0) / rd *
-                                         (1.0 - rd / static_cast<double>(m))
-                                   : 0.0;
-  }
+  if (!sampled || r < 2) return 0.0;
+  const Eigen::ArrayXd b = influence.cast<double>();
+  const double rd = static_cast<double>(end), others = static_cast<double>(m) - 1.0;
+  return others * others * (b - b.mean()).square().sum() / (static_cast<double>(r) - 1.0) / rd *
+         (1.0 - rd / static_cast<double>(m));
 }
 
 }  // namespace kernel_density_detail
@@ -127,11 +125,11 @@ void AddRowSums(const Samples& samples, const std::vector<size_t>& order, const 
 //
 // kExact sums over every other sample. kSampled sums over references drawn at random (a fixed
 // seed) and scales each mean to all m - 1 others; the self term is left out inside that sum,
-// never subtracted afterwards. It first draws sampled.first references, measures the variance
-// they leave (AddRowSums), and if the kind's share of the entropy (sum / n) is then less certain
-// than the tolerance allows it, sampled.tolerance sqrt(m / n) (so that the kinds of one entropy
-// add up to at most the tolerance), draws as many more as that variance says are needed, up to
-// sampled.most in all.
+// never subtracted afterwards. It first draws sampled.first references and measures the variance
+// they leave (AddRowSums). While the kind's share of the entropy (sum / n) is less certain than
+// the tolerance allows it, sampled.tolerance sqrt(m / n) (so that the kinds of one entropy add up
+// to at most the tolerance), it draws as many more as that variance says are needed, up to
+// sampled.most in all, and measures the variance again on those.
 //
 // Samples provide size(), Subset(indices) and RowSquaredDistances(t, others, d2): d² of sample t
 // from each of `others`, in single precision (the kernel needs d² to a relative 1e-7, not to an
@@ -151,19 +149,17 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
   std::vector<size_t> position(m);
   for (size_t k = 0; k < m; ++k) position[order[k]] = k;
   kernel_density_detail::RowSums sums(m);
-  double variance = 0.0;
-  kernel_density_detail::AddRowSums(samples, order, position, 0, r, scale, n, options.leave_one_out, sums,
-                                    r < m ? &variance : nullptr);
+  double variance = kernel_density_detail::AddRowSums(samples, order, position, 0, r, scale, n, options.leave_one_out, sums);
   const double nd = static_cast<double>(n), md = static_cast<double>(m);
   const double allowed = sampled.tolerance * sampled.tolerance * md * nd;  // of the sum
-  if (r < m && variance > allowed && sampled.most > r) {
+  const size_t most = std::min(m, sampled.most);
+  while (r < most && variance > allowed) {
     // var ~ 1 / r - 1 / m: the references that bring it to the allowed variance, with a margin
-    // for the variance's own scatter.
+    // for the variance's own scatter, and at least twice as many as now.
     const double per_inverse_r = variance / (1.0 / static_cast<double>(r) - 1.0 / md);
     const auto wanted = static_cast<size_t>(std::ceil(1.0 / (allowed / (1.25 * per_inverse_r) + 1.0 / md)));
-    const size_t more = std::min({m, sampled.most, std::max(wanted, 2 * r)});
-    kernel_density_detail::AddRowSums(samples, order, position, r, more, scale, n, options.leave_one_out, sums,
-                                      nullptr);
+    const size_t more = std::min(most, std::max(wanted, 2 * r));
+    variance = kernel_density_detail::AddRowSums(samples, order, position, r, more, scale, n, options.leave_one_out, sums);
     r = more;
   }
   double sum = 0.0;

@@ -16,13 +16,14 @@ enum class MiMethod {
 // kSampled's references. Every sample's density is still evaluated; only the sums over the
 // others are sampled. A kind of motion of at most `exact_up_to` samples is summed exactly (cheap
 // there, and what every small recording's figures were measured with). Beyond, `first`
-// references are drawn, the standard error they leave in the entropy is measured from the draw
-// itself, and where it exceeds `tolerance` (nats) as many more are drawn as that error says are
-// needed, at most `most`.
+// references are drawn and the standard error they leave in the entropy is measured from the
+// draw itself; while it exceeds `tolerance` (nats), as many more are drawn as that error says are
+// needed, at most `most` in all, and it is measured again. (A first draw of 64 underestimated it
+// on heavy-tailed pairs: 7 standard errors off on one of 2 100 2-D pairs, 2.5 at most with 128.)
 struct SampledSumOptions {
   double tolerance = 0.05;
   std::size_t exact_up_to = 1024;
-  std::size_t first = 64;
+  std::size_t first = 128;
   std::size_t most = 4096;
 };
 
