@@ -43,6 +43,13 @@ std::optional<int> FindRoot(const std::vector<std::string>& names, const std::st
 }
 
 // Three frames spread over the recording: first, middle, last.
+// How the MI summed, as the report states it: the way, and when sampled the tolerance on each
+// entropy's standard error.
+void AddMiMethod(const RigidMiArgs& mi, nlohmann::json& json) {
+  json["mi_method"] = mi.method;
+  if (mi.method == "sampled") json["mi_tolerance"] = mi.tolerance;
+}
+
 std::vector<size_t> ShownFrames(size_t frames) { return {0, frames / 2, frames - 1}; }
 
 // What the data cannot decide: each tree edge's replacements that weigh as much in `replicas`
@@ -128,7 +135,7 @@ int RunBvhTopology(const TopologyArgs& args) {
   const topo::Topology topology = topo::TreeFromWeights(names, weights, root);
   nlohmann::json json = TopologyToJson(topology);
   json["weights"] = args.weights;
-  if (args.weights == "mi") json["mi_method"] = args.rigid_mi.method;
+  if (args.weights == "mi") AddMiMethod(args.rigid_mi, json);
   json["notes"] = bodies.notes;
   std::vector<Eigen::MatrixXd> replicas;
   if (args.replicas > 0) {
@@ -222,7 +229,7 @@ int RunTopology(const TopologyArgs& args) {
   const topo::Topology topology = topo::RecoverTopology(tracks, options);
   nlohmann::json json = TopologyToJson(topology);
   json["weights"] = "mi";
-  json["mi_method"] = args.rigid_mi.method;
+  AddMiMethod(args.rigid_mi, json);
   const std::vector<bool> flagged =
       args.replicas > 0
           ? AddAlternatives(topology, topo::HalfSampleMutualInformation(tracks, options.mutual_information, Resamples(args)),

@@ -606,12 +606,15 @@ TEST(CliTopology, SampledMiGivesTheExactTreeOnEveryFrame) {
   const nlohmann::json exact = ReadJson(dir.File("exact.json")), sampled = ReadJson(dir.File("sampled.json"));
   EXPECT_EQ(exact["mi_method"], "exact");
   EXPECT_EQ(sampled["mi_method"], "sampled");
+  EXPECT_FALSE(exact.contains("mi_tolerance"));
+  EXPECT_EQ(sampled["mi_tolerance"], 0.05);
   EXPECT_EQ(exact["edges"].size(), 20u);
   EXPECT_EQ(UndirectedEdges(sampled), UndirectedEdges(exact));
   EXPECT_GT(LargestMiDifference(exact, sampled), 0.0);
   EXPECT_LT(LargestMiDifference(exact, sampled), 4.0 * 1.22 * 0.05);
   ASSERT_EQ(Cli("-q topology " + clip + " --replicas 0 --mi-tolerance 0.01 --json " + dir.File("finer.json")).exit_code, 0);
   const nlohmann::json finer = ReadJson(dir.File("finer.json"));
+  EXPECT_EQ(finer["mi_tolerance"], 0.01);
   EXPECT_EQ(UndirectedEdges(finer), UndirectedEdges(exact));
   EXPECT_LT(LargestMiDifference(exact, finer), 4.0 * 1.22 * 0.01);
   EXPECT_EQ(Cli("-q topology " + clip + " --mi fast").exit_code, 2);
