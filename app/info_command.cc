@@ -33,10 +33,11 @@ int RunInfo(const InfoArgs& args) {
   // its whole motion and forward kinematics were most of `info`'s time (issue #14).
   mocap::FrameWindow keep;
   try {
-    if (mocap::DetectFormat(args.input) == mocap::FileFormat::kBvh) {
+    const mocap::FileFormat format = mocap::DetectFormat(args.input);
+    if (format == mocap::FileFormat::kBvh) {
       keep = {static_cast<size_t>(std::max(args.frame.value_or(0), 0L)), args.frame ? 1U : 0U};
     }
-    loaded = mocap::LoadRecording(args.input, keep);
+    loaded = mocap::LoadRecording(args.input, format, keep);
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;

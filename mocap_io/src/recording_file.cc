@@ -48,8 +48,12 @@ FileFormat DetectFormat(const std::string& path) {
 }
 
 LoadedRecording LoadRecording(const std::string& path, FrameWindow keep) {
+  return LoadRecording(path, DetectFormat(path), keep);
+}
+
+LoadedRecording LoadRecording(const std::string& path, FileFormat format, FrameWindow keep) {
   LoadedRecording loaded;
-  loaded.format = DetectFormat(path);
+  loaded.format = format;
   switch (loaded.format) {
     case FileFormat::kC3d: {
       C3dFile c3d = ReadC3d(path);

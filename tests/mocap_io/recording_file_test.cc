@@ -49,5 +49,21 @@ TEST(LoadRecording, AWindowOverATrcKeepsItsFrames) {
   EXPECT_EQ(tail.recording.At(1, 0, 2), 9.0);
 }
 
+// A format detected once (here from the first bytes of a file with no extension) reads the same
+// as detecting it again.
+TEST(LoadRecording, AFormatDetectedOnceReadsAsDetectingItAgain) {
+  testing_files::ScratchDir dir;
+  const std::string path = dir.Write("clip", kBvh);
+  const FileFormat format = DetectFormat(path);
+  EXPECT_EQ(format, FileFormat::kBvh);
+  const LoadedRecording given = LoadRecording(path, format, {2, 1});
+  const LoadedRecording detected = LoadRecording(path, {2, 1});
+  EXPECT_EQ(given.format, FileFormat::kBvh);
+  EXPECT_EQ(given.frames, 3u);
+  ASSERT_EQ(given.recording.NumFrames(), 1u);
+  for (int axis = 0; axis < 3; ++axis) EXPECT_EQ(given.recording.At(0, 1, axis), detected.recording.At(0, 1, axis));
+  EXPECT_EQ(given.recording.At(0, 0, 0), 7.0);
+}
+
 }  // namespace
 }  // namespace mocap

@@ -35,6 +35,8 @@ struct LoadedRecording {
 // Throws IoError naming the file, the place and the reason. The recording (and a BVH's skeleton)
 // holds the frames `keep` names; `frames` still counts the file's.
 LoadedRecording LoadRecording(const std::string& path, FrameWindow keep = {});
+// The same for a file whose format the caller has detected already (DetectFormat).
+LoadedRecording LoadRecording(const std::string& path, FileFormat format, FrameWindow keep = {});
 
 // Writes a 3-D recording as C3D or TRC, by the path's extension (.c3d or .trc, any case),
 // atomically. Throws IoError naming the path for another extension, a 2-D recording or a file
