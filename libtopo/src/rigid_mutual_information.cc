@@ -30,21 +30,21 @@ float Median(std::vector<float> values) {
 // m = p x w) and its slide term (slide / s)², s = 2 sin(theta / 2).
 class AxisLines {
  public:
-  explicit AxisLines(const std::vector<Eigen::Isometry3d>& rotations) : f_(rotations.size(), kAxisLineFeatures) {
+  // Motions x -> R x + t, each given as R's angle and axis (`turns`) and t (`shifts`).
+  AxisLines(const std::vector<Eigen::AngleAxisd>& turns, const std::vector<Eigen::Vector3d>& shifts)
+      : f_(turns.size(), kAxisLineFeatures) {
     // Lines are compared wherever the origin is: put it at the axes' mean nearest point, so that
     // moments and |p|² are no larger than the axes' spread and lose the least to rounding.
-    std::vector<Eigen::AngleAxisd> turns;
     std::vector<Eigen::Vector3d> nearest;
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (const auto& g : rotations) {
-      turns.emplace_back(g.linear());
-      nearest.push_back(NearestAxisPoint(turns.back(), g.translation()));
-      centre += nearest.back() / static_cast<double>(rotations.size());
+    for (size_t k = 0; k < turns.size(); ++k) {
+      nearest.push_back(NearestAxisPoint(turns[k], shifts[k]));
+      centre += nearest.back() / static_cast<double>(turns.size());
     }
-    for (size_t k = 0; k < rotations.size(); ++k) {
+    for (size_t k = 0; k < turns.size(); ++k) {
       const Eigen::AngleAxisd& turn = turns[k];
       const Eigen::Vector3d w = turn.axis();
-      const double slide = w.dot(rotations[k].translation());
+      const double slide = w.dot(shifts[k]);
       // The axis point nearest the new origin.
       const Eigen::Vector3d q = nearest[k] - centre;
       const Eigen::Vector3d p = q - w.dot(q) * w;
@@ -176,7 +176,8 @@ PoseNoise RigidPoseNoise(const RigidTrack& track) {
 }
 
 double SharedCentreDistanceSq(const Eigen::Isometry3d& g1, const Eigen::Isometry3d& g2) {
-  const AxisLines lines(std::vector<Eigen::Isometry3d>{g1, g2});
+  const AxisLines lines({Eigen::AngleAxisd(g1.linear()), Eigen::AngleAxisd(g2.linear())},
+                        {g1.translation(), g2.translation()});
   Eigen::ArrayXf d2;
   lines.RowSquaredDistances(0, lines, d2);
   return d2(1);
@@ -185,14 +186,16 @@ double SharedCentreDistanceSq(const Eigen::Isometry3d& g1, const Eigen::Isometry
 double RigidMotionEntropy(const std::vector<Eigen::Isometry3d>& motions, const PoseNoise& noise,
                           const RigidMutualInformationOptions& options) {
   const size_t n = motions.size();
-  std::vector<Eigen::Isometry3d> rotations;
-  std::vector<Eigen::Vector3d> shifts;
+  std::vector<Eigen::AngleAxisd> turns;
+  std::vector<Eigen::Vector3d> turn_shifts, shifts;
   size_t identities = 0;
   double log_theta_sum = 0.0;
   for (const auto& g : motions) {
-    const double theta = Eigen::AngleAxisd(g.linear()).angle();
+    const Eigen::AngleAxisd turn(g.linear());
+    const double theta = turn.angle();
     if (theta > options.rotation_sigmas * noise.angle && theta > 0.0) {
-      rotations.push_back(g);
+      turns.push_back(turn);
+      turn_shifts.push_back(g.translation());
       log_theta_sum += std::log(theta);
     } else if (g.translation().norm() > options.shift_sigmas * noise.shift && g.translation().norm() > 0.0) {
       shifts.push_back(g.translation().normalized());
@@ -206,7 +209,7 @@ double RigidMotionEntropy(const std::vector<Eigen::Isometry3d>& motions, const P
   for (size_t k = 0; k < identities; ++k) {
     log_density_sum += std::log(std::max((static_cast<double>(identities) - 1.0) / (nd - 1.0), 1.0 / nd));
   }
-  log_density_sum += KindLogDensitySum(AxisLines(rotations), 3, options.min_centre_bandwidth, n, options);
+  log_density_sum += KindLogDensitySum(AxisLines(turns, turn_shifts), 3, options.min_centre_bandwidth, n, options);
   log_density_sum += KindLogDensitySum(ShiftAxes(shifts), 1, options.min_direction_bandwidth, n, options);
   const double jacobian = options.jacobian ? 5.0 * log_theta_sum / nd : 0.0;
   return -log_density_sum / nd + jacobian;
