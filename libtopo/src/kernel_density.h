@@ -125,11 +125,11 @@ double AddRowSums(const Samples& samples, const std::vector<size_t>& order, cons
 //
 // kExact sums over every other sample. kSampled sums over references drawn at random (a fixed
 // seed) and scales each mean to all m - 1 others; the self term is left out inside that sum,
-// never subtracted afterwards. It first draws sampled.first references and measures the variance
-// they leave (AddRowSums). While the kind's share of the entropy (sum / n) is less certain than
-// the tolerance allows it, sampled.tolerance sqrt(m / n) (so that the kinds of one entropy add up
-// to at most the tolerance), it draws as many more as that variance says are needed, up to
-// sampled.most in all, and measures the variance again on those.
+// never subtracted afterwards. It first draws sampled.first references (at most sampled.most)
+// and measures the variance they leave (AddRowSums). While the kind's share of the entropy
+// (sum / n) is less certain than the tolerance allows it, sampled.tolerance sqrt(m / n) (so that
+// the kinds of one entropy add up to at most the tolerance), it draws as many more as that
+// variance says are needed, up to sampled.most in all, and measures the variance again on those.
 //
 // Samples provide size(), Subset(indices) and RowSquaredDistances(t, others, d2): d² of sample t
 // from each of `others`, in single precision (the kernel needs d² to a relative 1e-7, not to an
@@ -144,12 +144,13 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
   if (options.method == MiMethod::kSampled && m > std::max<size_t>({sampled.exact_up_to, sampled.first, 2})) {
     std::mt19937_64 rng(m);
     std::shuffle(order.begin(), order.end(), rng);
-    r = sampled.first;
+    r = std::min(sampled.first, sampled.most);
   }
   std::vector<size_t> position(m);
   for (size_t k = 0; k < m; ++k) position[order[k]] = k;
   kernel_density_detail::RowSums sums(m);
-  double variance = kernel_density_detail::AddRowSums(samples, order, position, 0, r, scale, n, options.leave_one_out, sums);
+  double variance =
+      kernel_density_detail::AddRowSums(samples, order, position, 0, r, scale, n, options.leave_one_out, sums);
   const double nd = static_cast<double>(n), md = static_cast<double>(m);
   const double allowed = sampled.tolerance * sampled.tolerance * md * nd;  // of the sum
   const size_t most = std::min(m, sampled.most);
@@ -159,13 +160,15 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
     const double per_inverse_r = variance / (1.0 / static_cast<double>(r) - 1.0 / md);
     const auto wanted = static_cast<size_t>(std::ceil(1.0 / (allowed / (1.25 * per_inverse_r) + 1.0 / md)));
     const size_t more = std::min(most, std::max(wanted, 2 * r));
-    variance = kernel_density_detail::AddRowSums(samples, order, position, r, more, scale, n, options.leave_one_out, sums);
+    variance =
+        kernel_density_detail::AddRowSums(samples, order, position, r, more, scale, n, options.leave_one_out, sums);
     r = more;
   }
   double sum = 0.0;
   for (size_t t = 0; t < m; ++t) {
     const double summed = static_cast<double>(r) - (position[t] < r ? 1.0 : 0.0);
-    sum += log_self + kernel_density_detail::LogDensityOf(sums.s1[t], sums.s2[t], summed, m, n, options.leave_one_out).value;
+    sum += log_self +
+           kernel_density_detail::LogDensityOf(sums.s1[t], sums.s2[t], summed, m, n, options.leave_one_out).value;
   }
   return sum;
 }

@@ -63,4 +63,41 @@ TEST(AxisAngleSquared, MatchesTheAngleBetweenAxesIncludingTinyOnes) {
   EXPECT_LT(worst, 1e-2);
 }
 
+// The pair loops (one pair of samples a slot, for the bandwidths' median) give what the row loops
+// give for the same two samples, bit for bit: both compute one formula.
+TEST(PairSquaredDistances, EqualTheRowLoopsForTheSamePairs) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g;
+  constexpr std::size_t n = 200;
+  std::vector<std::vector<double>> lines(topo::kAxisLineFeatures, std::vector<double>(n));
+  std::vector<std::vector<float>> units(3, std::vector<float>(n));
+  for (std::size_t r = 0; r < n; ++r) {
+    for (int c = 0; c < topo::kAxisLineFeatures; ++c) lines[c][r] = g(rng);
+    Eigen::Vector3f u(static_cast<float>(g(rng)), static_cast<float>(g(rng)), static_cast<float>(g(rng)));
+    u.normalize();
+    for (int c = 0; c < 3; ++c) units[c][r] = u[c];
+  }
+  std::vector<const double*> line_columns;
+  for (const auto& c : lines) line_columns.push_back(c.data());
+  std::vector<const float*> unit_columns;
+  for (const auto& c : units) unit_columns.push_back(c.data());
+  std::vector<std::size_t> a, b;
+  std::uniform_int_distribution<std::size_t> any(0, n - 1);
+  for (int k = 0; k < 500; ++k) a.push_back(any(rng)), b.push_back(any(rng));
+  std::vector<float> pairs(a.size()), row(n);
+  topo::AxisLinePairSquaredDistances(line_columns.data(), a.data(), b.data(), a.size(), 1e-9, pairs.data());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    std::vector<double> features;
+    for (const auto& c : lines) features.push_back(c[a[k]]);
+    topo::AxisLineSquaredDistances(line_columns.data(), features.data(), n, 1e-9, row.data());
+    ASSERT_EQ(pairs[k], row[b[k]]) << "pair " << k;
+  }
+  topo::AxisAnglePairSquared(unit_columns.data(), a.data(), b.data(), a.size(), pairs.data());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const float u[3] = {units[0][a[k]], units[1][a[k]], units[2][a[k]]};
+    topo::AxisAngleSquared(unit_columns.data(), u, n, row.data());
+    ASSERT_EQ(pairs[k], row[b[k]]) << "pair " << k;
+  }
+}
+
 }  // namespace
