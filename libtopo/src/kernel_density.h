@@ -51,30 +51,34 @@ struct RowSums {
   std::vector<double> s1, s2;
 };
 
-// One sample's log density from its sums over `summed` references scaled to all m - 1 others,
-// and d log(density) / d others_sum (0 where the density sits on its floor, 1 / n). A sampled
-// mean's log is low by about var(mean) / (2 mean²) (second order): with 64 references, by
-// 0.15-0.2 nat of a 2-D entropy (measured on motion_entropy_test.cc's twists), several standard
-// errors, so it is put back from the drawn values' own variance.
-struct LogDensity {
+// One sample's density from its sums over `summed` references scaled to all m - 1 others, and
+// its weight d log(density) / d others_sum (0 where the density sits on its floor, 1 / n).
+struct Density {
   double value, weight;
 };
-inline LogDensity LogDensityOf(double s1, double s2, double summed, size_t m, size_t n, bool leave_one_out) {
-  const double nd = static_cast<double>(n), others = static_cast<double>(m) - 1.0;
-  const double mean = summed > 0.0 ? s1 / summed : 0.0, others_sum = mean * others;
-  double density = (others_sum + 1.0) / nd, weight = 1.0 / (others_sum + 1.0);
-  if (leave_one_out) {
-    density = others_sum / (nd - 1.0);
-    weight = 1.0 / others_sum;
-    if (density < 1.0 / nd) return {std::log(1.0 / nd), 0.0};
-  }
-  double value = std::log(density);
-  if (summed < others && summed > 1.0) {
+inline Density DensityOf(double s1, double summed, size_t m, size_t n, bool leave_one_out) {
+  const double nd = static_cast<double>(n);
+  const double others_sum = summed > 0.0 ? s1 / summed * (static_cast<double>(m) - 1.0) : 0.0;
+  if (!leave_one_out) return {(others_sum + 1.0) / nd, 1.0 / (others_sum + 1.0)};
+  if (others_sum / (nd - 1.0) < 1.0 / nd) return {1.0 / nd, 0.0};
+  return {others_sum / (nd - 1.0), 1.0 / others_sum};
+}
+
+// Its log. A sampled mean's log is low by about var(mean) / (2 mean²) (second order): with 64
+// references, by 0.15-0.2 nat of a 2-D entropy (measured on motion_entropy_test.cc's twists),
+// several standard errors, so it is put back from the drawn values' own variance (s2, the sum
+// of their squares).
+inline double LogDensityOf(double s1, double s2, double summed, size_t m, size_t n, bool leave_one_out) {
+  const Density density = DensityOf(s1, summed, m, n, leave_one_out);
+  const double others = static_cast<double>(m) - 1.0;
+  double value = std::log(density.value);
+  if (density.weight > 0.0 && summed < others && summed > 1.0) {
+    const double mean = s1 / summed;
     const double var_kernel = std::max(0.0, (s2 / summed - mean * mean) * summed / (summed - 1.0));
     const double var_mean = var_kernel / summed * (1.0 - summed / others);
-    value += 0.5 * var_mean * (others * weight) * (others * weight);
+    value += 0.5 * var_mean * (others * density.weight) * (others * density.weight);
   }
-  return {value, weight};
+  return value;
 }
 
 // Adds to `sums` each sample's kernel over references order[begin, end), where position[t] is
@@ -106,7 +110,7 @@ double AddRowSums(const Samples& samples, const std::vector<size_t>& order, cons
     if (!sampled) continue;
     sums.s2[t] += static_cast<double>(kernel.square().sum());  // for the log's bias
     const double summed = static_cast<double>(end) - (position[t] < end ? 1.0 : 0.0);
-    const double weight = LogDensityOf(sums.s1[t], sums.s2[t], summed, m, n, leave_one_out).weight;
+    const double weight = DensityOf(sums.s1[t], summed, m, n, leave_one_out).weight;
     if (weight > 0.0) influence += static_cast<float>(weight) * kernel;
   }
   if (!sampled || r < 2) return 0.0;
@@ -168,7 +172,7 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
   for (size_t t = 0; t < m; ++t) {
     const double summed = static_cast<double>(r) - (position[t] < r ? 1.0 : 0.0);
     sum += log_self +
-           kernel_density_detail::LogDensityOf(sums.s1[t], sums.s2[t], summed, m, n, options.leave_one_out).value;
+           kernel_density_detail::LogDensityOf(sums.s1[t], sums.s2[t], summed, m, n, options.leave_one_out);
   }
   return sum;
 }
