@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <span>
 
 #include <Eigen/Dense>
 
@@ -16,8 +17,9 @@
 namespace topo {
 namespace {
 
-float Median(std::vector<float> values) {
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+// The upper median of `values`; reorders them.
+float Median(std::span<float> values) {
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
   return values[values.size() / 2];
 }
 
@@ -73,6 +75,7 @@ class AxisLines {
     d2.resize(static_cast<Eigen::Index>(a.size()));
     AxisLinePairSquaredDistances(columns.data(), a.data(), b.data(), a.size(), kParallelSin2, d2.data());
   }
+
  private:
   // Below this sin² of the angle between two axes, w1.m2 + w2.m1 over |w1 x w2| is all rounding.
   static constexpr double kParallelSin2 = 1e-9;
@@ -107,6 +110,7 @@ class ShiftAxes {
     d2.resize(static_cast<Eigen::Index>(a.size()));
     AxisAnglePairSquared(columns.data(), a.data(), b.data(), a.size(), d2.data());
   }
+
  private:
   explicit ShiftAxes(Eigen::ArrayXXf directions) : u_(std::move(directions)) {}
   Eigen::ArrayXXf u_;
@@ -125,12 +129,14 @@ double Bandwidth(const Samples& samples, int dims, double floor) {
   if (m < 2) return floor;
   std::vector<float> pairs;
   Eigen::ArrayXf d2;
+  float median = 0.0F;
   if (m <= kAllPairsUpTo) {
     pairs.reserve(m * (m - 1) / 2);
     for (size_t t = 0; t + 1 < m; ++t) {
       samples.RowSquaredDistances(t, samples, d2);
       pairs.insert(pairs.end(), d2.begin() + static_cast<Eigen::Index>(t) + 1, d2.end());
     }
+    median = Median(pairs);
   } else {
     std::vector<size_t> a(kScalePairs), b(kScalePairs);
     std::mt19937_64 rng(m);
@@ -141,10 +147,10 @@ double Bandwidth(const Samples& samples, int dims, double floor) {
       b[k] = j >= a[k] ? j + 1 : j;
     }
     samples.PairSquaredDistances(a, b, d2);
-    pairs.assign(d2.begin(), d2.end());
+    median = Median({d2.data(), static_cast<size_t>(d2.size())});
   }
   const double chi2_median = dims == 3 ? 2.366 : 0.455;
-  const double sigma = std::sqrt(Median(std::move(pairs)) / (2.0 * chi2_median));
+  const double sigma = std::sqrt(median / (2.0 * chi2_median));
   return std::max(floor, sigma * std::pow(4.0 / (static_cast<double>(m) * (dims + 2.0)), 1.0 / (dims + 4.0)));
 }
 
