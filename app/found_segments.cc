@@ -1,5 +1,7 @@
 #include "found_segments.h"
 
+#include <cmath>
+
 #include <spdlog/spdlog.h>
 
 namespace app {
@@ -65,6 +67,9 @@ nlohmann::ordered_json FoundSegmentsJson(const pipeline::FoundSegments& found,
             {"noise_floor_mm", found.noise_floor_mm},
             {"spread", spread},
             {"eigengap_segments", found.eigengap_segments},
+            {"weakest_parting",
+             {{"segments", {found.weakest_parting.a, found.weakest_parting.b}},
+              {"z", std::isnan(found.weakest_parting.z) ? nlohmann::ordered_json() : nlohmann::ordered_json(found.weakest_parting.z)}}},
             {"min_markers", options.min_markers}}}};
 }
 
@@ -80,6 +85,14 @@ void LogFoundSegments(const pipeline::FoundSegments& found, const pipeline::Segm
                  found.spread[s], labels);
   }
   for (const auto& m : found.left_out) spdlog::warn("marker {} left out: {}", m.label, m.reason);
+  const auto& parting = found.weakest_parting;
+  if (parting.z < kWeakPartingZ) {
+    spdlog::warn("the motion barely parts segments {} and {}: rigid fits of the two beat one rigid body's by only "
+                 "{:.1f} standard deviations of what noise alone gives (below {:.0f}, segments found from virtual "
+                 "markers were often mixed), so their markers may be one segment's or mixed between them; trials "
+                 "that turn the two against each other, or less noise, decide it",
+                 parting.a, parting.b, parting.z, kWeakPartingZ);
+  }
   // Measured on virtual-marker sessions at 1 mm noise (docs/method.md): from 141 frames, the
   // chest and shoulders, which turn little against each other, were told apart in 4 of 30; from
   // 1 200 frames or more, in all but one of 90.

@@ -29,7 +29,14 @@ nlohmann::ordered_json FoundSegmentsJson(const pipeline::FoundSegments& found,
                                          const pipeline::SegmentFindingOptions& options,
                                          const std::vector<std::string>& inputs);
 
-// Logs the segments (one line each), the markers left out and why, at info level.
+// Below this two-body z (FoundSegments::weakest_parting) the log warns that the motion barely
+// parts two of the segments found. Chosen on the virtual-marker sessions of seeds 1-10
+// (docs/method.md, "Unlabelled markers"): the 8 sessions with segments mixed had 1.5-17, the 30
+// with all segments found 71 or more.
+inline constexpr double kWeakPartingZ = 20.0;
+
+// Logs the segments (one line each), the markers left out and why, at info level; warns of what
+// the motion barely decides.
 void LogFoundSegments(const pipeline::FoundSegments& found, const pipeline::SegmentFindingOptions& options);
 
 }  // namespace app

@@ -1,5 +1,7 @@
 #include "session_experiment.h"
 
+#include "pipeline/two_body_test.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -190,7 +192,40 @@ mocap::SegmentMap FoundMap(std::vector<pipeline::Trial>& trials, const mocap::Se
   score.truth = truth.segments.size();
   score.eigengap = found.eigengap_segments;
   score.left_out = found.left_out.size();
+  score.weakest_parting_z = found.weakest_parting.z;
   return map;
+}
+
+// The true joint that the two-body test parts least clearly, over all the sets' frames, with the
+// true labels.
+std::pair<std::string, double> WeakestJointByFits(const std::vector<VirtualMarkerSet>& sets) {
+  const std::vector<std::string>& labels = sets.front().recording.labels;
+  std::vector<const mocap::MarkerRecording*> recordings;
+  std::vector<std::vector<size_t>> point_of;
+  for (const VirtualMarkerSet& set : sets) {
+    recordings.push_back(&set.recording);
+    point_of.emplace_back(labels.size(), std::numeric_limits<size_t>::max());
+    for (size_t p = 0; p < set.recording.labels.size(); ++p) {
+      const auto at = std::find(labels.begin(), labels.end(), set.recording.labels[p]);
+      if (at != labels.end()) point_of.back()[static_cast<size_t>(at - labels.begin())] = p;
+    }
+  }
+  std::map<std::string, std::vector<size_t>> markers_of;
+  for (const auto& segment : sets.front().map.segments) {
+    for (const auto& label : segment.labels) {
+      const auto at = std::find(labels.begin(), labels.end(), label);
+      if (at != labels.end()) markers_of[segment.name].push_back(static_cast<size_t>(at - labels.begin()));
+    }
+  }
+  std::pair<std::string, double> weakest{"", std::numeric_limits<double>::quiet_NaN()};
+  for (const auto& joint : sets.front().truth) {
+    const std::string& a = *joint.begin();
+    const std::string& b = *joint.rbegin();
+    if (!markers_of.count(a) || !markers_of.count(b)) continue;
+    const auto test = pipeline::TestTwoBodies(recordings, point_of, markers_of[a], markers_of[b]);
+    if (test && !(test->z >= weakest.second)) weakest = {a + "-" + b, test->z};
+  }
+  return weakest;
 }
 
 }  // namespace
@@ -205,6 +240,7 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
   if (find_segments) {
     score.segments.emplace();
     map = FoundMap(trials, map, *find_segments, shuffle_seed, *score.segments);
+    std::tie(score.segments->weakest_joint, score.segments->weakest_joint_z) = WeakestJointByFits(sets);
     // The oracle for what was not found: its joint's turning in the session with the true map.
     std::set<std::string> named;
     for (const auto& s : map.segments) named.insert(s.name);

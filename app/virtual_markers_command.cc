@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.h"
+#include "found_segments.h"
 #include "libtopo/rigid_mutual_information.h"
 #include "pipeline/marker_topology.h"
 #include "mocap_io/atomic_file.h"
@@ -168,6 +169,9 @@ int RunVirtualSession(const VirtualArgs& args) {
   std::vector<double> aris;
   int count_right = 0, eigengap_right = 0;
   std::map<std::string, std::vector<double>> unfound;  // true segment -> its joint's turning / noise, each miss
+  int warned_right = 0, warned_wrong = 0;
+  std::vector<double> weakest_z;  // the oracle: each session's weakest true joint by the two-body test
+  std::map<std::string, int> weakest_joint;
   nlohmann::json per_seed = nlohmann::json::array();
   for (int seed = 1; seed <= args.seeds; ++seed) {
     std::vector<VirtualMarkerSet> sets;
@@ -192,7 +196,15 @@ int RunVirtualSession(const VirtualArgs& args) {
       count_right += f.found == f.truth;
       eigengap_right += f.eigengap == f.truth;
       segments_json = {{"ari", f.ari}, {"found", f.found}, {"truth", f.truth}, {"eigengap", f.eigengap},
-                       {"left_out", f.left_out}, {"unfound", f.unfound}};
+                       {"left_out", f.left_out}, {"unfound", f.unfound}, {"weakest_joint", f.weakest_joint},
+                       {"weakest_joint_z", std::isnan(f.weakest_joint_z) ? nlohmann::json() : nlohmann::json(f.weakest_joint_z)}};
+      segments_json["weakest_parting_z"] = std::isnan(f.weakest_parting_z) ? nlohmann::json() : nlohmann::json(f.weakest_parting_z);
+      // Sessions whose found segments the log warns about (found_segments.cc), by whether they are right.
+      if (f.weakest_parting_z < kWeakPartingZ) ++(f.ari >= 0.95 ? warned_right : warned_wrong);
+      if (!std::isnan(f.weakest_joint_z)) {
+        weakest_z.push_back(f.weakest_joint_z);
+        ++weakest_joint[f.weakest_joint];
+      }
       for (const auto& [segment, turning] : f.unfound) unfound[segment].push_back(turning);
       spdlog::info("session {}: {} segments found ({} true, eigengap {}), adjusted Rand index {:.3f}",
                    args.first_seed + seed - 1, f.found, f.truth, f.eigengap, f.ari);
@@ -255,6 +267,22 @@ int RunVirtualSession(const VirtualArgs& args) {
               << " / " << args.seeds << " sessions (median " << Percentile(aris, 0.5) << ", lowest "
               << Percentile(aris, 0.0) << "); count right " << count_right << " / " << args.seeds
               << " by the rigidity test, " << eigengap_right << " / " << args.seeds << " by the eigengap\n";
+    const auto wrong = static_cast<int>(aris.size()) - static_cast<int>(at_least(0.95));
+    std::cout << "  warned that the motion barely parts two found segments (two-body z below " << kWeakPartingZ
+              << "): " << warned_wrong << " of the " << wrong << " sessions below 0.95, " << warned_right << " of the "
+              << aris.size() - static_cast<size_t>(wrong) << " at or above\n";
+    if (!weakest_z.empty()) {
+      std::cout << "  oracle, the true map's weakest joint by rigid fits (two-body z): median " << Percentile(weakest_z, 0.5)
+                << ", below 3 in " << std::count_if(weakest_z.begin(), weakest_z.end(), [](double z) { return z < 3.0; })
+                << " / " << weakest_z.size() << " sessions, below 5 in "
+                << std::count_if(weakest_z.begin(), weakest_z.end(), [](double z) { return z < 5.0; }) << " (";
+      bool first = true;
+      for (const auto& [joint, n] : weakest_joint) {
+        std::cout << (first ? "" : ", ") << joint << " " << n;
+        first = false;
+      }
+      std::cout << ")\n";
+    }
     for (const auto& [segment, turnings] : unfound) {
       std::cout << "  " << segment << " not found in " << turnings.size() << " sessions; its joint turns (true map) "
                 << Percentile(turnings, 0.5) << " times what noise alone turns it (median; below "

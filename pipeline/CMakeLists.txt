@@ -5,6 +5,7 @@ add_library(mocaptopo_pipeline
   src/rigid_bodies.cc
   src/segment_points.cc
   src/segments_from_motion.cc
+  src/two_body_test.cc
   src/skeleton_solve.cc
 )
 target_include_directories(mocaptopo_pipeline PUBLIC include)

@@ -63,6 +63,13 @@ TEST(CliSegments, ASessionsMarkersGroupAsItsSegmentsAndSkeletonAndBatchUseThem) 
   EXPECT_TRUE(map["segments"].contains("S1"));
   EXPECT_EQ(map["found"]["from"].size(), 4u);
   EXPECT_EQ(map["left_out"].size(), 0u);
+  // Every joint of the humanoid's session moves: the rigid fits part even the nearest segments
+  // far beyond the warning's z of 20, and the log does not warn.
+  const nlohmann::json& parting = map["found"]["weakest_parting"];
+  ASSERT_EQ(parting["segments"].size(), 2u);
+  EXPECT_TRUE(map["segments"].contains(parting["segments"][0].get<std::string>()));
+  EXPECT_GT(parting["z"].get<double>(), 20.0);
+  EXPECT_EQ(run.out.find("barely parts"), std::string::npos) << run.out;
 
   // skeleton --segments auto: the same map, solved, and in the report.
   const fs::path out = dir.path() / "out";
@@ -94,6 +101,24 @@ TEST(CliSegments, ASessionsMarkersGroupAsItsSegmentsAndSkeletonAndBatchUseThem) 
   const nlohmann::json batch_report = ReadJson(batch_out / "subject1/session1/skeleton.json");
   EXPECT_EQ(Groups(batch_report["segments_found"]), Groups(map));
   EXPECT_EQ(batch_report["edges"].size(), 14u);
+}
+
+TEST(CliSegments, SegmentsTheMotionBarelyPartsAreWarnedOf) {
+  // The same session under 6 mm of marker noise: two segments are still found apart, but the
+  // rigid fits part them by less than the warning's z.
+  testing_files::ScratchDir dir;
+  const fs::path session = dir.path() / "s";
+  ASSERT_EQ(Cli("-q synth session --seed 6 --frames 200 --noise 6 -o " + session.string()).exit_code, 0);
+  std::string inputs;
+  for (const char* t : {"rom", "reach", "wave", "steps"}) inputs += " " + (session / (std::string(t) + ".trc")).string();
+  const CliRun run = Cli("segments" + inputs + " -o " + dir.File("found.json"));
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const nlohmann::json parting = ReadJson(dir.File("found.json"))["found"]["weakest_parting"];
+  EXPECT_LT(parting["z"].get<double>(), 20.0);
+  EXPECT_NE(run.out.find("the motion barely parts segments " + parting["segments"][0].get<std::string>() + " and " +
+                         parting["segments"][1].get<std::string>()),
+            std::string::npos)
+      << run.out;
 }
 
 TEST(CliSegments, NothingMovingExitsThreeAndWritesNothing) {

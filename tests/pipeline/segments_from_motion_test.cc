@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <random>
 #include <set>
 
@@ -12,6 +13,7 @@
 
 #include "mocap_io/recording_file.h"
 #include "pipeline/skeleton_solve.h"
+#include "pipeline/two_body_test.h"
 #include "session_experiment.h"
 #include "../shared_data.h"
 
@@ -113,6 +115,59 @@ TEST(AdjustedRandIndex, IsOneForTheSameGroupingUnderOtherNamesAndLowForAnUnrelat
   EXPECT_LT(app::AdjustedRandIndex({"a", "b", "a", "b", "a", "b"}, {"x", "x", "x", "y", "y", "y"}), 0.1);
 }
 
+// Each body's markers as indices into the recording's points (one recording: marker i is point i).
+std::vector<std::vector<size_t>> MarkersOfBodies(const Bodies& bodies) {
+  std::vector<std::vector<size_t>> of;
+  for (size_t p = 0; p < bodies.recording.labels.size(); ++p) {
+    const auto b = static_cast<size_t>(bodies.truth.at(bodies.recording.labels[p]));
+    if (of.size() <= b) of.resize(b + 1);
+    of[b].push_back(p);
+  }
+  return of;
+}
+
+TEST(TestTwoBodies, ItsZIsCalibratedOnOneBodyAndLargeForTwoThatTurn) {
+  int false_parts = 0;
+  double sum_z = 0.0;
+  const int seeds = 40;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const Bodies bodies = MakeBodies({8, 4}, 300, 1.0, 0.02, seed);
+    const std::vector<std::vector<size_t>> point_of{[&] {
+      std::vector<size_t> identity(bodies.recording.labels.size());
+      std::iota(identity.begin(), identity.end(), 0);
+      return identity;
+    }()};
+    const auto of = MarkersOfBodies(bodies);
+    const std::vector<size_t> half(of[0].begin(), of[0].begin() + 4), other(of[0].begin() + 4, of[0].end());
+    // One rigid body cut in two: z is about standard normal.
+    const auto one = TestTwoBodies({&bodies.recording}, point_of, half, other);
+    ASSERT_TRUE(one.has_value());
+    sum_z += one->z;
+    false_parts += one->z > 3.0;
+    EXPECT_GT(one->between_dof, 1000.0);
+    // Two jointed bodies turning 0.6 rad against each other: far beyond.
+    const auto two = TestTwoBodies({&bodies.recording}, point_of, of[0], of[1]);
+    ASSERT_TRUE(two.has_value());
+    EXPECT_GT(two->z, 20.0) << "seed " << seed;
+  }
+  // Under one body, P(z > 3) is 0.13 % for a normal z: at most 2 of 40 allows for the F
+  // distribution's skew at these degrees of freedom.
+  EXPECT_LE(false_parts, 2);
+  EXPECT_LT(std::abs(sum_z / seeds), 0.5);
+}
+
+TEST(TestTwoBodies, NeedsThreeMarkersOnEachSide) {
+  const Bodies bodies = MakeBodies({4, 4}, 200, 1.0, 0.0, 3);
+  std::vector<size_t> identity(bodies.recording.labels.size());
+  std::iota(identity.begin(), identity.end(), 0);
+  const auto of = MarkersOfBodies(bodies);
+  EXPECT_FALSE(TestTwoBodies({&bodies.recording}, {identity}, {of[0][0], of[0][1]}, of[1]).has_value());
+  EXPECT_FALSE(TestTwoBodies({&bodies.recording}, {identity}, of[0], {of[1][0], of[1][1]}).has_value());
+  const auto test = TestTwoBodies({&bodies.recording}, {identity}, of[0], {of[1][0], of[1][1], of[1][2]});
+  ASSERT_TRUE(test.has_value());
+  EXPECT_EQ(test->frames, 200u);
+}
+
 TEST(FindSegments, GroupsJointedRigidBodiesWithGapsOverManySeeds) {
   int exact = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
@@ -127,6 +182,30 @@ TEST(FindSegments, GroupsJointedRigidBodiesWithGapsOverManySeeds) {
     }
   }
   EXPECT_GE(exact, 19) << "of 20 seeds";
+}
+
+TEST(FindSegments, SaysHowClearlyRigidFitsPartTheNearestSegments) {
+  const Bodies bodies = MakeBodies({4, 4, 4}, 800, 1.0, 0.02, 11);
+  const FoundSegments found = FindSegments({&bodies.recording});
+  ASSERT_EQ(found.map.segments.size(), 3u);
+  const auto& parting = found.weakest_parting;
+  ASSERT_FALSE(std::isnan(parting.z));
+  // Bodies turning 0.6 rad against each other are parted far beyond the warning's 5.
+  EXPECT_GT(parting.z, 20.0);
+  // It is the two-body test of the two segments named.
+  std::vector<size_t> identity(bodies.recording.labels.size());
+  std::iota(identity.begin(), identity.end(), 0);
+  std::map<std::string, std::vector<size_t>> markers;
+  for (const auto& segment : found.map.segments) {
+    for (const auto& label : segment.labels) {
+      const auto at = std::find(bodies.recording.labels.begin(), bodies.recording.labels.end(), label);
+      markers[segment.name].push_back(static_cast<size_t>(at - bodies.recording.labels.begin()));
+    }
+  }
+  ASSERT_TRUE(markers.count(parting.a) && markers.count(parting.b) && parting.a != parting.b);
+  const auto test = TestTwoBodies({&bodies.recording}, {identity}, markers[parting.a], markers[parting.b]);
+  ASSERT_TRUE(test.has_value());
+  EXPECT_DOUBLE_EQ(test->z, parting.z);
 }
 
 TEST(FindSegments, APairSeenTogetherOnlyInPartUsesTheFramesBothHave) {

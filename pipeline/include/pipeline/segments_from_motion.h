@@ -3,6 +3,7 @@
 // Forsyth, "Skeletal Parameter Estimation from Optical Motion Capture Data", CVPR 2005).
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,16 @@ struct FoundSegments {
   // (the largest gap among its smallest eigenvalues): reported beside the rigidity test's count.
   size_t eigengap_segments = 0;
   size_t frames = 0;  // frames the spreads were taken over, all recordings together
+  // Of each segment and its nearest (the one whose union with it is most nearly rigid by the
+  // spreads), the pair that rigid fits part least clearly: TestTwoBodies' z, how far the two
+  // segments' own fits beat one rigid body's in standard deviations of what noise alone gives.
+  // Low (below 5, say) means the motion barely tells them apart: their markers may be one body's
+  // or mixed between the two. NaN with fewer than two segments of 3 markers.
+  struct Parting {
+    std::string a, b;
+    double z = std::numeric_limits<double>::quiet_NaN();
+  };
+  Parting weakest_parting;
 };
 
 // Finds the segments from one recording or a session's trials (markers matched by label; a
