@@ -1,13 +1,14 @@
 #include "session_experiment.h"
 
-#include "pipeline/two_body_test.h"
-
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
 #include <Eigen/Eigenvalues>
+
+#include "pipeline/two_body_test.h"
 
 namespace app {
 namespace {

@@ -69,10 +69,11 @@ struct FoundSegmentsScore {
   // the oracle beside each: how far its joint turns over what noise alone turns it, in the
   // session solved with the true map (NaN where that tree lacks the joint).
   std::vector<std::pair<std::string, double>> unfound;
+  // The found segments' weakest parting (pipeline::FoundSegments::weakest_parting), its z.
+  double weakest_parting_z = std::numeric_limits<double>::quiet_NaN();
   // The oracle for what the markers can show at all: the true joint whose two segments' markers
   // the two-body test (pipeline::TestTwoBodies, the true map's groups) parts least clearly, and
   // its z. Below about 3, one rigid body's noise alone gives as much in one test of a few hundred.
-  double weakest_parting_z = std::numeric_limits<double>::quiet_NaN();  // the found segments' (FoundSegments)
   std::string weakest_joint;
   double weakest_joint_z = std::numeric_limits<double>::quiet_NaN();
 };

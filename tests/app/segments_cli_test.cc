@@ -28,6 +28,15 @@ std::set<std::set<std::string>> Groups(const nlohmann::json& map) {
   return groups;
 }
 
+// `synth session --seed 6 --frames 200` with the options given, in `session`: its four trials'
+// paths, each after a space.
+std::string SynthSession(const fs::path& session, const std::string& options = "") {
+  EXPECT_EQ(Cli("-q synth session --seed 6 --frames 200 " + options + " -o " + session.string()).exit_code, 0);
+  std::string inputs;
+  for (const char* t : {"rom", "reach", "wave", "steps"}) inputs += " " + (session / (std::string(t) + ".trc")).string();
+  return inputs;
+}
+
 // A TRC of 8 markers that only translate together: one rigid body, nothing to tell apart.
 std::string WriteStillTrc(const testing_files::ScratchDir& dir) {
   std::string text = "PathFileType\t4\t(X/Y/Z)\tstill.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\t"
@@ -51,9 +60,7 @@ std::string WriteStillTrc(const testing_files::ScratchDir& dir) {
 TEST(CliSegments, ASessionsMarkersGroupAsItsSegmentsAndSkeletonAndBatchUseThem) {
   testing_files::ScratchDir dir;
   const fs::path session = dir.path() / "s";
-  ASSERT_EQ(Cli("-q synth session --seed 6 --frames 200 -o " + session.string()).exit_code, 0);
-  std::string inputs;
-  for (const char* t : {"rom", "reach", "wave", "steps"}) inputs += " " + (session / (std::string(t) + ".trc")).string();
+  const std::string inputs = SynthSession(session);
   const fs::path found = dir.path() / "found.json";
   const CliRun run = Cli("segments" + inputs + " -o " + found.string());
   ASSERT_EQ(run.exit_code, 0) << run.out;
@@ -108,9 +115,7 @@ TEST(CliSegments, SegmentsTheMotionBarelyPartsAreWarnedOf) {
   // rigid fits part them by less than the warning's z.
   testing_files::ScratchDir dir;
   const fs::path session = dir.path() / "s";
-  ASSERT_EQ(Cli("-q synth session --seed 6 --frames 200 --noise 6 -o " + session.string()).exit_code, 0);
-  std::string inputs;
-  for (const char* t : {"rom", "reach", "wave", "steps"}) inputs += " " + (session / (std::string(t) + ".trc")).string();
+  const std::string inputs = SynthSession(session, "--noise 6");
   const CliRun run = Cli("segments" + inputs + " -o " + dir.File("found.json"));
   ASSERT_EQ(run.exit_code, 0) << run.out;
   const nlohmann::json parting = ReadJson(dir.File("found.json"))["found"]["weakest_parting"];

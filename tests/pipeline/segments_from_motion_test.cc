@@ -190,7 +190,7 @@ TEST(FindSegments, SaysHowClearlyRigidFitsPartTheNearestSegments) {
   ASSERT_EQ(found.map.segments.size(), 3u);
   const auto& parting = found.weakest_parting;
   ASSERT_FALSE(std::isnan(parting.z));
-  // Bodies turning 0.6 rad against each other are parted far beyond the warning's 5.
+  // Bodies turning 0.6 rad against each other are parted far beyond the warning's 20.
   EXPECT_GT(parting.z, 20.0);
   // It is the two-body test of the two segments named.
   std::vector<size_t> identity(bodies.recording.labels.size());

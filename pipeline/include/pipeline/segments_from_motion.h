@@ -52,8 +52,8 @@ struct FoundSegments {
   // Of each segment and its nearest (the one whose union with it is most nearly rigid by the
   // spreads), the pair that rigid fits part least clearly: TestTwoBodies' z, how far the two
   // segments' own fits beat one rigid body's in standard deviations of what noise alone gives.
-  // Low (below 5, say) means the motion barely tells them apart: their markers may be one body's
-  // or mixed between the two. NaN with fewer than two segments of 3 markers.
+  // Low means the motion barely tells them apart: their markers may be one body's or mixed between
+  // the two (the command line warns below 20). NaN with fewer than two segments of 3 markers.
   struct Parting {
     std::string a, b;
     double z = std::numeric_limits<double>::quiet_NaN();

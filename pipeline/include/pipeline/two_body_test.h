@@ -24,9 +24,9 @@ struct TwoBodyTest {
 // `point_of[r][i]`: recording r's point holding marker i, or SIZE_MAX where it has none. Each group
 // is fitted as one rigid body (a shape shared by all recordings, a pose a frame, by generalised
 // Procrustes: FitRigidPose's poses, least squares but for its Cauchy loss against swapped markers,
-// the shape re-estimated as the markers' mean place), and so is their
-// union, over the frames in which each group has 3 markers or more. Nullopt when a group has
-// fewer than 3 markers, or no frame shows all of the union's markers (no shape to start from).
+// the shape re-estimated as the markers' mean place), and so is their union, over the frames in
+// which each group has 3 markers or more. Nullopt when a group has fewer than 3 markers, or no
+// frame shows all of the union's markers (no shape to start from).
 std::optional<TwoBodyTest> TestTwoBodies(const std::vector<const mocap::MarkerRecording*>& recordings,
                                          const std::vector<std::vector<size_t>>& point_of,
                                          const std::vector<size_t>& a, const std::vector<size_t>& b);
