@@ -42,7 +42,6 @@ std::optional<int> FindRoot(const std::vector<std::string>& names, const std::st
   return std::nullopt;
 }
 
-// Three frames spread over the recording: first, middle, last.
 // How the MI summed, as the report states it: the way, and when sampled the tolerance on each
 // entropy's standard error.
 void AddMiMethod(const RigidMiArgs& mi, nlohmann::json& json) {
@@ -50,6 +49,7 @@ void AddMiMethod(const RigidMiArgs& mi, nlohmann::json& json) {
   if (mi.method == "sampled") json["mi_tolerance"] = mi.tolerance;
 }
 
+// Three frames spread over the recording: first, middle, last.
 std::vector<size_t> ShownFrames(size_t frames) { return {0, frames / 2, frames - 1}; }
 
 // What the data cannot decide: each tree edge's replacements that weigh as much in `replicas`

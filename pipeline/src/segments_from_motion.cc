@@ -230,6 +230,44 @@ size_t EigengapCount(const PairSpreads& spreads, const Group& markers, double th
   return best;
 }
 
+// How clearly the motion parts each segment (the groups of min_markers or more, in `map`'s
+// order) from its nearest, the one whose union with it is most nearly rigid by the spreads: by
+// rigid fits, which pool every marker's evidence. The least clear of those pairs.
+FoundSegments::Parting WeakestParting(const std::vector<const mocap::MarkerRecording*>& recordings,
+                                      const std::vector<std::vector<size_t>>& index, size_t markers,
+                                      const PairSpreads& spreads, const std::vector<Group>& groups,
+                                      const mocap::SegmentMap& map, size_t min_markers) {
+  std::vector<Group> kept;
+  for (const Group& g : groups) {
+    if (g.size() >= min_markers) kept.push_back(g);
+  }
+  std::vector<std::vector<size_t>> point_of(recordings.size(), std::vector<size_t>(markers, kUnused));
+  for (size_t r = 0; r < recordings.size(); ++r) {
+    for (size_t p = 0; p < index[r].size(); ++p) {
+      if (index[r][p] != kUnused) point_of[r][index[r][p]] = p;
+    }
+  }
+  FoundSegments::Parting weakest;
+  std::set<std::pair<size_t, size_t>> tested;
+  for (size_t a = 0; a < kept.size(); ++a) {
+    double nearest = std::numeric_limits<double>::infinity();
+    size_t b_nearest = a;
+    for (size_t b = 0; b < kept.size(); ++b) {
+      if (b == a) continue;
+      Group u = kept[a];
+      u.insert(u.end(), kept[b].begin(), kept[b].end());
+      if (const double s = spreads.Percentile90(u); s < nearest) {
+        nearest = s;
+        b_nearest = b;
+      }
+    }
+    if (b_nearest == a || !tested.insert({std::min(a, b_nearest), std::max(a, b_nearest)}).second) continue;
+    const auto test = TestTwoBodies(recordings, point_of, kept[a], kept[b_nearest]);
+    if (test && !(test->z >= weakest.z)) weakest = {map.segments[a].name, map.segments[b_nearest].name, test->z};
+  }
+  return weakest;
+}
+
 }  // namespace
 
 std::string SegmentFindingOptions::Validate() const {
@@ -356,39 +394,7 @@ FoundSegments FindSegments(const std::vector<const mocap::MarkerRecording*>& rec
       found.spread.push_back(spreads.Percentile90(g));
     }
   }
-  // How clearly the motion parts each segment from its nearest (the one whose union with it is
-  // most nearly rigid by the spreads): by rigid fits, which pool every marker's evidence.
-  {
-    std::vector<Group> kept;
-    for (const Group& g : groups) {
-      if (g.size() >= options.min_markers) kept.push_back(g);
-    }
-    std::vector<std::vector<size_t>> point_of(recordings.size(), std::vector<size_t>(labels.size(), kUnused));
-    for (size_t r = 0; r < recordings.size(); ++r) {
-      for (size_t p = 0; p < index[r].size(); ++p) {
-        if (index[r][p] != kUnused) point_of[r][index[r][p]] = p;
-      }
-    }
-    std::set<std::pair<size_t, size_t>> tested;
-    for (size_t a = 0; a < kept.size(); ++a) {
-      double nearest = std::numeric_limits<double>::infinity();
-      size_t b_nearest = a;
-      for (size_t b = 0; b < kept.size(); ++b) {
-        if (b == a) continue;
-        Group u = kept[a];
-        u.insert(u.end(), kept[b].begin(), kept[b].end());
-        if (const double s = spreads.Percentile90(u); s < nearest) {
-          nearest = s;
-          b_nearest = b;
-        }
-      }
-      if (b_nearest == a || !tested.insert({std::min(a, b_nearest), std::max(a, b_nearest)}).second) continue;
-      const auto test = TestTwoBodies(recordings, point_of, kept[a], kept[b_nearest]);
-      if (test && !(test->z >= found.weakest_parting.z)) {
-        found.weakest_parting = {found.map.segments[a].name, found.map.segments[b_nearest].name, test->z};
-      }
-    }
-  }
+  found.weakest_parting = WeakestParting(recordings, index, labels.size(), spreads, groups, found.map, options.min_markers);
   for (const Group& g : groups) {
     if (g.size() >= options.min_markers) continue;
     for (size_t i : g) {

@@ -67,6 +67,7 @@ std::optional<std::pair<double, double>> FitOneBody(const std::vector<const moca
         ++count[k];
       }
     }
+    if (round == kShapeRounds) break;  // the residual is of this round's shape
     for (size_t k = 0; k < n; ++k) {
       if (count[k] > 0.0) shape[k] = sum[k] / count[k];
     }
