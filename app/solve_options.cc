@@ -49,19 +49,22 @@ void AddSolveOptions(CLI::App* cmd, SolveArgs& args) {
 
 void AddRigidMiOptions(CLI::App* cmd, RigidMiArgs& args) {
   cmd->add_option("--mi", args.method,
-                  "How the MI's density at each frame (3-D, or the paper's 2-D) sums the kernel "
-                  "over the other frames (every frame's density is evaluated either way): sampled "
-                  "(default: over references drawn at random with a fixed seed, each mean scaled "
-                  "to all, as many as --mi-tolerance asks; linear in frames) or exact (over all of "
-                  "them: quadratic in frames, for small data and checks)")
+                  "How the MI's entropies (3-D, or the paper's 2-D) sum the log density over the "
+                  "frames and the kernel over the other frames: sampled (default: the densities "
+                  "at some frames, each over some references, both spread evenly over the "
+                  "recording from a fixed seed and scaled to all, as many as --mi-tolerance "
+                  "asks; linear in frames) or exact (every frame over "
+                  "every other: quadratic in frames, for small data and checks)")
       ->check(CLI::IsMember({"sampled", "exact"}))
       ->capture_default_str();
   cmd->add_option("--mi-tolerance", args.tolerance,
-                  "With --mi sampled: the standard error (nats) that drawing the references may "
-                  "leave in each entropy, measured from a first draw of 128 and met by further "
-                  "draws where needed (kinds of motion of at most 1 024 frames are summed "
-                  "exactly); the 3-D MI, a difference of three entropies, then has a standard "
-                  "error of at most 1.22 times it, the paper's 2-D MI (four) of at most it")
+                  "With --mi sampled: the standard error (nats) that drawing the frames and the "
+                  "references may leave in each entropy, measured from a first draw of 256 "
+                  "frames over 256 references and met by further draws where needed (kinds of "
+                  "motion of at most 1 024 frames are summed exactly); the 3-D MI, a difference "
+                  "of three entropies, then has a standard error of at most 1.22 times it, the "
+                  "paper's 2-D MI (four) of at most it. The measure overstates it on smooth "
+                  "motion: there the errors are about half of it")
       ->check(CLI::Range(1e-6, 10.0))
       ->capture_default_str();
   cmd->add_option("--mi-references", args.references,

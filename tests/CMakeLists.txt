@@ -26,12 +26,13 @@ mocaptopo_test(libtopo_tests
   libtopo/rigid_groups_test.cc
   libtopo/skeleton_motion_test.cc
   libtopo/joint_centre_test.cc
+  libtopo/kernel_density_test.cc
   libtopo/kernel_rows_test.cc
   libtopo/rigid_mutual_information_test.cc
   libtopo/synthetic_topology_test.cc
 )
 target_link_libraries(libtopo_tests PRIVATE libtopo)
-# kernel_rows_test reaches the private loops the MI is built on.
+# kernel_rows_test and kernel_density_test reach the private loops and draws the MI is built on.
 target_include_directories(libtopo_tests PRIVATE ${PROJECT_SOURCE_DIR}/libtopo/src)
 
 mocaptopo_test(mocap_io_tests

@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <numeric>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -44,11 +47,134 @@ struct KernelSumOptions {
 
 namespace kernel_density_detail {
 
-// Each sample's kernel sums over references order[0, r): of K (s1) and, with r < m, of K² (s2),
-// itself left out.
+// A spread order of [0, m): the Kronecker sequence floor(m (start + k phi mod 1)), phi the
+// golden ratio's fractional part, each term moved on to the next index not yet taken. Any run of
+// its terms is spread evenly over [0, m) (before the moves, the gaps between them take at most
+// three lengths), and samples come in frame order: a run is a sample stratified over the
+// recording's time, along which the motion, and every sum over it, changes smoothly. Measured on
+// `synth humanoid`'s 3-D MI over 4 000 frames (seeds 1 and 2), every density evaluated: with 256
+// references drawn this way the MI's rms error is 0.023 nat, against 0.060 drawn at random, and
+// it halves as they double, where at random it falls by a fifth.
+class SpreadOrder {
+ public:
+  SpreadOrder(size_t m, double start) : taken_(m, false), next_(start) {}
+  // Its terms [begin, end), end at most m.
+  std::vector<size_t> Run(size_t begin, size_t end) {
+    constexpr double kPhi = 0.6180339887498949;
+    const size_t m = taken_.size();
+    while (order_.size() < end) {
+      size_t i = std::min(m - 1, static_cast<size_t>(next_ * static_cast<double>(m)));
+      while (taken_[i]) i = i + 1 == m ? 0 : i + 1;
+      taken_[i] = true;
+      order_.push_back(i);
+      next_ += kPhi;
+      if (next_ >= 1.0) next_ -= 1.0;
+    }
+    return {order_.begin() + static_cast<std::ptrdiff_t>(begin), order_.begin() + static_cast<std::ptrdiff_t>(end)};
+  }
+
+ private:
+  std::vector<bool> taken_;
+  std::vector<size_t> order_;
+  double next_;
+};
+
+// The variance of N / n sum_k y_k as an estimate of the sum of y over all N, where the n values
+// y_k were taken at the distinct positions `at`, spread evenly over the N: from their successive
+// differences in position order (the estimator of systematic sampling), in which a smooth trend
+// counts little and local scatter as much as in a random sample. On smooth motion it overstates
+// the error: on `synth humanoid`'s 3-D MI the errors against kExact are about 0.55 of the
+// standard error it gives (points and references together).
+inline double SpreadSumVariance(const std::vector<size_t>& at, const std::vector<double>& y, size_t total) {
+  const size_t count = at.size();
+  if (count < 2) return 0.0;
+  std::vector<double> in_order(total, std::numeric_limits<double>::quiet_NaN());
+  for (size_t k = 0; k < count; ++k) in_order[at[k]] = y[k];
+  double squares = 0.0, last = std::numeric_limits<double>::quiet_NaN();
+  for (const double v : in_order) {
+    if (std::isnan(v)) continue;
+    if (!std::isnan(last)) squares += (v - last) * (v - last);
+    last = v;
+  }
+  const double n = static_cast<double>(count), N = static_cast<double>(total);
+  return (1.0 - n / N) * N * N / n * squares / (2.0 * (n - 1.0));
+}
+
+// A stratified draw of [0, m) that can double. With n strata, stratum h is
+// [floor(h m / n), floor((h + 1) m / n)) and holds one sample, uniform in it. Doubling splits
+// each stratum in two: its sample is uniform in the half it fell in, and a new one is drawn
+// uniform in the other half, so the draw is again one uniform sample a stratum. Where the halves
+// would be smaller than a sample, it takes every sample.
+//
+// Why not SpreadOrder here: the log densities summed over the points change smoothly along the
+// recording, and the successive differences of a spread draw understate the error it leaves on
+// a smooth trend (its gaps take three lengths, which a sum with equal weights does not see;
+// kernel_density_test.cc), where for a stratified draw, strata collapsed in pairs overstate it.
+class StratifiedDraw {
+ public:
+  StratifiedDraw(size_t m, size_t count, std::uint64_t seed) : m_(m), rng_(seed) {
+    if (count >= m) {
+      at_ = AllOf(m);
+      return;
+    }
+    for (size_t h = 0; h < count; ++h) at_.push_back(Uniform(Bound(h, count), Bound(h + 1, count)));
+  }
+  // One sample a stratum, in stratum order.
+  const std::vector<size_t>& at() const { return at_; }
+  bool all() const { return at_.size() == m_; }
+  // Stratum h's size.
+  double Size(size_t h) const { return static_cast<double>(Bound(h + 1, at_.size()) - Bound(h, at_.size())); }
+  // Doubles the strata; returns the samples added.
+  std::vector<size_t> Double() {
+    const size_t n = at_.size();
+    std::vector<size_t> added, at;
+    if (2 * n > m_) {
+      std::vector<bool> taken(m_, false);
+      for (const size_t t : at_) taken[t] = true;
+      for (size_t t = 0; t < m_; ++t) {
+        if (!taken[t]) added.push_back(t);
+      }
+      at_ = AllOf(m_);
+      return added;
+    }
+    for (size_t h = 0; h < n; ++h) {
+      const size_t lo = Bound(2 * h, 2 * n), mid = Bound(2 * h + 1, 2 * n), hi = Bound(2 * h + 2, 2 * n);
+      const bool low = at_[h] < mid;
+      added.push_back(low ? Uniform(mid, hi) : Uniform(lo, mid));
+      at.push_back(low ? at_[h] : added.back());
+      at.push_back(low ? added.back() : at_[h]);
+    }
+    at_ = std::move(at);
+    return added;
+  }
+  // The variance of sum_h Size(h) y_h (y by stratum) as an estimate of the sum of y over all m:
+  // adjacent strata collapsed in pairs, each pair a stratum of two random draws.
+  double SumVariance(const std::vector<double>& y) const {
+    if (all() || y.size() < 2) return 0.0;
+    double variance = 0.0;
+    for (size_t h = 0; h + 1 < y.size(); h += 2) {
+      // An odd last stratum pairs with the one before it.
+      const size_t a = h + 3 == y.size() ? h + 1 : h, b = a + 1;
+      const double size = Size(a) + Size(b);
+      variance += size * size / 4.0 * (1.0 - 2.0 / size) * (y[a] - y[b]) * (y[a] - y[b]);
+      if (a != h) variance += size * size / 4.0 * (1.0 - 2.0 / size) * (y[h] - y[a]) * (y[h] - y[a]);
+    }
+    return variance;
+  }
+
+ private:
+  size_t Bound(size_t h, size_t n) const { return h * m_ / n; }
+  size_t Uniform(size_t lo, size_t hi) { return std::uniform_int_distribution<size_t>(lo, hi - 1)(rng_); }
+  size_t m_;
+  std::mt19937_64 rng_;
+  std::vector<size_t> at_;
+};
+
+// Each sample's kernel sums over the references drawn so far, of K (s1) and of K² (s2), itself
+// left out; `summed`, how many references those are.
 struct RowSums {
-  explicit RowSums(size_t m) : s1(m, 0.0), s2(m, 0.0) {}
-  std::vector<double> s1, s2;
+  explicit RowSums(size_t m) : s1(m, 0.0), s2(m, 0.0), summed(m, 0.0) {}
+  std::vector<double> s1, s2, summed;
 };
 
 // One sample's density from its sums over `summed` references scaled to all m - 1 others, and
@@ -80,44 +206,54 @@ inline double LogDensityOf(double s1, double s2, double summed, size_t m, size_t
   }
   return value;
 }
+inline double LogDensityOf(const RowSums& sums, size_t t, size_t m, size_t n, bool leave_one_out) {
+  return LogDensityOf(sums.s1[t], sums.s2[t], sums.summed[t], m, n, leave_one_out);
+}
 
-// Adds to `sums` each sample's kernel over references order[begin, end), where position[t] is
-// sample t's place in `order` (its own term is left out), and returns the variance that drawing
-// order[0, end) leaves in the summed log density, measured on the references just added.
+// Adds to `sums` the kernel of each sample in `points` over the references `references` (a
+// sample drawn as its own reference is left out), and returns the variance that drawing
+// references as these were, `drawn` in all, leaves in the estimate sum over `points` of
+// `point_weights` times log density, measured on `references`.
 //
 // Each sample t's density is a mean over the references scaled to all m - 1 others. Its error,
 // to first order, is w_t (others_t' - others_t) with w_t = d log(density_t) / d others_t, and
 // others_t' = (m - 1) / r sum_{s drawn} K(t, s). So the summed error is (m - 1) / r times a sum
-// over the r drawn references of b_s = sum_t w_t K(t, s): a mean of r draws without replacement
-// from m, whose variance is (m - 1)² var(b) / r (1 - r / m). var(b) is estimated from the
-// references order[begin, end), with each w_t from the sums over all of order[0, end).
+// over the r drawn references of b_s = sum_t point_weight_t w_t K(t, s): a sum over references
+// spread evenly over the m, whose variance is (m - 1)² / m² times SpreadSumVariance's of b.
 template <typename Samples>
-double AddRowSums(const Samples& samples, const std::vector<size_t>& order, const std::vector<size_t>& position,
-                  size_t begin, size_t end, float scale, size_t n, bool leave_one_out, RowSums& sums) {
-  const size_t m = samples.size(), r = end - begin;
-  const Samples references =
-      samples.Subset(std::vector<size_t>(order.begin() + static_cast<std::ptrdiff_t>(begin),
-                                         order.begin() + static_cast<std::ptrdiff_t>(end)));
-  const bool sampled = end < m;
+double AddRowSums(const Samples& samples, const std::vector<size_t>& points, const std::vector<double>& point_weights,
+                  const std::vector<size_t>& references, size_t drawn, float scale, size_t n, bool leave_one_out,
+                  RowSums& sums) {
+  const size_t m = samples.size(), r = references.size();
+  const Samples drawn_samples = samples.Subset(references);
+  const bool sampled = drawn < m;
+  std::vector<size_t> place(m, r);  // each sample's place among `references`, r where it is not one
+  for (size_t k = 0; k < r; ++k) place[references[k]] = k;
   Eigen::ArrayXf kernel;
   Eigen::ArrayXf influence = Eigen::ArrayXf::Zero(sampled ? static_cast<Eigen::Index>(r) : 0);
-  for (size_t t = 0; t < m; ++t) {
-    samples.RowSquaredDistances(t, references, kernel);
+  for (size_t k = 0; k < points.size(); ++k) {
+    const size_t t = points[k];
+    samples.RowSquaredDistances(t, drawn_samples, kernel);
     // A term that underflows (below e^-88) is far below the 1 / n bound.
     ExpScaled(kernel.data(), r, scale);
-    if (position[t] >= begin && position[t] < end) kernel(static_cast<Eigen::Index>(position[t] - begin)) = 0.0F;
+    sums.summed[t] += static_cast<double>(r);
+    if (place[t] < r) {
+      kernel(static_cast<Eigen::Index>(place[t])) = 0.0F;
+      sums.summed[t] -= 1.0;
+    }
     sums.s1[t] += static_cast<double>(kernel.sum());
     if (!sampled) continue;
     sums.s2[t] += static_cast<double>(kernel.square().sum());  // for the log's bias
-    const double summed = static_cast<double>(end) - (position[t] < end ? 1.0 : 0.0);
-    const double weight = DensityOf(sums.s1[t], summed, m, n, leave_one_out).weight;
-    if (weight > 0.0) influence += static_cast<float>(weight) * kernel;
+    const double weight = DensityOf(sums.s1[t], sums.summed[t], m, n, leave_one_out).weight;
+    if (weight > 0.0) influence += static_cast<float>(weight * point_weights[k]) * kernel;
   }
   if (!sampled || r < 2) return 0.0;
-  const Eigen::ArrayXd b = influence.cast<double>();
-  const double rd = static_cast<double>(end), others = static_cast<double>(m) - 1.0;
-  return others * others * (b - b.mean()).square().sum() / (static_cast<double>(r) - 1.0) / rd *
-         (1.0 - rd / static_cast<double>(m));
+  const std::vector<double> b(influence.begin(), influence.end());
+  // SpreadSumVariance is of m / r sum b over these r; the estimate scales by (m - 1) / drawn,
+  // and a variance measured on r of the drawn holds for all of them as r / drawn.
+  const double md = static_cast<double>(m), rd = static_cast<double>(r), dd = static_cast<double>(drawn);
+  const double scatter = SpreadSumVariance(references, b, m) / (1.0 - rd / md);
+  return scatter * ((md - 1.0) / md) * ((md - 1.0) / md) * rd / dd * (1.0 - dd / md);
 }
 
 }  // namespace kernel_density_detail
@@ -127,54 +263,76 @@ double AddRowSums(const Samples& samples, const std::vector<size_t>& order, cons
 // exp(log_self + scale d²(t, s)) and exp(log_self) = K(0). A sample alone in its neighbourhood
 // is bounded by its own weight K(0) / n.
 //
-// kExact sums over every other sample. kSampled sums over references drawn at random (a fixed
-// seed) and scales each mean to all m - 1 others; the self term is left out inside that sum,
-// never subtracted afterwards. It first draws sampled.first references (at most sampled.most)
-// and measures the variance they leave (AddRowSums). While the kind's share of the entropy
-// (sum / n) is less certain than the tolerance allows it, sampled.tolerance sqrt(m / n) (so that
-// the kinds of one entropy add up to at most the tolerance), it draws as many more as that
-// variance says are needed, up to sampled.most in all, and measures the variance again on those.
+// kExact sums over every other sample, at every sample. kSampled estimates that sum twice over,
+// both ways with samples spread evenly over the recording (SpreadOrder, from a fixed seed): the
+// density is evaluated at some samples (`points`) and the sum over them scaled to all m; each
+// density is a mean over drawn references scaled to all m - 1 others, the self term left out
+// inside that sum, never subtracted afterwards. Each way's variance is measured from the draw
+// itself (AddRowSums; SpreadSumVariance of the points' log densities). While a way's variance
+// in the kind's share of the entropy (sum / n) exceeds tolerance² (m / n) / 2, so that the kinds
+// of one entropy and both ways add up to at most tolerance², that way draws more (below), up to
+// all m points and sampled.most references, and both are measured again.
 //
 // Samples provide size(), Subset(indices) and RowSquaredDistances(t, others, d2): d² of sample t
 // from each of `others`, in single precision (the kernel needs d² to a relative 1e-7, not to an
 // absolute one).
 template <typename Samples>
 double SumLogDensity(const Samples& samples, double log_self, float scale, size_t n, const KernelSumOptions& options) {
+  using kernel_density_detail::AddRowSums;
   const size_t m = samples.size();
   if (m == 0) return 0.0;
   const SampledSumOptions& sampled = options.sampled;
-  std::vector<size_t> order = AllOf(m);
-  size_t r = m;
-  if (options.method == MiMethod::kSampled && m > std::max<size_t>({sampled.exact_up_to, sampled.first, 2})) {
-    std::mt19937_64 rng(m);
-    std::shuffle(order.begin(), order.end(), rng);
-    r = std::min(sampled.first, sampled.most);
-  }
-  std::vector<size_t> position(m);
-  for (size_t k = 0; k < m; ++k) position[order[k]] = k;
   kernel_density_detail::RowSums sums(m);
-  double variance =
-      kernel_density_detail::AddRowSums(samples, order, position, 0, r, scale, n, options.leave_one_out, sums);
-  const double nd = static_cast<double>(n), md = static_cast<double>(m);
-  const double allowed = sampled.tolerance * sampled.tolerance * md * nd;  // of the sum
+  if (options.method == MiMethod::kExact || m <= std::max<size_t>({sampled.exact_up_to, sampled.first, 2})) {
+    const std::vector<size_t> all = AllOf(m);
+    AddRowSums(samples, all, std::vector<double>(m, 1.0), all, m, scale, n, options.leave_one_out, sums);
+    double sum = 0.0;
+    for (size_t t = 0; t < m; ++t) {
+      sum += log_self + kernel_density_detail::LogDensityOf(sums, t, m, n, options.leave_one_out);
+    }
+    return sum;
+  }
+  std::mt19937_64 rng(m);
   const size_t most = std::min(m, sampled.most);
-  while (r < most && variance > allowed) {
-    // var ~ 1 / r - 1 / m: the references that bring it to the allowed variance, with a margin
-    // for the variance's own scatter, and at least twice as many as now.
-    const double per_inverse_r = variance / (1.0 / static_cast<double>(r) - 1.0 / md);
-    const auto wanted = static_cast<size_t>(std::ceil(1.0 / (allowed / (1.25 * per_inverse_r) + 1.0 / md)));
-    const size_t more = std::min(most, std::max(wanted, 2 * r));
-    variance =
-        kernel_density_detail::AddRowSums(samples, order, position, r, more, scale, n, options.leave_one_out, sums);
-    r = more;
+  kernel_density_detail::SpreadOrder reference_order(m, std::uniform_real_distribution<double>(0.0, 1.0)(rng));
+  kernel_density_detail::StratifiedDraw points(m, sampled.first_points, rng());
+  auto weights = [&] {
+    std::vector<double> w;
+    for (size_t h = 0; h < points.at().size(); ++h) w.push_back(points.Size(h));
+    return w;
+  };
+  const double nd = static_cast<double>(n), md = static_cast<double>(m);
+  const double allowed = 0.5 * sampled.tolerance * sampled.tolerance * md * nd;  // of the sum, each way
+  size_t r = std::min(sampled.first, most);
+  double reference_variance = AddRowSums(samples, points.at(), weights(), reference_order.Run(0, r), r, scale, n,
+                                         options.leave_one_out, sums);
+  while (true) {
+    std::vector<double> logs;
+    double sum = 0.0;
+    for (size_t h = 0; h < points.at().size(); ++h) {
+      logs.push_back(log_self + kernel_density_detail::LogDensityOf(sums, points.at()[h], m, n, options.leave_one_out));
+      sum += points.Size(h) * logs.back();
+    }
+    const bool more_points = !points.all() && points.SumVariance(logs) > allowed;
+    const bool more_references = r < most && reference_variance > allowed;
+    if (!more_points && !more_references) return sum;
+    if (more_points) {
+      const std::vector<size_t> added = points.Double();
+      AddRowSums(samples, added, std::vector<double>(added.size(), 0.0), reference_order.Run(0, r), r, scale, n,
+                 options.leave_one_out, sums);
+    }
+    if (more_references) {
+      // The references' variance falls faster than as 1 / r over a spread draw (measured on
+      // `synth humanoid`'s MI, as r^-0.7 to r^-1.6 by its own measure): they grow as 1 / r
+      // would need, with a margin for the variance's own scatter, by a quarter at least and
+      // four times at most; where it falls slower, the next measurement asks for more.
+      const double factor = std::clamp(1.25 * reference_variance / allowed, 1.25, 4.0);
+      const size_t more = std::min(most, static_cast<size_t>(std::ceil(factor * static_cast<double>(r))));
+      reference_variance = AddRowSums(samples, points.at(), weights(), reference_order.Run(r, more), more, scale, n,
+                                      options.leave_one_out, sums);
+      r = more;
+    }
   }
-  double sum = 0.0;
-  for (size_t t = 0; t < m; ++t) {
-    const double summed = static_cast<double>(r) - (position[t] < r ? 1.0 : 0.0);
-    sum += log_self +
-           kernel_density_detail::LogDensityOf(sums.s1[t], sums.s2[t], summed, m, n, options.leave_one_out);
-  }
-  return sum;
 }
 
 }  // namespace topo

@@ -221,6 +221,29 @@ TEST(RigidMotionEntropy, SampledIsCloseToExactAndGivesTheSameTrees) {
   EXPECT_EQ(same_trees, 4);
 }
 
+// The sampled entropies stay within their stated standard error (the tolerance) where the
+// points and references are drawn from smooth motion, as in a recording: over 20 seeds of a
+// chain turning for 4 000 frames, a jointed and an unjointed pair each, within twice the
+// tolerance in at least 36 of the 40 and never beyond four times it.
+TEST(RigidMotionEntropy, SampledStaysWithinItsToleranceOnSmoothMotion) {
+  topo::RigidMutualInformationOptions exact, sampled;
+  exact.method = topo::MiMethod::kExact;
+  const topo::PoseNoise noise{0.003, 1.0};
+  const double tolerance = sampled.sampled.tolerance;
+  int within_two = 0;
+  for (std::uint64_t seed = 300; seed < 320; ++seed) {
+    const auto tracks = topo_test::RigidChain(3, 4000, seed, 0.002);
+    for (const auto& [parent, child] : std::vector<std::pair<int, int>>{{0, 1}, {0, 2}}) {
+      const auto motions = Motions(tracks, parent, child);
+      const double error =
+          std::abs(topo::RigidMotionEntropy(motions, noise, sampled) - topo::RigidMotionEntropy(motions, noise, exact));
+      within_two += error <= 2.0 * tolerance;
+      EXPECT_LE(error, 4.0 * tolerance) << "seed " << seed << ", " << parent << "-" << child;
+    }
+  }
+  EXPECT_GE(within_two, 36);
+}
+
 TEST(RigidMutualInformation, RecoversRandomChains) {
   int exact = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {

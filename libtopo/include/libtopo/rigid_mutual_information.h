@@ -21,8 +21,9 @@
 // squared distance D between them. So d² = D²/2 + (slide1 / s1)² + (slide2 / s2)², and D² comes
 // from dot products of the axes' directions w and moments m = p x w (Plücker coordinates): D =
 // |w1.m2 + w2.m1| / |w1 x w2|. Each frame's kernel sum is then one vectorised pass over the
-// other frames (MiMethod::kExact, quadratic in frames) or over references drawn at random, as
-// many as the tolerance on the entropy's standard error asks (kSampled, linear; mi_method.h).
+// other frames (MiMethod::kExact, quadratic in frames), or the passes of some frames over some
+// references, both spread over the recording, as many as the tolerance on the entropy's
+// standard error asks (kSampled; mi_method.h).
 #pragma once
 
 #include <vector>

@@ -1,0 +1,158 @@
+// The sampled sums' draws: spread orders and stratified draws, and the variance they state.
+#include "kernel_density.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using topo::kernel_density_detail::SpreadOrder;
+using topo::kernel_density_detail::SpreadSumVariance;
+using topo::kernel_density_detail::StratifiedDraw;
+
+// The largest gap between sorted positions of [0, m), around the end.
+size_t LargestGap(std::vector<size_t> at, size_t m) {
+  std::sort(at.begin(), at.end());
+  size_t gap = at.front() + m - at.back();
+  for (size_t k = 1; k < at.size(); ++k) gap = std::max(gap, at[k] - at[k - 1]);
+  return gap;
+}
+
+// The golden-ratio sequence leaves gaps of at most about 2.6 m / count; taking the next free
+// index where a term falls on a taken one moves terms by an index or two.
+TEST(SpreadOrder, EveryRunIsSpreadEvenlyAndTheWholeOrderIsAPermutation) {
+  for (const size_t m : {1000U, 3999U, 4000U}) {
+    for (const double start : {0.0, 0.31, 0.97}) {
+      SpreadOrder order(m, start);
+      for (const size_t count : {16U, 100U, 128U, 256U, 1000U}) {
+        EXPECT_LE(LargestGap(order.Run(0, count), m), 3 * m / count + 2) << m << " " << start << " " << count;
+      }
+      EXPECT_LE(LargestGap(order.Run(128, 384), m), 3 * m / 256 + 2);
+      std::vector<size_t> all = order.Run(0, m);
+      std::sort(all.begin(), all.end());
+      for (size_t k = 0; k < m; ++k) ASSERT_EQ(all[k], k);
+    }
+  }
+}
+
+// Values along the order: scatter at random, or a smooth trend.
+struct Values {
+  std::vector<double> scatter, trend;
+  double Total(const std::vector<double>& y) const {
+    double total = 0.0;
+    for (const double v : y) total += v;
+    return total;
+  }
+};
+Values SomeValues(size_t total) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Values values;
+  for (size_t t = 0; t < total; ++t) {
+    values.scatter.push_back(3.0 + normal(rng));
+    const double x = static_cast<double>(t) / static_cast<double>(total);
+    values.trend.push_back(std::sin(6.0 * std::numbers::pi * x) + 0.5 * x);
+  }
+  return values;
+}
+
+// Over many draws of n = 200 of N = 4 000 spread from random starts: on values that scatter at
+// random along the order, the stated variance is the draws' mean squared error. On a smooth
+// trend it is less: the gaps' three lengths leave an error that successive differences do not
+// see. This is why the points a density is evaluated at are a StratifiedDraw.
+TEST(SpreadSumVariance, IsTheErrorOfASpreadDrawOfScatterAndUnderstatesItOnATrend) {
+  constexpr size_t kTotal = 4000, kDrawn = 200;
+  constexpr int kDraws = 400;
+  const Values values = SomeValues(kTotal);
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (const bool smooth : {false, true}) {
+    const std::vector<double>& y = smooth ? values.trend : values.scatter;
+    double squared_error = 0.0, stated = 0.0;
+    for (int draw = 0; draw < kDraws; ++draw) {
+      const std::vector<size_t> at = SpreadOrder(kTotal, uniform(rng)).Run(0, kDrawn);
+      std::vector<double> drawn;
+      double sum = 0.0;
+      for (const size_t t : at) {
+        drawn.push_back(y[t]);
+        sum += y[t];
+      }
+      const double error = sum * kTotal / kDrawn - values.Total(y);
+      squared_error += error * error / kDraws;
+      stated += SpreadSumVariance(at, drawn, kTotal) / kDraws;
+    }
+    if (smooth) {
+      EXPECT_LT(stated, squared_error);
+    } else {
+      EXPECT_NEAR(stated / squared_error, 1.0, 0.2);
+    }
+  }
+}
+
+// A stratified draw holds one sample a stratum at every size, nested as it doubles, and ends
+// with every sample.
+TEST(StratifiedDraw, HoldsOneSampleAStratumAsItDoubles) {
+  for (const size_t m : {1000U, 3999U}) {
+    StratifiedDraw draw(m, 100, 3);
+    std::vector<size_t> before = draw.at();
+    while (!draw.all()) {
+      const std::vector<size_t> added = draw.Double();
+      const std::vector<size_t>& at = draw.at();
+      if (!draw.all()) {
+        ASSERT_EQ(at.size(), 2 * before.size());
+        ASSERT_EQ(added.size(), before.size());
+      }
+      double sizes = 0.0;
+      for (size_t h = 0; h < at.size(); ++h) {
+        sizes += draw.Size(h);
+        if (!draw.all()) {
+          ASSERT_TRUE(at[h] >= h * m / at.size() && at[h] < (h + 1) * m / at.size()) << m << " " << h;
+        }
+      }
+      EXPECT_DOUBLE_EQ(sizes, static_cast<double>(m));
+      std::vector<size_t> kept = at;
+      std::sort(kept.begin(), kept.end());
+      for (const size_t t : before) EXPECT_TRUE(std::binary_search(kept.begin(), kept.end(), t));
+      before = at;
+    }
+    EXPECT_EQ(draw.at(), topo::AllOf(m));
+  }
+}
+
+// Over many stratified draws of 200 of 4 000: the stated variance is the mean squared error
+// on scatter, and more than it (but not absurdly) on a smooth trend.
+TEST(StratifiedDraw, StatesTheErrorOfScatterAndOverstatesItOnATrend) {
+  constexpr size_t kTotal = 4000, kDrawn = 200;
+  constexpr int kDraws = 400;
+  const Values values = SomeValues(kTotal);
+  for (const bool smooth : {false, true}) {
+    const std::vector<double>& y = smooth ? values.trend : values.scatter;
+    double squared_error = 0.0, stated = 0.0;
+    for (int draw = 0; draw < kDraws; ++draw) {
+      const StratifiedDraw drawn(kTotal, kDrawn, 100 + static_cast<std::uint64_t>(draw));
+      std::vector<double> at_y;
+      double sum = 0.0;
+      for (size_t h = 0; h < drawn.at().size(); ++h) {
+        at_y.push_back(y[drawn.at()[h]]);
+        sum += drawn.Size(h) * at_y.back();
+      }
+      const double error = sum - values.Total(y);
+      squared_error += error * error / kDraws;
+      stated += drawn.SumVariance(at_y) / kDraws;
+    }
+    if (smooth) {
+      EXPECT_GT(stated, squared_error);
+      EXPECT_LT(stated, 100.0 * squared_error);
+    } else {
+      EXPECT_NEAR(stated / squared_error, 1.0, 0.2);
+    }
+  }
+}
+
+}  // namespace
