@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <span>
 
 #include <Eigen/Dense>
@@ -23,6 +23,31 @@ float Median(std::span<float> values) {
   return values[values.size() / 2];
 }
 
+// Steele, Lea & Flood's SplitMix64: the pairs need independence, not the Mersenne twister's
+// period, and it costs a tenth as much. Below(n): uniform in [0, n < 2^32) by Lemire's
+// multiply-shift of the high 32 bits (bias below n / 2^32).
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t Next() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+  size_t Below(size_t n) { return static_cast<size_t>(((Next() >> 32) * static_cast<std::uint64_t>(n)) >> 32); }
+
+ private:
+  std::uint64_t state_;
+};
+
+// A rotation as its unit quaternion with w >= 0: a turn of at most pi.
+Eigen::Quaterniond TurnOf(const Eigen::Matrix3d& rotation) {
+  Eigen::Quaterniond q(rotation);
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+  return q;
+}
+
 // A kind of motion's samples as the kernel sees them, one feature a column so that the squared
 // distances d² of one sample from a set of others are one vectorised pass over those columns.
 // Each kind provides Subset(indices) and RowSquaredDistances(k, others, d2), d² in single
@@ -32,27 +57,32 @@ float Median(std::span<float> values) {
 // m = p x w) and its slide term (slide / s)², s = 2 sin(theta / 2).
 class AxisLines {
  public:
-  // Motions x -> R x + t, each given as R's angle and axis (`turns`) and t (`shifts`).
-  AxisLines(const std::vector<Eigen::AngleAxisd>& turns, const std::vector<Eigen::Vector3d>& shifts)
+  // Motions x -> R x + t, each given as R's unit quaternion (w >= 0, so that the turn is at most
+  // pi; not the identity) and t. With s = |vec| = sin(theta / 2) and w = cos(theta / 2), the
+  // axis, its point and its slide term need no trigonometry.
+  AxisLines(const std::vector<Eigen::Quaterniond>& turns, const std::vector<Eigen::Vector3d>& shifts)
       : f_(turns.size(), kAxisLineFeatures) {
+    std::vector<Eigen::Vector3d> directions, nearest;
+    std::vector<double> half_sines;
     // Lines are compared wherever the origin is: put it at the axes' mean nearest point, so that
     // moments and |p|² are no larger than the axes' spread and lose the least to rounding.
-    std::vector<Eigen::Vector3d> nearest;
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (size_t k = 0; k < turns.size(); ++k) {
-      nearest.push_back(NearestAxisPoint(turns[k], shifts[k]));
+      half_sines.push_back(turns[k].vec().norm());
+      directions.push_back(turns[k].vec() / half_sines.back());
+      nearest.push_back(NearestAxisPoint(directions.back(), turns[k].w() / half_sines.back(), shifts[k]));
       centre += nearest.back() / static_cast<double>(turns.size());
     }
     for (size_t k = 0; k < turns.size(); ++k) {
-      const Eigen::AngleAxisd& turn = turns[k];
-      const Eigen::Vector3d w = turn.axis();
+      const Eigen::Vector3d& w = directions[k];
       const double slide = w.dot(shifts[k]);
       // The axis point nearest the new origin.
       const Eigen::Vector3d q = nearest[k] - centre;
       const Eigen::Vector3d p = q - w.dot(q) * w;
       const Eigen::Vector3d m = p.cross(w);
+      const double slide_term = slide / (2.0 * half_sines[k]);
       f_.row(k) << Eigen::Vector<double, kAxisLineFeatures>(w.x(), w.y(), w.z(), m.x(), m.y(), m.z(), p.x(), p.y(), p.z(),
-                                                    p.squaredNorm(), std::pow(slide / (2.0 * std::sin(0.5 * turn.angle())), 2))
+                                                    p.squaredNorm(), slide_term * slide_term)
                        .transpose();
     }
   }
@@ -81,10 +111,9 @@ class AxisLines {
   static constexpr double kParallelSin2 = 1e-9;
   // g x = R (x - p) + p + slide w; in the plane normal to w, (I - R) p = t_perp is solved by
   // p = (t_perp + cot(theta / 2) w x t_perp) / 2.
-  static Eigen::Vector3d NearestAxisPoint(const Eigen::AngleAxisd& turn, const Eigen::Vector3d& t) {
-    const Eigen::Vector3d w = turn.axis(), t_perp = t - w.dot(t) * w;
-    const double half = 0.5 * turn.angle();
-    return 0.5 * (t_perp + std::cos(half) / std::sin(half) * w.cross(t_perp));
+  static Eigen::Vector3d NearestAxisPoint(const Eigen::Vector3d& w, double half_cotangent, const Eigen::Vector3d& t) {
+    const Eigen::Vector3d t_perp = t - w.dot(t) * w;
+    return 0.5 * (t_perp + half_cotangent * w.cross(t_perp));
   }
   explicit AxisLines(Eigen::ArrayXXd features) : f_(std::move(features)) {}
   Eigen::ArrayXXd f_;
@@ -121,10 +150,10 @@ class ShiftAxes {
 // samples has median sigma * sqrt(2 * median chi²_dims). The median is taken over every pair of
 // up to kAllPairsUpTo samples, and beyond over kScalePairs pairs drawn at random (a fixed seed)
 // from all m: independent pairs, whose median's relative scatter is about 1 / sqrt(kScalePairs)
-// in d², half that (0.4 %) in h.
+// in d², half that (0.8 %) in h, which moves an entropy by thousandths of a nat.
 template <typename Samples>
 double Bandwidth(const Samples& samples, int dims, double floor) {
-  constexpr size_t kAllPairsUpTo = 1024, kScalePairs = 16384;
+  constexpr size_t kAllPairsUpTo = 1024, kScalePairs = 4096;
   const size_t m = samples.size();
   if (m < 2) return floor;
   std::vector<float> pairs;
@@ -139,11 +168,10 @@ double Bandwidth(const Samples& samples, int dims, double floor) {
     median = Median(pairs);
   } else {
     std::vector<size_t> a(kScalePairs), b(kScalePairs);
-    std::mt19937_64 rng(m);
-    std::uniform_int_distribution<size_t> any(0, m - 1), other(0, m - 2);
+    SplitMix64 random(m);
     for (size_t k = 0; k < kScalePairs; ++k) {
-      a[k] = any(rng);
-      const size_t j = other(rng);
+      a[k] = random.Below(m);
+      const size_t j = random.Below(m - 1);
       b[k] = j >= a[k] ? j + 1 : j;
     }
     samples.PairSquaredDistances(a, b, d2);
@@ -182,8 +210,7 @@ PoseNoise RigidPoseNoise(const RigidTrack& track) {
 }
 
 double SharedCentreDistanceSq(const Eigen::Isometry3d& g1, const Eigen::Isometry3d& g2) {
-  const AxisLines lines({Eigen::AngleAxisd(g1.linear()), Eigen::AngleAxisd(g2.linear())},
-                        {g1.translation(), g2.translation()});
+  const AxisLines lines({TurnOf(g1.linear()), TurnOf(g2.linear())}, {g1.translation(), g2.translation()});
   Eigen::ArrayXf d2;
   lines.RowSquaredDistances(0, lines, d2);
   return d2(1);
@@ -192,13 +219,13 @@ double SharedCentreDistanceSq(const Eigen::Isometry3d& g1, const Eigen::Isometry
 double RigidMotionEntropy(const std::vector<Eigen::Isometry3d>& motions, const PoseNoise& noise,
                           const RigidMutualInformationOptions& options) {
   const size_t n = motions.size();
-  std::vector<Eigen::AngleAxisd> turns;
+  std::vector<Eigen::Quaterniond> turns;
   std::vector<Eigen::Vector3d> turn_shifts, shifts;
   size_t identities = 0;
   double log_theta_sum = 0.0;
   for (const auto& g : motions) {
-    const Eigen::AngleAxisd turn(g.linear());
-    const double theta = turn.angle();
+    const Eigen::Quaterniond turn = TurnOf(g.linear());
+    const double theta = 2.0 * std::atan2(turn.vec().norm(), turn.w());
     if (theta > options.rotation_sigmas * noise.angle && theta > 0.0) {
       turns.push_back(turn);
       turn_shifts.push_back(g.translation());
