@@ -83,7 +83,8 @@ std::string OptionsText(const BatchOptions& o) {
        << "; min_rotation " << s.min_rotation << "; min_frames " << s.joint_fit.min_frames << "; rotation_cap "
        << s.joint_fit.rotation_cap << "; huber " << s.joint_fit.huber_scale << "; mi "
        << topo::ToString(s.rigid_mi.method) << " " << s.rigid_mi.sampled.tolerance << " " << s.rigid_mi.sampled.exact_up_to
-       << " " << s.rigid_mi.sampled.first << " " << s.rigid_mi.sampled.most << "; rigid_groups " << s.rigid_groups
+       << " " << s.rigid_mi.sampled.first << " " << s.rigid_mi.sampled.most << " " << s.rigid_mi.sampled.first_points
+       << "; rigid_groups " << s.rigid_groups
        << " " << s.join_rigid_groups;
   return text.str();
 }

@@ -24,7 +24,7 @@ float Median(std::span<float> values) {
 }
 
 // Steele, Lea & Flood's SplitMix64: the pairs need independence, not the Mersenne twister's
-// period, and it costs a tenth as much. Below(n): uniform in [0, n < 2^32) by Lemire's
+// period, which showed in the profile (with 16 384 pairs, a tenth of a sampled MI's time). Below(n): uniform in [0, n < 2^32) by Lemire's
 // multiply-shift of the high 32 bits (bias below n / 2^32).
 class SplitMix64 {
  public:
@@ -150,7 +150,7 @@ class ShiftAxes {
 // samples has median sigma * sqrt(2 * median chi²_dims). The median is taken over every pair of
 // up to kAllPairsUpTo samples, and beyond over kScalePairs pairs drawn at random (a fixed seed)
 // from all m: independent pairs, whose median's relative scatter is about 1 / sqrt(kScalePairs)
-// in d², half that (0.8 %) in h, which moves an entropy by thousandths of a nat.
+// in d², half that (0.8 %) in h.
 template <typename Samples>
 double Bandwidth(const Samples& samples, int dims, double floor) {
   constexpr size_t kAllPairsUpTo = 1024, kScalePairs = 4096;
