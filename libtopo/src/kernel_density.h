@@ -81,10 +81,9 @@ class SpreadOrder {
 
 // The variance of N / n sum_k y_k as an estimate of the sum of y over all N, where the n values
 // y_k were taken at the distinct positions `at`, spread evenly over the N: from their successive
-// differences in position order (the estimator of systematic sampling), in which a smooth trend
-// counts little and local scatter as much as in a random sample. On smooth motion it overstates
-// the error: on `synth humanoid`'s 3-D MI the errors against kExact are about 0.55 of the
-// standard error it gives (points and references together).
+// differences in position order (the estimator of systematic sampling). On a smooth trend it
+// can understate the error (kernel_density_test.cc); over the references of `synth humanoid`'s
+// MI it overstated it (errors against kExact about 0.36 of the standard error it gave).
 inline double SpreadSumVariance(const std::vector<size_t>& at, const std::vector<double>& y, size_t total) {
   const size_t count = at.size();
   if (count < 2) return 0.0;
