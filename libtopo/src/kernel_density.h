@@ -123,6 +123,12 @@ class StratifiedDraw {
   bool all() const { return at_.size() == m_; }
   // Stratum h's size.
   double Size(size_t h) const { return static_cast<double>(Bound(h + 1, at_.size()) - Bound(h, at_.size())); }
+  // Every stratum's size, in stratum order.
+  std::vector<double> Sizes() const {
+    std::vector<double> sizes;
+    for (size_t h = 0; h < at_.size(); ++h) sizes.push_back(Size(h));
+    return sizes;
+  }
   // Doubles the strata; returns the samples added.
   std::vector<size_t> Double() {
     const size_t n = at_.size();
@@ -212,7 +218,8 @@ inline double LogDensityOf(const RowSums& sums, size_t t, size_t m, size_t n, bo
 // Adds to `sums` the kernel of each sample in `points` over the references `references` (a
 // sample drawn as its own reference is left out), and returns the variance that drawing
 // references as these were, `drawn` in all, leaves in the estimate sum over `points` of
-// `point_weights` times log density, measured on `references`.
+// `point_weights` times log density, measured on `references` (0, and not measured, where
+// `point_weights` is empty).
 //
 // Each sample t's density is a mean over the references scaled to all m - 1 others. Its error,
 // to first order, is w_t (others_t' - others_t) with w_t = d log(density_t) / d others_t, and
@@ -225,11 +232,11 @@ double AddRowSums(const Samples& samples, const std::vector<size_t>& points, con
                   RowSums& sums) {
   const size_t m = samples.size(), r = references.size();
   const Samples drawn_samples = samples.Subset(references);
-  const bool sampled = drawn < m;
+  const bool sampled = drawn < m, measured = sampled && !point_weights.empty();
   std::vector<size_t> place(m, r);  // each sample's place among `references`, r where it is not one
   for (size_t k = 0; k < r; ++k) place[references[k]] = k;
   Eigen::ArrayXf kernel;
-  Eigen::ArrayXf influence = Eigen::ArrayXf::Zero(sampled ? static_cast<Eigen::Index>(r) : 0);
+  Eigen::ArrayXf influence = Eigen::ArrayXf::Zero(measured ? static_cast<Eigen::Index>(r) : 0);
   for (size_t k = 0; k < points.size(); ++k) {
     const size_t t = points[k];
     samples.RowSquaredDistances(t, drawn_samples, kernel);
@@ -243,10 +250,11 @@ double AddRowSums(const Samples& samples, const std::vector<size_t>& points, con
     sums.s1[t] += static_cast<double>(kernel.sum());
     if (!sampled) continue;
     sums.s2[t] += static_cast<double>(kernel.square().sum());  // for the log's bias
+    if (!measured) continue;
     const double weight = DensityOf(sums.s1[t], sums.summed[t], m, n, leave_one_out).weight;
     if (weight > 0.0) influence += static_cast<float>(weight * point_weights[k]) * kernel;
   }
-  if (!sampled || r < 2) return 0.0;
+  if (!measured || r < 2) return 0.0;
   const std::vector<double> b(influence.begin(), influence.end());
   // SpreadSumVariance is of m / r sum b over these r; the estimate scales by (m - 1) / drawn,
   // and a variance measured on r of the drawn holds for all of them as r / drawn.
@@ -263,11 +271,12 @@ double AddRowSums(const Samples& samples, const std::vector<size_t>& points, con
 // is bounded by its own weight K(0) / n.
 //
 // kExact sums over every other sample, at every sample. kSampled estimates that sum twice over,
-// both ways with samples spread evenly over the recording (SpreadOrder, from a fixed seed): the
-// density is evaluated at some samples (`points`) and the sum over them scaled to all m; each
-// density is a mean over drawn references scaled to all m - 1 others, the self term left out
-// inside that sum, never subtracted afterwards. Each way's variance is measured from the draw
-// itself (AddRowSums; SpreadSumVariance of the points' log densities). While a way's variance
+// both ways with samples spread evenly over the recording (from a fixed seed): the density is
+// evaluated at some samples (`points`, a StratifiedDraw) and the sum over them scaled to all m;
+// each density is a mean over drawn references (a SpreadOrder) scaled to all m - 1 others, the
+// self term left out inside that sum, never subtracted afterwards. Each way's variance is
+// measured from the draw itself (AddRowSums; StratifiedDraw::SumVariance of the points' log
+// densities). While a way's variance
 // in the kind's share of the entropy (sum / n) exceeds tolerance² (m / n) / 2, so that the kinds
 // of one entropy and both ways add up to at most tolerance², that way draws more (below), up to
 // all m points and sampled.most references, and both are measured again.
@@ -284,7 +293,7 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
   kernel_density_detail::RowSums sums(m);
   if (options.method == MiMethod::kExact || m <= std::max<size_t>({sampled.exact_up_to, sampled.first, 2})) {
     const std::vector<size_t> all = AllOf(m);
-    AddRowSums(samples, all, std::vector<double>(m, 1.0), all, m, scale, n, options.leave_one_out, sums);
+    AddRowSums(samples, all, {}, all, m, scale, n, options.leave_one_out, sums);
     double sum = 0.0;
     for (size_t t = 0; t < m; ++t) {
       sum += log_self + kernel_density_detail::LogDensityOf(sums, t, m, n, options.leave_one_out);
@@ -295,15 +304,10 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
   const size_t most = std::min(m, sampled.most);
   kernel_density_detail::SpreadOrder reference_order(m, std::uniform_real_distribution<double>(0.0, 1.0)(rng));
   kernel_density_detail::StratifiedDraw points(m, sampled.first_points, rng());
-  auto weights = [&] {
-    std::vector<double> w;
-    for (size_t h = 0; h < points.at().size(); ++h) w.push_back(points.Size(h));
-    return w;
-  };
   const double nd = static_cast<double>(n), md = static_cast<double>(m);
   const double allowed = 0.5 * sampled.tolerance * sampled.tolerance * md * nd;  // of the sum, each way
   size_t r = std::min(sampled.first, most);
-  double reference_variance = AddRowSums(samples, points.at(), weights(), reference_order.Run(0, r), r, scale, n,
+  double reference_variance = AddRowSums(samples, points.at(), points.Sizes(), reference_order.Run(0, r), r, scale, n,
                                          options.leave_one_out, sums);
   while (true) {
     std::vector<double> logs;
@@ -317,8 +321,7 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
     if (!more_points && !more_references) return sum;
     if (more_points) {
       const std::vector<size_t> added = points.Double();
-      AddRowSums(samples, added, std::vector<double>(added.size(), 0.0), reference_order.Run(0, r), r, scale, n,
-                 options.leave_one_out, sums);
+      AddRowSums(samples, added, {}, reference_order.Run(0, r), r, scale, n, options.leave_one_out, sums);
     }
     if (more_references) {
       // The references' variance falls faster than as 1 / r over a spread draw (measured on
@@ -327,7 +330,7 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
       // four times at most; where it falls slower, the next measurement asks for more.
       const double factor = std::clamp(1.25 * reference_variance / allowed, 1.25, 4.0);
       const size_t more = std::min(most, static_cast<size_t>(std::ceil(factor * static_cast<double>(r))));
-      reference_variance = AddRowSums(samples, points.at(), weights(), reference_order.Run(r, more), more, scale, n,
+      reference_variance = AddRowSums(samples, points.at(), points.Sizes(), reference_order.Run(r, more), more, scale, n,
                                       options.leave_one_out, sums);
       r = more;
     }
