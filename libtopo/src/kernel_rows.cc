@@ -6,6 +6,7 @@
 #include <numbers>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 // Built with -fno-trapping-math (CMakeLists.txt): without it GCC keeps the selects below as
 // branches and vectorises neither loop.
@@ -47,7 +48,63 @@ inline float AxisAngleSquaredOf(float ux, float uy, float uz, float vx, float vy
   return angle * angle;
 }
 
+// atan(x) for 0 <= x <= 1: Cephes' atanf, its range reduced about tan(pi / 8) (relative error
+// about 2e-7).
+inline float AtanOfUnitRange(float x) {
+  constexpr float kTanEighth = 0.414213562F, kQuarterPi = 0.785398163F;
+  const bool reduce = x > kTanEighth;
+  const float y = reduce ? (x - 1.0F) / (x + 1.0F) : x;
+  const float z = y * y;
+  const float p = (((8.05374449538e-2F * z - 1.38776856032e-1F) * z + 1.99777106478e-1F) * z - 3.33329491539e-1F) * z;
+  return (reduce ? kQuarterPi : 0.0F) + y + y * p;
+}
+
+// log(x) for a normal x > 0: Cephes' logf, x = f 2^e with sqrt(1/2) <= f < sqrt(2) from the
+// float's bits (relative error about 1e-7).
+inline float LogOfNormal(float x) {
+  std::int32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  std::int32_t e = ((bits >> 23) & 0xff) - 126;  // x = g 2^e, 1/2 <= g < 1
+  bits = (bits & 0x807fffff) | 0x3f000000;
+  float g;
+  std::memcpy(&g, &bits, sizeof g);
+  const bool low = g < 0.707106781F;
+  e -= low ? 1 : 0;
+  const float f = (low ? g + g : g) - 1.0F;
+  const float z = f * f;
+  float y = ((((((((7.0376836292e-2F * f - 1.1514610310e-1F) * f + 1.1676998740e-1F) * f - 1.2420140846e-1F) * f +
+                 1.4249322787e-1F) * f - 1.6668057665e-1F) * f + 2.0000714765e-1F) * f - 2.4999993993e-1F) * f +
+             3.3333331174e-1F) * f * z;
+  const auto ef = static_cast<float>(e);
+  y += -2.12194440e-4F * ef - 0.5F * z;
+  return f + y + 0.693359375F * ef;
+}
+
 }  // namespace
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+double SumLogTurnAngles(const double* s, const double* c, std::size_t n) {
+  constexpr float kHalfPi = 1.57079632679F;
+  // A block's logs in one vectorised pass, then summed in double (a floating-point sum is kept
+  // in order, and so not vectorised).
+  constexpr std::size_t kBlock = 256;
+  std::array<float, kBlock> logs;
+  double sum = 0.0;
+  for (std::size_t begin = 0; begin < n; begin += kBlock) {
+    const std::size_t count = std::min(kBlock, n - begin);
+    for (std::size_t r = 0; r < count; ++r) {
+      const auto sr = static_cast<float>(s[begin + r]), cr = static_cast<float>(c[begin + r]);
+      const bool steep = sr > cr;
+      const float ratio = steep ? cr / sr : sr / cr;
+      const float half = steep ? kHalfPi - AtanOfUnitRange(ratio) : AtanOfUnitRange(ratio);
+      // A turn below single precision's least normal (never one of rounding, about 1e-16) is
+      // counted at it.
+      logs[r] = LogOfNormal(std::max(2.0F * half, std::numeric_limits<float>::min()));
+    }
+    for (std::size_t r = 0; r < count; ++r) sum += static_cast<double>(logs[r]);
+  }
+  return sum;
+}
 
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 void AxisLineSquaredDistances(const double* const* columns, const double* features, std::size_t n,

@@ -40,6 +40,11 @@ void PlaneSquaredDistances(const double* x, const double* y, double x0, double y
 // difference is taken before it is rounded to single.
 void WrappedAngleSquared(const double* a, double a0, std::size_t n, float* __restrict out);
 
+// sum_r log theta_r, theta_r = 2 atan2(s[r], c[r]) the angle of a turn whose unit quaternion has
+// vector part of norm s[r] > 0 and scalar part c[r] >= 0: in single precision inside (about 3e-7
+// of theta; theta below 1.2e-38, the least normal float, counts as that), summed in double.
+double SumLogTurnAngles(const double* s, const double* c, std::size_t n);
+
 // x[i] <- exp(a), a = scale * x[i] <= 0, to 6e-8 |a| + 3e-7 relative; 0 below e^-88.
 void ExpScaled(float* __restrict x, std::size_t n, float scale);
 

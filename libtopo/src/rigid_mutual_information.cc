@@ -62,28 +62,32 @@ class AxisLines {
   // axis, its point and its slide term need no trigonometry.
   AxisLines(const std::vector<Eigen::Quaterniond>& turns, const std::vector<Eigen::Vector3d>& shifts)
       : f_(turns.size(), kAxisLineFeatures) {
-    std::vector<Eigen::Vector3d> directions, nearest;
-    std::vector<double> half_sines;
     // Lines are compared wherever the origin is: put it at the axes' mean nearest point, so that
-    // moments and |p|² are no larger than the axes' spread and lose the least to rounding.
+    // moments and |p|² are no larger than the axes' spread and lose the least to rounding. The
+    // nearest points wait in p's columns.
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (size_t k = 0; k < turns.size(); ++k) {
-      half_sines.push_back(turns[k].vec().norm());
-      directions.push_back(turns[k].vec() / half_sines.back());
-      nearest.push_back(NearestAxisPoint(directions.back(), turns[k].w() / half_sines.back(), shifts[k]));
-      centre += nearest.back() / static_cast<double>(turns.size());
+    for (Eigen::Index k = 0; k < f_.rows(); ++k) {
+      const auto& turn = turns[static_cast<size_t>(k)];
+      const auto& t = shifts[static_cast<size_t>(k)];
+      const double half_sine = turn.vec().norm();
+      const Eigen::Vector3d w = turn.vec() / half_sine;
+      const Eigen::Vector3d nearest = NearestAxisPoint(w, turn.w() / half_sine, t);
+      const double slide_term = w.dot(t) / (2.0 * half_sine);
+      f_(k, 0) = w.x(), f_(k, 1) = w.y(), f_(k, 2) = w.z();
+      f_(k, 6) = nearest.x(), f_(k, 7) = nearest.y(), f_(k, 8) = nearest.z();
+      f_(k, 10) = slide_term * slide_term;
+      centre += nearest;
     }
-    for (size_t k = 0; k < turns.size(); ++k) {
-      const Eigen::Vector3d& w = directions[k];
-      const double slide = w.dot(shifts[k]);
+    centre /= static_cast<double>(std::max<Eigen::Index>(f_.rows(), 1));
+    for (Eigen::Index k = 0; k < f_.rows(); ++k) {
+      const Eigen::Vector3d w(f_(k, 0), f_(k, 1), f_(k, 2));
       // The axis point nearest the new origin.
-      const Eigen::Vector3d q = nearest[k] - centre;
+      const Eigen::Vector3d q = Eigen::Vector3d(f_(k, 6), f_(k, 7), f_(k, 8)) - centre;
       const Eigen::Vector3d p = q - w.dot(q) * w;
       const Eigen::Vector3d m = p.cross(w);
-      const double slide_term = slide / (2.0 * half_sines[k]);
-      f_.row(k) << Eigen::Vector<double, kAxisLineFeatures>(w.x(), w.y(), w.z(), m.x(), m.y(), m.z(), p.x(), p.y(), p.z(),
-                                                    p.squaredNorm(), slide_term * slide_term)
-                       .transpose();
+      f_(k, 3) = m.x(), f_(k, 4) = m.y(), f_(k, 5) = m.z();
+      f_(k, 6) = p.x(), f_(k, 7) = p.y(), f_(k, 8) = p.z();
+      f_(k, 9) = p.squaredNorm();
     }
   }
   size_t size() const { return static_cast<size_t>(f_.rows()); }
@@ -192,6 +196,65 @@ double KindLogDensitySum(const Samples& samples, int dims, double floor, size_t 
                        static_cast<float>(-1.0 / (2.0 * h * h)), n, {options.method, options.sampled});
 }
 
+// Motions x -> R x + t, each as R's unit quaternion (either sign) and t.
+struct Motions {
+  std::vector<Eigen::Quaterniond> turns;
+  std::vector<Eigen::Vector3d> shifts;
+};
+
+// RigidMotionEntropy's estimate.
+double EntropyOf(const Motions& motions, const PoseNoise& noise, const RigidMutualInformationOptions& options) {
+  const size_t n = motions.turns.size();
+  // With w >= 0, theta = 2 atan2(|vec|, w) exceeds a < pi exactly where |vec| > sin(a / 2).
+  const double least_half_sine = std::sin(0.5 * std::min(options.rotation_sigmas * noise.angle, std::numbers::pi));
+  std::vector<Eigen::Quaterniond> turns;
+  std::vector<Eigen::Vector3d> turn_shifts, shifts;
+  std::vector<double> half_sines, half_cosines;
+  size_t identities = 0;
+  for (size_t k = 0; k < n; ++k) {
+    Eigen::Quaterniond turn = motions.turns[k];
+    if (turn.w() < 0.0) turn.coeffs() = -turn.coeffs();
+    const double half_sine = turn.vec().norm();
+    const Eigen::Vector3d& t = motions.shifts[k];
+    if (half_sine > least_half_sine && half_sine > 0.0) {
+      turns.push_back(turn);
+      turn_shifts.push_back(t);
+      half_sines.push_back(half_sine);
+      half_cosines.push_back(turn.w());
+    } else if (t.norm() > options.shift_sigmas * noise.shift && t.norm() > 0.0) {
+      shifts.push_back(t.normalized());
+    } else {
+      ++identities;
+    }
+  }
+  // Condition 4: the identities are one atom of unit weight, leave-one-out (n_I - 1) / (n - 1).
+  const double nd = static_cast<double>(n);
+  double log_density_sum = 0.0;
+  for (size_t k = 0; k < identities; ++k) {
+    log_density_sum += std::log(std::max((static_cast<double>(identities) - 1.0) / (nd - 1.0), 1.0 / nd));
+  }
+  log_density_sum += KindLogDensitySum(AxisLines(turns, turn_shifts), 3, options.min_centre_bandwidth, n, options);
+  log_density_sum += KindLogDensitySum(ShiftAxes(shifts), 1, options.min_direction_bandwidth, n, options);
+  const double log_theta_sum = SumLogTurnAngles(half_sines.data(), half_cosines.data(), half_sines.size());
+  const double jacobian = options.jacobian ? 5.0 * log_theta_sum / nd : 0.0;
+  return -log_density_sum / nd + jacobian;
+}
+
+// A track's poses as unit quaternions and translations; `posed`, the frames that have one.
+struct QuaternionTrack {
+  explicit QuaternionTrack(const RigidTrack& track) : turns(track.poses.size()), at(track.poses.size()) {
+    for (size_t t = 0; t < track.poses.size(); ++t) {
+      if (!track.poses[t]) continue;
+      posed.push_back(t);
+      turns[t] = Eigen::Quaterniond(track.poses[t]->linear()).normalized();
+      at[t] = track.poses[t]->translation();
+    }
+  }
+  std::vector<size_t> posed;
+  std::vector<Eigen::Quaterniond> turns;
+  std::vector<Eigen::Vector3d> at;
+};
+
 }  // namespace
 
 PoseNoise RigidPoseNoise(const RigidTrack& track) {
@@ -218,34 +281,12 @@ double SharedCentreDistanceSq(const Eigen::Isometry3d& g1, const Eigen::Isometry
 
 double RigidMotionEntropy(const std::vector<Eigen::Isometry3d>& motions, const PoseNoise& noise,
                           const RigidMutualInformationOptions& options) {
-  const size_t n = motions.size();
-  std::vector<Eigen::Quaterniond> turns;
-  std::vector<Eigen::Vector3d> turn_shifts, shifts;
-  size_t identities = 0;
-  double log_theta_sum = 0.0;
+  Motions as_turns;
   for (const auto& g : motions) {
-    const Eigen::Quaterniond turn = TurnOf(g.linear());
-    const double theta = 2.0 * std::atan2(turn.vec().norm(), turn.w());
-    if (theta > options.rotation_sigmas * noise.angle && theta > 0.0) {
-      turns.push_back(turn);
-      turn_shifts.push_back(g.translation());
-      log_theta_sum += std::log(theta);
-    } else if (g.translation().norm() > options.shift_sigmas * noise.shift && g.translation().norm() > 0.0) {
-      shifts.push_back(g.translation().normalized());
-    } else {
-      ++identities;
-    }
+    as_turns.turns.push_back(Eigen::Quaterniond(g.linear()));
+    as_turns.shifts.push_back(g.translation());
   }
-  // Condition 4: the identities are one atom of unit weight, leave-one-out (n_I - 1) / (n - 1).
-  const double nd = static_cast<double>(n);
-  double log_density_sum = 0.0;
-  for (size_t k = 0; k < identities; ++k) {
-    log_density_sum += std::log(std::max((static_cast<double>(identities) - 1.0) / (nd - 1.0), 1.0 / nd));
-  }
-  log_density_sum += KindLogDensitySum(AxisLines(turns, turn_shifts), 3, options.min_centre_bandwidth, n, options);
-  log_density_sum += KindLogDensitySum(ShiftAxes(shifts), 1, options.min_direction_bandwidth, n, options);
-  const double jacobian = options.jacobian ? 5.0 * log_theta_sum / nd : 0.0;
-  return -log_density_sum / nd + jacobian;
+  return EntropyOf(as_turns, noise, options);
 }
 
 Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& tracks,
@@ -253,20 +294,25 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
   const auto n = static_cast<int>(tracks.size());
   std::vector<PoseNoise> noise(n);
   for (int s = 0; s < n; ++s) noise[s] = RigidPoseNoise(tracks[s]);
+  // Every motion below comes from quaternion products: measured, a third of the time
+  // isometry products and rotation matrices took.
+  std::vector<QuaternionTrack> poses;
+  for (const auto& track : tracks) poses.emplace_back(track);
   // H(xi_j): each segment's own motion since its first posed frame, in the world (Eq. 15).
   std::vector<double> marginal(n, 0.0);
 #pragma omp parallel for schedule(dynamic)
   for (int s = 0; s < n; ++s) {
-    std::vector<size_t> posed;
-    for (size_t t = 0; t < tracks[s].poses.size(); ++t) {
-      if (tracks[s].poses[t]) posed.push_back(t);
+    const QuaternionTrack& g = poses[s];
+    if (g.posed.size() < 2) continue;
+    // g(t) g(t0)^-1 turns by q(t) q(t0)* and shifts by x(t) - q(t) q(t0)* x(t0).
+    const Eigen::Quaterniond first_inverse = g.turns[g.posed[0]].conjugate();
+    Motions motions;
+    for (const size_t t : g.posed) {
+      motions.turns.push_back(g.turns[t] * first_inverse);
+      motions.shifts.push_back(g.at[t] - motions.turns.back() * g.at[g.posed[0]]);
     }
-    if (posed.size() < 2) continue;
-    const Eigen::Isometry3d first_inverse = tracks[s].poses[posed[0]]->inverse();
-    std::vector<Eigen::Isometry3d> motions;
-    for (const size_t t : posed) motions.push_back(*tracks[s].poses[t] * first_inverse);
     // A motion against the first frame carries the noise of two poses.
-    marginal[s] = RigidMotionEntropy(motions, {std::sqrt(2.0) * noise[s].angle, std::sqrt(2.0) * noise[s].shift}, options);
+    marginal[s] = EntropyOf(motions, {std::sqrt(2.0) * noise[s].angle, std::sqrt(2.0) * noise[s].shift}, options);
   }
   Eigen::MatrixXd mi = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
   mi.diagonal().setZero();
@@ -276,18 +322,25 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
       if (tracks[i].poses[t] && tracks[j].poses[t]) common.push_back(t);
     }
     if (common.size() < options.min_common_frames) return;
-    // H(xi_j|i) = H(xi_{j|i}) (Eq. 11): j's pose in i's frame, as a motion since the first common
-    // frame (Eq. 16). It serves i given j too: that motion is this one inverted and conjugated by
-    // a fixed transform, which leaves angles and every d unchanged.
-    auto relative = [&](size_t t) { return tracks[i].poses[t]->inverse() * *tracks[j].poses[t]; };
-    const Eigen::Isometry3d first_inverse = relative(common[0]).inverse();
-    std::vector<Eigen::Isometry3d> motions;
-    for (const size_t t : common) motions.push_back(relative(t) * first_inverse);
+    // H(xi_j|i) = H(xi_{j|i}) (Eq. 11): j's pose in i's frame, g_i^-1 g_j (turn q_i* q_j, shift
+    // q_i* (x_j - x_i)), as a motion since the first common frame (Eq. 16). It serves i given j
+    // too: that motion is this one inverted and conjugated by a fixed transform, which leaves
+    // angles and every d unchanged.
+    const QuaternionTrack &gi = poses[i], &gj = poses[j];
+    auto turn = [&](size_t t) { return gi.turns[t].conjugate() * gj.turns[t]; };
+    auto shift = [&](size_t t) { return Eigen::Vector3d(gi.turns[t].conjugate() * (gj.at[t] - gi.at[t])); };
+    const Eigen::Quaterniond first_inverse = turn(common[0]).conjugate();
+    const Eigen::Vector3d first_shift = shift(common[0]);
+    Motions motions;
+    for (const size_t t : common) {
+      motions.turns.push_back(turn(t) * first_inverse);
+      motions.shifts.push_back(shift(t) - motions.turns.back() * first_shift);
+    }
     // A relative motion since the first frame carries the noise of four poses: two segments in
     // two frames, so its standard deviation is sqrt(2) hypot(sigma_i, sigma_j).
     const PoseNoise pair{2.0 * std::hypot(noise[i].angle, noise[j].angle) / std::sqrt(2.0),
                          2.0 * std::hypot(noise[i].shift, noise[j].shift) / std::sqrt(2.0)};
-    mi(i, j) = mi(j, i) = 0.5 * (marginal[i] + marginal[j]) - RigidMotionEntropy(motions, pair, options);
+    mi(i, j) = mi(j, i) = 0.5 * (marginal[i] + marginal[j]) - EntropyOf(motions, pair, options);
   });
   RankUnweighedPairsLowest(mi);
   return mi;

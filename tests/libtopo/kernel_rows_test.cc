@@ -33,6 +33,30 @@ TEST(ExpScaled, MatchesExpToSinglePrecisionAndIsZeroBelowItsRange) {
   EXPECT_NEAR(four[0], std::exp(-2.0), 1e-6 * std::exp(-2.0));
 }
 
+// From the turns of rounding (1e-16) to a half turn, each log to the single-precision rounding of
+// theta (3e-7) and of the log itself (|log theta| 6e-8), and a long sum to the same per term.
+TEST(SumLogTurnAngles, MatchesLogOfTheAngleFromTinyToAHalfTurn) {
+  std::vector<double> s, c, want;
+  for (int k = 0; k <= 20000; ++k) {
+    const double theta = std::exp(std::log(1e-16) + (std::log(std::acos(-1.0)) - std::log(1e-16)) * k / 20000.0);
+    s.push_back(std::sin(theta / 2.0));
+    c.push_back(std::cos(theta / 2.0));
+    want.push_back(std::log(theta));
+  }
+  double worst = 0.0, total = 0.0, bound = 0.0;
+  for (size_t k = 0; k < s.size(); ++k) {
+    const double allowed = 3e-7 + 1.2e-7 * std::abs(want[k]);
+    worst = std::max(worst, std::abs(topo::SumLogTurnAngles(&s[k], &c[k], 1) - want[k]) / allowed);
+    total += want[k];
+    bound += allowed;
+  }
+  EXPECT_LT(worst, 1.0);
+  EXPECT_NEAR(topo::SumLogTurnAngles(s.data(), c.data(), s.size()), total, bound);
+  // An angle below single precision's range counts at its least normal.
+  const double tiny_s = 1e-45, one = 1.0;
+  EXPECT_NEAR(topo::SumLogTurnAngles(&tiny_s, &one, 1), std::log(1.17549435e-38), 1.2e-7 * 88.0);
+}
+
 TEST(AxisAngleSquared, MatchesTheAngleBetweenAxesIncludingTinyOnes) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0.0, 1.0);
