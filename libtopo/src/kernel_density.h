@@ -108,7 +108,7 @@ inline double SpreadSumVariance(const std::vector<size_t>& at, const std::vector
 // Why not SpreadOrder here: the log densities summed over the points change smoothly along the
 // recording, and the successive differences of a spread draw understate the error it leaves on
 // a smooth trend (its gaps take three lengths, which a sum with equal weights does not see;
-// kernel_density_test.cc), where for a stratified draw, strata collapsed in pairs overstate it.
+// kernel_density_test.cc), where a stratified draw's second differences state it.
 class StratifiedDraw {
  public:
   StratifiedDraw(size_t m, size_t count, std::uint64_t seed) : m_(m), rng_(seed) {
@@ -153,16 +153,20 @@ class StratifiedDraw {
     return added;
   }
   // The variance of sum_h Size(h) y_h (y by stratum) as an estimate of the sum of y over all m:
-  // adjacent strata collapsed in pairs, each pair a stratum of two random draws.
+  // sum_h Size(h)² v_h, v_h the variance of one draw in stratum h, from the second difference
+  // about it, E (y_{h-1} - 2 y_h + y_{h+1})² = v_{h-1} + 4 v_h + v_{h+1} where the strata's means
+  // lie on a line (the end strata take their neighbour's). Strata collapsed in pairs, each pair
+  // a stratum of two draws, keep the trend between the pair's means, which the draw does not
+  // have: measured on `synth humanoid`'s MI, they stated the points' error at 1 / 0.7 of it.
+  // Fewer than three strata do not measure it: infinite, so that the draw grows.
   double SumVariance(const std::vector<double>& y) const {
-    if (all() || y.size() < 2) return 0.0;
+    if (all()) return 0.0;
+    if (y.size() < 3) return std::numeric_limits<double>::infinity();
     double variance = 0.0;
-    for (size_t h = 0; h + 1 < y.size(); h += 2) {
-      // An odd last stratum pairs with the one before it.
-      const size_t a = h + 3 == y.size() ? h + 1 : h, b = a + 1;
-      const double size = Size(a) + Size(b);
-      variance += size * size / 4.0 * (1.0 - 2.0 / size) * (y[a] - y[b]) * (y[a] - y[b]);
-      if (a != h) variance += size * size / 4.0 * (1.0 - 2.0 / size) * (y[h] - y[a]) * (y[h] - y[a]);
+    for (size_t h = 0; h < y.size(); ++h) {
+      const size_t c = std::clamp<size_t>(h, 1, y.size() - 2);
+      const double second = y[c - 1] - 2.0 * y[c] + y[c + 1];
+      variance += Size(h) * Size(h) * second * second / 6.0;
     }
     return variance;
   }

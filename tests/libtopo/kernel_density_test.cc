@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -125,9 +126,10 @@ TEST(StratifiedDraw, HoldsOneSampleAStratumAsItDoubles) {
   }
 }
 
-// Over many stratified draws of 200 of 4 000: the stated variance is the mean squared error
-// on scatter, and more than it (but not absurdly) on a smooth trend.
-TEST(StratifiedDraw, StatesTheErrorOfScatterAndOverstatesItOnATrend) {
+// Over many stratified draws of 200 of 4 000: the stated variance is the mean squared error,
+// on scatter and on a smooth trend (second differences take out the trend between strata,
+// which the draw does not have). Fewer than three strata state no variance they could hold.
+TEST(StratifiedDraw, StatesTheErrorOfScatterAndOfASmoothTrend) {
   constexpr size_t kTotal = 4000, kDrawn = 200;
   constexpr int kDraws = 400;
   const Values values = SomeValues(kTotal);
@@ -146,13 +148,11 @@ TEST(StratifiedDraw, StatesTheErrorOfScatterAndOverstatesItOnATrend) {
       squared_error += error * error / kDraws;
       stated += drawn.SumVariance(at_y) / kDraws;
     }
-    if (smooth) {
-      EXPECT_GT(stated, squared_error);
-      EXPECT_LT(stated, 100.0 * squared_error);
-    } else {
-      EXPECT_NEAR(stated / squared_error, 1.0, 0.2);
-    }
+    EXPECT_NEAR(stated / squared_error, 1.0, 0.2) << (smooth ? "trend" : "scatter");
   }
+  const StratifiedDraw two(kTotal, 2, 1);
+  EXPECT_EQ(two.SumVariance({values.trend[two.at()[0]], values.trend[two.at()[1]]}),
+            std::numeric_limits<double>::infinity());
 }
 
 }  // namespace
