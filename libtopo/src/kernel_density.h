@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <tuple>
 #include <random>
 #include <utility>
 #include <vector>
@@ -99,84 +100,100 @@ inline double SpreadSumVariance(const std::vector<size_t>& at, const std::vector
   return (1.0 - n / N) * N * N / n * squares / (2.0 * (n - 1.0));
 }
 
-// A stratified draw of [0, m) that can double. With n strata, stratum h is
-// [floor(h m / n), floor((h + 1) m / n)) and holds one sample, uniform in it. Doubling splits
-// each stratum in two: its sample is uniform in the half it fell in, and a new one is drawn
-// uniform in the other half, so the draw is again one uniform sample a stratum. Where the halves
-// would be smaller than a sample, it takes every sample.
+// A stratified draw of [0, m) that grows. It starts with `count` equal strata, stratum h
+// [floor(h m / count), floor((h + 1) m / count)), each holding one sample uniform in it. Growing
+// splits some strata in two: a stratum's sample is uniform in the half it fell in, and a new one
+// is drawn uniform in the other half, so the draw is again one uniform sample a stratum. Which
+// strata split depends on their sizes and places alone, never on the values drawn (the largest
+// first, and among equals an order spread over the recording), so that the sum stays unbiased.
 //
 // Why not SpreadOrder here: the log densities summed over the points change smoothly along the
 // recording, and the successive differences of a spread draw understate the error it leaves on
 // a smooth trend (its gaps take three lengths, which a sum with equal weights does not see;
-// kernel_density_test.cc), where a stratified draw's second differences state it.
+// kernel_density_test.cc), where a stratified draw's residuals from the local line state it.
 class StratifiedDraw {
  public:
   StratifiedDraw(size_t m, size_t count, std::uint64_t seed) : m_(m), rng_(seed) {
-    if (count >= m) {
-      at_ = AllOf(m);
-      return;
+    count = std::min(count, m);
+    for (size_t h = 0; h < count; ++h) {
+      lo_.push_back(h * m / count);
+      hi_.push_back((h + 1) * m / count);
+      at_.push_back(Uniform(lo_.back(), hi_.back()));
     }
-    for (size_t h = 0; h < count; ++h) at_.push_back(Uniform(Bound(h, count), Bound(h + 1, count)));
   }
   // One sample a stratum, in stratum order.
   const std::vector<size_t>& at() const { return at_; }
   bool all() const { return at_.size() == m_; }
-  // Stratum h's size.
-  double Size(size_t h) const { return static_cast<double>(Bound(h + 1, at_.size()) - Bound(h, at_.size())); }
+  // Stratum h: its first sample and one past its last.
+  std::pair<size_t, size_t> Stratum(size_t h) const { return {lo_[h], hi_[h]}; }
+  double Size(size_t h) const { return static_cast<double>(hi_[h] - lo_[h]); }
   // Every stratum's size, in stratum order.
   std::vector<double> Sizes() const {
     std::vector<double> sizes;
     for (size_t h = 0; h < at_.size(); ++h) sizes.push_back(Size(h));
     return sizes;
   }
-  // Doubles the strata; returns the samples added.
-  std::vector<size_t> Double() {
+  // Splits `count` strata (all that can split, where fewer can); returns the samples added.
+  std::vector<size_t> Grow(size_t count) {
+    constexpr double kPhi = 0.6180339887498949;
     const size_t n = at_.size();
-    std::vector<size_t> added, at;
-    if (2 * n > m_) {
-      std::vector<bool> taken(m_, false);
-      for (const size_t t : at_) taken[t] = true;
-      for (size_t t = 0; t < m_; ++t) {
-        if (!taken[t]) added.push_back(t);
-      }
-      at_ = AllOf(m_);
-      return added;
-    }
+    // (size, place in the spread order, stratum) of each stratum that can split.
+    std::vector<std::tuple<size_t, double, size_t>> order;
     for (size_t h = 0; h < n; ++h) {
-      const size_t lo = Bound(2 * h, 2 * n), mid = Bound(2 * h + 1, 2 * n), hi = Bound(2 * h + 2, 2 * n);
-      const bool low = at_[h] < mid;
-      added.push_back(low ? Uniform(mid, hi) : Uniform(lo, mid));
-      at.push_back(low ? at_[h] : added.back());
-      at.push_back(low ? added.back() : at_[h]);
+      const double spread = static_cast<double>(h) * kPhi;
+      if (hi_[h] - lo_[h] >= 2) order.emplace_back(hi_[h] - lo_[h], spread - std::floor(spread), h);
     }
-    at_ = std::move(at);
+    std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
+      return std::get<0>(a) != std::get<0>(b) ? std::get<0>(a) > std::get<0>(b) : std::get<1>(a) < std::get<1>(b);
+    });
+    order.resize(std::min(count, order.size()));
+    std::vector<bool> split(n, false);
+    for (const auto& stratum : order) split[std::get<2>(stratum)] = true;
+    std::vector<size_t> lo, hi, at, added;
+    for (size_t h = 0; h < n; ++h) {
+      if (!split[h]) {
+        lo.push_back(lo_[h]), hi.push_back(hi_[h]), at.push_back(at_[h]);
+        continue;
+      }
+      const size_t mid = lo_[h] + (hi_[h] - lo_[h]) / 2;
+      const bool low = at_[h] < mid;
+      added.push_back(low ? Uniform(mid, hi_[h]) : Uniform(lo_[h], mid));
+      lo.insert(lo.end(), {lo_[h], mid});
+      hi.insert(hi.end(), {mid, hi_[h]});
+      at.insert(at.end(), {low ? at_[h] : added.back(), low ? added.back() : at_[h]});
+    }
+    lo_ = std::move(lo), hi_ = std::move(hi), at_ = std::move(at);
     return added;
   }
   // The variance of sum_h Size(h) y_h (y by stratum) as an estimate of the sum of y over all m:
-  // sum_h Size(h)² v_h, v_h the variance of one draw in stratum h, from the second difference
-  // about it, E (y_{h-1} - 2 y_h + y_{h+1})² = v_{h-1} + 4 v_h + v_{h+1} where the strata's means
-  // lie on a line (the end strata take their neighbour's). Strata collapsed in pairs, each pair
-  // a stratum of two draws, keep the trend between the pair's means, which the draw does not
-  // have: measured on `synth humanoid`'s MI, they stated the points' error at 1 / 0.7 of it.
-  // Fewer than three strata do not measure it: infinite, so that the draw grows.
+  // sum_h Size(h)² v_h, v_h the variance of one draw in stratum h (none in a stratum of one),
+  // from the residual e of y_c (c = h, or at an end its neighbour) from the line through its
+  // neighbours at the strata's centres x: e = y_c - a y_{c-1} - b y_{c+1}, a = (x_{c+1} - x_c) /
+  // (x_{c+1} - x_{c-1}), b = 1 - a, whose mean square is v (1 + a² + b²) where the strata's
+  // means lie on a line and their v are alike. Strata collapsed in pairs, each pair a stratum of
+  // two draws, keep the trend between the pair's means, which the draw does not have: measured
+  // on `synth humanoid`'s MI, they stated the points' error at 1 / 0.7 of it. Fewer than three
+  // strata do not measure it: infinite, so that the draw grows.
   double SumVariance(const std::vector<double>& y) const {
     if (all()) return 0.0;
     if (y.size() < 3) return std::numeric_limits<double>::infinity();
+    const auto centre = [&](size_t h) { return 0.5 * static_cast<double>(lo_[h] + hi_[h]); };
     double variance = 0.0;
     for (size_t h = 0; h < y.size(); ++h) {
+      if (hi_[h] - lo_[h] < 2) continue;
       const size_t c = std::clamp<size_t>(h, 1, y.size() - 2);
-      const double second = y[c - 1] - 2.0 * y[c] + y[c + 1];
-      variance += Size(h) * Size(h) * second * second / 6.0;
+      const double a = (centre(c + 1) - centre(c)) / (centre(c + 1) - centre(c - 1)), b = 1.0 - a;
+      const double e = y[c] - a * y[c - 1] - b * y[c + 1];
+      variance += Size(h) * Size(h) * e * e / (1.0 + a * a + b * b);
     }
     return variance;
   }
 
  private:
-  size_t Bound(size_t h, size_t n) const { return h * m_ / n; }
   size_t Uniform(size_t lo, size_t hi) { return std::uniform_int_distribution<size_t>(lo, hi - 1)(rng_); }
   size_t m_;
   std::mt19937_64 rng_;
-  std::vector<size_t> at_;
+  std::vector<size_t> lo_, hi_, at_;
 };
 
 // Each sample's kernel sums over the references drawn so far, of K (s1) and of K² (s2), itself
@@ -320,11 +337,17 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
       logs.push_back(log_self + kernel_density_detail::LogDensityOf(sums, points.at()[h], m, n, options.leave_one_out));
       sum += points.Size(h) * logs.back();
     }
-    const bool more_points = !points.all() && points.SumVariance(logs) > allowed;
+    const double point_variance = points.SumVariance(logs);
+    const bool more_points = point_variance > allowed;
     const bool more_references = r < most && reference_variance > allowed;
     if (!more_points && !more_references) return sum;
     if (more_points) {
-      const std::vector<size_t> added = points.Double();
+      // The points' variance falls as n^-2 to n^-3 over smooth motion (measured on `synth
+      // humanoid`'s MI): they grow as n^-2 would need, with the references' margin, by a
+      // quarter at least and twice at most.
+      const double factor = std::clamp(std::sqrt(1.25 * point_variance / allowed), 1.25, 2.0);
+      const auto count = static_cast<size_t>(std::ceil((factor - 1.0) * static_cast<double>(points.at().size())));
+      const std::vector<size_t> added = points.Grow(count);
       AddRowSums(samples, added, {}, reference_order.Run(0, r), r, scale, n, options.leave_one_out, sums);
     }
     if (more_references) {
