@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include <tuple>
 #include <random>
 #include <utility>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -48,58 +50,6 @@ struct KernelSumOptions {
 
 namespace kernel_density_detail {
 
-// A spread order of [0, m): the Kronecker sequence floor(m (start + k phi mod 1)), phi the
-// golden ratio's fractional part, each term moved on to the next index not yet taken. Any run of
-// its terms is spread evenly over [0, m) (before the moves, the gaps between them take at most
-// three lengths), and samples come in frame order: a run is a sample stratified over the
-// recording's time, along which the motion, and every sum over it, changes smoothly. Measured on
-// `synth humanoid`'s 3-D MI over 4 000 frames (seeds 1 and 2), every density evaluated: with 256
-// references drawn this way the MI's rms error is 0.023 nat, against 0.060 drawn at random, and
-// it halves as they double, where at random it falls by a fifth.
-class SpreadOrder {
- public:
-  SpreadOrder(size_t m, double start) : taken_(m, false), next_(start) {}
-  // Its terms [begin, end), end at most m.
-  std::vector<size_t> Run(size_t begin, size_t end) {
-    constexpr double kPhi = 0.6180339887498949;
-    const size_t m = taken_.size();
-    while (order_.size() < end) {
-      size_t i = std::min(m - 1, static_cast<size_t>(next_ * static_cast<double>(m)));
-      while (taken_[i]) i = i + 1 == m ? 0 : i + 1;
-      taken_[i] = true;
-      order_.push_back(i);
-      next_ += kPhi;
-      if (next_ >= 1.0) next_ -= 1.0;
-    }
-    return {order_.begin() + static_cast<std::ptrdiff_t>(begin), order_.begin() + static_cast<std::ptrdiff_t>(end)};
-  }
-
- private:
-  std::vector<bool> taken_;
-  std::vector<size_t> order_;
-  double next_;
-};
-
-// The variance of N / n sum_k y_k as an estimate of the sum of y over all N, where the n values
-// y_k were taken at the distinct positions `at`, spread evenly over the N: from their successive
-// differences in position order (the estimator of systematic sampling). On a smooth trend it
-// can understate the error (kernel_density_test.cc); over the references of `synth humanoid`'s
-// MI it overstated it (errors against kExact about 0.36 of the standard error it gave).
-inline double SpreadSumVariance(const std::vector<size_t>& at, const std::vector<double>& y, size_t total) {
-  const size_t count = at.size();
-  if (count < 2) return 0.0;
-  std::vector<double> in_order(total, std::numeric_limits<double>::quiet_NaN());
-  for (size_t k = 0; k < count; ++k) in_order[at[k]] = y[k];
-  double squares = 0.0, last = std::numeric_limits<double>::quiet_NaN();
-  for (const double v : in_order) {
-    if (std::isnan(v)) continue;
-    if (!std::isnan(last)) squares += (v - last) * (v - last);
-    last = v;
-  }
-  const double n = static_cast<double>(count), N = static_cast<double>(total);
-  return (1.0 - n / N) * N * N / n * squares / (2.0 * (n - 1.0));
-}
-
 // A stratified draw of [0, m) that grows. It starts with `count` equal strata, stratum h
 // [floor(h m / count), floor((h + 1) m / count)), each holding one sample uniform in it. Growing
 // splits some strata in two: a stratum's sample is uniform in the half it fell in, and a new one
@@ -107,10 +57,11 @@ inline double SpreadSumVariance(const std::vector<size_t>& at, const std::vector
 // strata split depends on their sizes and places alone, never on the values drawn (the largest
 // first, and among equals an order spread over the recording), so that the sum stays unbiased.
 //
-// Why not SpreadOrder here: the log densities summed over the points change smoothly along the
-// recording, and the successive differences of a spread draw understate the error it leaves on
-// a smooth trend (its gaps take three lengths, which a sum with equal weights does not see;
-// kernel_density_test.cc), where a stratified draw's residuals from the local line state it.
+// Both of kSampled's draws are stratified: the sums they estimate change smoothly along the
+// recording, and over a smooth trend the residuals below state a stratified draw's error, where
+// a spread (Kronecker) order's successive differences understated it for the points and
+// overstated it for the references (errors against kExact 0.36 of the standard error stated, on
+// `synth humanoid`'s MI).
 class StratifiedDraw {
  public:
   StratifiedDraw(size_t m, size_t count, std::uint64_t seed) : m_(m), rng_(seed) {
@@ -196,92 +147,118 @@ class StratifiedDraw {
   std::vector<size_t> lo_, hi_, at_;
 };
 
-// Each sample's kernel sums over the references drawn so far, of K (s1) and of K² (s2), itself
-// left out; `summed`, how many references those are.
-struct RowSums {
-  explicit RowSums(size_t m) : s1(m, 0.0), s2(m, 0.0), summed(m, 0.0) {}
-  std::vector<double> s1, s2, summed;
-};
-
-// One sample's density from its sums over `summed` references scaled to all m - 1 others, and
-// its weight d log(density) / d others_sum (0 where the density sits on its floor, 1 / n).
+// One sample's density from its kernel sum over the others, `others_sum` (itself left out with
+// leave_one_out, else in), and its weight d log(density) / d others_sum (0 where the density sits
+// on its floor, 1 / n).
 struct Density {
   double value, weight;
 };
-inline Density DensityOf(double s1, double summed, size_t m, size_t n, bool leave_one_out) {
+inline Density DensityOf(double others_sum, size_t n, bool leave_one_out) {
   const double nd = static_cast<double>(n);
-  const double others_sum = summed > 0.0 ? s1 / summed * (static_cast<double>(m) - 1.0) : 0.0;
   if (!leave_one_out) return {(others_sum + 1.0) / nd, 1.0 / (others_sum + 1.0)};
   if (others_sum / (nd - 1.0) < 1.0 / nd) return {1.0 / nd, 0.0};
   return {others_sum / (nd - 1.0), 1.0 / others_sum};
 }
 
-// Its log. A sampled mean's log is low by about var(mean) / (2 mean²) (second order): with 64
-// references, by 0.15-0.2 nat of a 2-D entropy (measured on motion_entropy_test.cc's twists),
-// several standard errors, so it is put back from the drawn values' own variance (s2, the sum
-// of their squares).
-inline double LogDensityOf(double s1, double s2, double summed, size_t m, size_t n, bool leave_one_out) {
-  const Density density = DensityOf(s1, summed, m, n, leave_one_out);
-  const double others = static_cast<double>(m) - 1.0;
-  double value = std::log(density.value);
-  if (density.weight > 0.0 && summed < others && summed > 1.0) {
-    const double mean = s1 / summed;
-    const double var_kernel = std::max(0.0, (s2 / summed - mean * mean) * summed / (summed - 1.0));
-    const double var_mean = var_kernel / summed * (1.0 - summed / others);
-    value += 0.5 * var_mean * (others * density.weight) * (others * density.weight);
+// Every sample's exact sum over all others: each sample's kernel over every sample, itself left
+// out.
+template <typename Samples>
+std::vector<double> ExactOthersSums(const Samples& samples, float scale) {
+  const size_t m = samples.size();
+  std::vector<double> sums(m);
+  Eigen::ArrayXf kernel;
+  for (size_t t = 0; t < m; ++t) {
+    samples.RowSquaredDistances(t, samples, kernel);
+    // A term that underflows (below e^-88) is far below the 1 / n bound.
+    ExpScaled(kernel.data(), m, scale);
+    kernel(static_cast<Eigen::Index>(t)) = 0.0F;
+    sums[t] = static_cast<double>(kernel.sum());
   }
-  return value;
-}
-inline double LogDensityOf(const RowSums& sums, size_t t, size_t m, size_t n, bool leave_one_out) {
-  return LogDensityOf(sums.s1[t], sums.s2[t], sums.summed[t], m, n, leave_one_out);
+  return sums;
 }
 
-// Adds to `sums` the kernel of each sample in `points` over the references `references` (a
-// sample drawn as its own reference is left out), and returns the variance that drawing
-// references as these were, `drawn` in all, leaves in the estimate sum over `points` of
-// `point_weights` times log density, measured on `references` (0, and not measured, where
-// `point_weights` is empty).
-//
-// Each sample t's density is a mean over the references scaled to all m - 1 others. Its error,
-// to first order, is w_t (others_t' - others_t) with w_t = d log(density_t) / d others_t, and
-// others_t' = (m - 1) / r sum_{s drawn} K(t, s). So the summed error is (m - 1) / r times a sum
-// over the r drawn references of b_s = sum_t point_weight_t w_t K(t, s): a sum over references
-// spread evenly over the m, whose variance is (m - 1)² / m² times SpreadSumVariance's of b.
+// A sample that is no drawn reference.
+inline constexpr size_t kNotDrawn = std::numeric_limits<size_t>::max();
+
+// kSampled's state: the kernel of every drawn point over every drawn reference (`rows`, one a
+// point, its columns the references in the order they were drawn).
 template <typename Samples>
-double AddRowSums(const Samples& samples, const std::vector<size_t>& points, const std::vector<double>& point_weights,
-                  const std::vector<size_t>& references, size_t drawn, float scale, size_t n, bool leave_one_out,
-                  RowSums& sums) {
-  const size_t m = samples.size(), r = references.size();
-  const Samples drawn_samples = samples.Subset(references);
-  const bool sampled = drawn < m, measured = sampled && !point_weights.empty();
-  std::vector<size_t> place(m, r);  // each sample's place among `references`, r where it is not one
-  for (size_t k = 0; k < r; ++k) place[references[k]] = k;
-  Eigen::ArrayXf kernel;
-  Eigen::ArrayXf influence = Eigen::ArrayXf::Zero(measured ? static_cast<Eigen::Index>(r) : 0);
-  for (size_t k = 0; k < points.size(); ++k) {
-    const size_t t = points[k];
-    samples.RowSquaredDistances(t, drawn_samples, kernel);
-    // A term that underflows (below e^-88) is far below the 1 / n bound.
-    ExpScaled(kernel.data(), r, scale);
-    sums.summed[t] += static_cast<double>(r);
-    if (place[t] < r) {
-      kernel(static_cast<Eigen::Index>(place[t])) = 0.0F;
-      sums.summed[t] -= 1.0;
+class SampledKernels {
+ public:
+  SampledKernels(const Samples& samples, float scale) : samples_(samples), scale_(scale), rows_(samples.size()),
+                                                        column_of_(samples.size(), kNotDrawn) {}
+  // Adds the kernel of `points` over every reference so far (new points), or of every point so
+  // far over `references` (new references).
+  void AddPoints(const std::vector<size_t>& points) {
+    const Samples drawn = samples_.Subset(columns_);
+    for (const size_t t : points) {
+      points_.push_back(t);
+      Append(t, drawn);
     }
-    sums.s1[t] += static_cast<double>(kernel.sum());
-    if (!sampled) continue;
-    sums.s2[t] += static_cast<double>(kernel.square().sum());  // for the log's bias
-    if (!measured) continue;
-    const double weight = DensityOf(sums.s1[t], sums.summed[t], m, n, leave_one_out).weight;
-    if (weight > 0.0) influence += static_cast<float>(weight * point_weights[k]) * kernel;
   }
-  if (!measured || r < 2) return 0.0;
-  const std::vector<double> b(influence.begin(), influence.end());
-  // SpreadSumVariance is of m / r sum b over these r; the estimate scales by (m - 1) / drawn,
-  // and a variance measured on r of the drawn holds for all of them as r / drawn.
-  const double md = static_cast<double>(m), rd = static_cast<double>(r), dd = static_cast<double>(drawn);
-  const double scatter = SpreadSumVariance(references, b, m) / (1.0 - rd / md);
-  return scatter * ((md - 1.0) / md) * ((md - 1.0) / md) * rd / dd * (1.0 - dd / md);
+  void AddReferences(const std::vector<size_t>& references) {
+    for (const size_t s : references) {
+      column_of_[s] = columns_.size();
+      columns_.push_back(s);
+    }
+    const Samples drawn = samples_.Subset(references);
+    for (const size_t t : points_) Append(t, drawn);
+  }
+  // Each reference's column; kNotDrawn for other samples.
+  size_t ColumnOf(size_t s) const { return column_of_[s]; }
+  std::span<const float> Row(size_t t) const { return rows_[t]; }
+  size_t Columns() const { return columns_.size(); }
+
+ private:
+  void Append(size_t t, const Samples& drawn) {
+    if (drawn.size() == 0) return;
+    samples_.RowSquaredDistances(t, drawn, kernel_);
+    ExpScaled(kernel_.data(), drawn.size(), scale_);
+    rows_[t].insert(rows_[t].end(), kernel_.begin(), kernel_.end());
+  }
+  const Samples& samples_;
+  float scale_;
+  std::vector<std::vector<float>> rows_;
+  std::vector<size_t> columns_, column_of_, points_;
+  Eigen::ArrayXf kernel_;
+};
+
+// One drawn point's log density from its row, the references standing for strata of
+// `column_sizes` frames (by column): its sum over the others is the stratified estimate
+// (m - 1) / W sum_k N_k K(t, s_k) over the references but itself (W = sum of their N_k: its own
+// stratum, where it was drawn as a reference, is left out, and the others scaled up to it).
+// A sampled mean's log is low by about var(mean) / (2 mean²) (second order): with 64 references
+// at random, by 0.15-0.2 nat of a 2-D entropy (measured on motion_entropy_test.cc's twists), so
+// that is put back, from the drawn kernel values' own variance. `d_log` is d log(density) /
+// d (sum_k N_k K(t, s_k)): how each reference's term moves it.
+struct PointDensity {
+  double log_density, d_log;
+};
+inline PointDensity StratifiedLogDensity(std::span<const float> row, const Eigen::ArrayXf& column_sizes,
+                                         double total_size, size_t own, size_t m, size_t n, bool leave_one_out) {
+  // Single precision sums, vectorised: a few hundred terms, each to its relative 6e-8.
+  std::array<float, 3> moments;
+  KernelRowMoments(row.data(), column_sizes.data(), row.size(), moments.data());
+  double weighted = moments[0], weight = total_size, k1 = moments[1], k2 = moments[2];
+  double count = static_cast<double>(row.size());
+  if (own != kNotDrawn) {
+    const double self = row[own], size = column_sizes(static_cast<Eigen::Index>(own));
+    weighted -= size * self;
+    weight -= size;
+    k1 -= self;
+    k2 -= self * self;
+    count -= 1.0;
+  }
+  const double others = static_cast<double>(m) - 1.0, scale = weight > 0.0 ? others / weight : 0.0;
+  const Density density = DensityOf(scale * weighted, n, leave_one_out);
+  double log_density = std::log(density.value);
+  if (density.weight > 0.0 && count > 1.0 && count < others) {
+    const double mean = k1 / count;
+    const double var_kernel = std::max(0.0, (k2 / count - mean * mean) * count / (count - 1.0));
+    const double var_mean = var_kernel / count * (1.0 - count / others);
+    log_density += 0.5 * var_mean * (others * density.weight) * (others * density.weight);
+  }
+  return {log_density, density.weight * scale};
 }
 
 }  // namespace kernel_density_detail
@@ -292,74 +269,82 @@ double AddRowSums(const Samples& samples, const std::vector<size_t>& points, con
 // is bounded by its own weight K(0) / n.
 //
 // kExact sums over every other sample, at every sample. kSampled estimates that sum twice over,
-// both ways with samples spread evenly over the recording (from a fixed seed): the density is
-// evaluated at some samples (`points`, a StratifiedDraw) and the sum over them scaled to all m;
-// each density is a mean over drawn references (a SpreadOrder) scaled to all m - 1 others, the
-// self term left out inside that sum, never subtracted afterwards. Each way's variance is
-// measured from the draw itself (AddRowSums; StratifiedDraw::SumVariance of the points' log
-// densities). While a way's variance
-// in the kind's share of the entropy (sum / n) exceeds tolerance² (m / n) / 2, so that the kinds
-// of one entropy and both ways add up to at most tolerance², that way draws more (below), up to
-// all m points and sampled.most references, and both are measured again.
+// both ways by stratified draws over the recording (StratifiedDraw, from a fixed seed): the
+// density is evaluated at some samples (the points) and their sum is the stratified estimate of
+// the sum over all m; each density is the stratified estimate of the kernel sum over some
+// references (the self term left out inside that sum, never subtracted afterwards). Each way's
+// variance is measured from the draw itself, from residuals along the recording:
+// - the points': StratifiedDraw::SumVariance of their log densities;
+// - the references': the summed error is, to first order, sum_k N_k b_k - sum_s b_s, with b_s =
+//   sum_t N_t d_log_t K(t, s) over the points t, a stratified estimate over the references, whose
+//   variance is StratifiedDraw::SumVariance of b.
+// While a way's variance in the kind's share of the entropy (sum / n) exceeds tolerance² (m / n)
+// / 2, so that the kinds of one entropy and both ways add up to at most tolerance², that way
+// draws more (below), up to all m points and sampled.most references, and both are measured
+// again.
 //
 // Samples provide size(), Subset(indices) and RowSquaredDistances(t, others, d2): d² of sample t
 // from each of `others`, in single precision (the kernel needs d² to a relative 1e-7, not to an
 // absolute one).
 template <typename Samples>
 double SumLogDensity(const Samples& samples, double log_self, float scale, size_t n, const KernelSumOptions& options) {
-  using kernel_density_detail::AddRowSums;
+  using namespace kernel_density_detail;
   const size_t m = samples.size();
   if (m == 0) return 0.0;
   const SampledSumOptions& sampled = options.sampled;
-  kernel_density_detail::RowSums sums(m);
   if (options.method == MiMethod::kExact || m <= std::max<size_t>({sampled.exact_up_to, sampled.first, 2})) {
-    const std::vector<size_t> all = AllOf(m);
-    AddRowSums(samples, all, {}, all, m, scale, n, options.leave_one_out, sums);
     double sum = 0.0;
-    for (size_t t = 0; t < m; ++t) {
-      sum += log_self + kernel_density_detail::LogDensityOf(sums, t, m, n, options.leave_one_out);
+    for (const double others : ExactOthersSums(samples, scale)) {
+      sum += log_self + std::log(DensityOf(others, n, options.leave_one_out).value);
     }
     return sum;
   }
   std::mt19937_64 rng(m);
   const size_t most = std::min(m, sampled.most);
-  kernel_density_detail::SpreadOrder reference_order(m, std::uniform_real_distribution<double>(0.0, 1.0)(rng));
-  kernel_density_detail::StratifiedDraw points(m, sampled.first_points, rng());
+  StratifiedDraw points(m, sampled.first_points, rng());
+  StratifiedDraw references(m, std::min(sampled.first, most), rng());
+  SampledKernels<Samples> kernels(samples, scale);
+  kernels.AddReferences(references.at());
+  kernels.AddPoints(points.at());
   const double nd = static_cast<double>(n), md = static_cast<double>(m);
   const double allowed = 0.5 * sampled.tolerance * sampled.tolerance * md * nd;  // of the sum, each way
-  size_t r = std::min(sampled.first, most);
-  double reference_variance = AddRowSums(samples, points.at(), points.Sizes(), reference_order.Run(0, r), r, scale, n,
-                                         options.leave_one_out, sums);
   while (true) {
+    Eigen::ArrayXf column_sizes(static_cast<Eigen::Index>(kernels.Columns()));
+    for (size_t h = 0; h < references.at().size(); ++h) {
+      column_sizes(static_cast<Eigen::Index>(kernels.ColumnOf(references.at()[h]))) = static_cast<float>(references.Size(h));
+    }
     std::vector<double> logs;
+    Eigen::ArrayXf b = Eigen::ArrayXf::Zero(column_sizes.size());
     double sum = 0.0;
     for (size_t h = 0; h < points.at().size(); ++h) {
-      logs.push_back(log_self + kernel_density_detail::LogDensityOf(sums, points.at()[h], m, n, options.leave_one_out));
+      const size_t t = points.at()[h];
+      const std::span<const float> row = kernels.Row(t);
+      const size_t own = kernels.ColumnOf(t);
+      const PointDensity density = StratifiedLogDensity(row, column_sizes, md, own, m, n, options.leave_one_out);
+      logs.push_back(log_self + density.log_density);
       sum += points.Size(h) * logs.back();
+      const auto coefficient = static_cast<float>(points.Size(h) * density.d_log);
+      if (coefficient == 0.0F) continue;
+      AddScaled(b.data(), row.data(), row.size(), coefficient);
+      if (own != kNotDrawn) b(static_cast<Eigen::Index>(own)) -= coefficient * row[own];
     }
+    std::vector<double> b_by_stratum;
+    for (const size_t s : references.at()) b_by_stratum.push_back(b(static_cast<Eigen::Index>(kernels.ColumnOf(s))));
     const double point_variance = points.SumVariance(logs);
-    const bool more_points = point_variance > allowed;
-    const bool more_references = r < most && reference_variance > allowed;
+    const double reference_variance = references.at().size() < most ? references.SumVariance(b_by_stratum) : 0.0;
+    const bool more_points = point_variance > allowed, more_references = reference_variance > allowed;
     if (!more_points && !more_references) return sum;
-    if (more_points) {
-      // The points' variance falls as n^-2 to n^-3 over smooth motion (measured on `synth
-      // humanoid`'s MI): they grow as n^-2 would need, with the references' margin, by a
-      // quarter at least and twice at most.
-      const double factor = std::clamp(std::sqrt(1.25 * point_variance / allowed), 1.25, 2.0);
-      const auto count = static_cast<size_t>(std::ceil((factor - 1.0) * static_cast<double>(points.at().size())));
-      const std::vector<size_t> added = points.Grow(count);
-      AddRowSums(samples, added, {}, reference_order.Run(0, r), r, scale, n, options.leave_one_out, sums);
-    }
+    // Over smooth motion the points' variance fell as n^-2 to n^-3 (measured on `synth
+    // humanoid`'s MI): each draw grows as n^-2 would need, with a margin of a quarter for the
+    // variance's own scatter, by a quarter at least and twice at most.
+    const auto grown = [&](double variance, size_t size) {
+      const double factor = std::clamp(std::sqrt(1.25 * variance / allowed), 1.25, 2.0);
+      return static_cast<size_t>(std::ceil((factor - 1.0) * static_cast<double>(size)));
+    };
+    if (more_points) kernels.AddPoints(points.Grow(grown(point_variance, points.at().size())));
     if (more_references) {
-      // The references' variance falls faster than as 1 / r over a spread draw (measured on
-      // `synth humanoid`'s MI, as r^-0.7 to r^-1.6 by its own measure): they grow as 1 / r
-      // would need, with a margin for the variance's own scatter, by a quarter at least and
-      // four times at most; where it falls slower, the next measurement asks for more.
-      const double factor = std::clamp(1.25 * reference_variance / allowed, 1.25, 4.0);
-      const size_t more = std::min(most, static_cast<size_t>(std::ceil(factor * static_cast<double>(r))));
-      reference_variance = AddRowSums(samples, points.at(), points.Sizes(), reference_order.Run(r, more), more, scale, n,
-                                      options.leave_one_out, sums);
-      r = more;
+      const size_t r = references.at().size();
+      kernels.AddReferences(references.Grow(std::min(grown(reference_variance, r), most - r)));
     }
   }
 }

@@ -160,6 +160,39 @@ void WrappedAngleSquared(const double* a, double a0, std::size_t n, float* __res
 }
 
 __attribute__((target_clones("arch=x86-64-v3", "default")))
+void KernelRowMoments(const float* k, const float* w, std::size_t n, float* moments) {
+  // Eight lanes as a GCC vector (GCC does not vectorise lane arrays in a loop by itself here).
+  using Lanes = float __attribute__((vector_size(32)));
+  constexpr std::size_t kLanes = 8;
+  Lanes weighted{}, plain{}, squares{};
+  std::size_t r = 0;
+  for (; r + kLanes <= n; r += kLanes) {
+    Lanes kr, wr;
+    std::memcpy(&kr, k + r, sizeof kr);
+    std::memcpy(&wr, w + r, sizeof wr);
+    weighted += wr * kr;
+    plain += kr;
+    squares += kr * kr;
+  }
+  moments[0] = moments[1] = moments[2] = 0.0F;
+  for (std::size_t j = 0; j < kLanes; ++j) {
+    moments[0] += weighted[j];
+    moments[1] += plain[j];
+    moments[2] += squares[j];
+  }
+  for (; r < n; ++r) {
+    moments[0] += w[r] * k[r];
+    moments[1] += k[r];
+    moments[2] += k[r] * k[r];
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void AddScaled(float* __restrict b, const float* k, std::size_t n, float c) {
+  for (std::size_t r = 0; r < n; ++r) b[r] += c * k[r];
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
 void ExpScaled(float* __restrict x, std::size_t n, float scale) {
   // e^a = 2^y, y = a log2(e) = k + g with k = round(y), |g| <= 1/2; 2^g = e^(g ln 2) by its Taylor
   // series to degree 6 (remainder below 1.3e-7), 2^k by building the float's exponent bits.

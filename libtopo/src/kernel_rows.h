@@ -45,6 +45,13 @@ void WrappedAngleSquared(const double* a, double a0, std::size_t n, float* __res
 // of theta; theta below 1.2e-38, the least normal float, counts as that), summed in double.
 double SumLogTurnAngles(const double* s, const double* c, std::size_t n);
 
+// moments = {sum_r w[r] k[r], sum_r k[r], sum_r k[r]²}: a row of kernel values and their weights,
+// summed in eight single-precision lanes (a sum kept in order is not vectorised).
+void KernelRowMoments(const float* k, const float* w, std::size_t n, float* moments);
+
+// b[r] += c k[r].
+void AddScaled(float* __restrict b, const float* k, std::size_t n, float c);
+
 // x[i] <- exp(a), a = scale * x[i] <= 0, to 6e-8 |a| + 3e-7 relative; 0 below e^-88.
 void ExpScaled(float* __restrict x, std::size_t n, float scale);
 

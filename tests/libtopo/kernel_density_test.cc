@@ -1,4 +1,4 @@
-// The sampled sums' draws: spread orders and stratified draws, and the variance they state.
+// The sampled sums' stratified draws, and the variance they state.
 #include "kernel_density.h"
 
 #include <algorithm>
@@ -13,36 +13,9 @@
 
 namespace {
 
-using topo::kernel_density_detail::SpreadOrder;
-using topo::kernel_density_detail::SpreadSumVariance;
 using topo::kernel_density_detail::StratifiedDraw;
 
-// The largest gap between sorted positions of [0, m), around the end.
-size_t LargestGap(std::vector<size_t> at, size_t m) {
-  std::sort(at.begin(), at.end());
-  size_t gap = at.front() + m - at.back();
-  for (size_t k = 1; k < at.size(); ++k) gap = std::max(gap, at[k] - at[k - 1]);
-  return gap;
-}
-
-// The golden-ratio sequence leaves gaps of at most about 2.6 m / count; taking the next free
-// index where a term falls on a taken one moves terms by an index or two.
-TEST(SpreadOrder, EveryRunIsSpreadEvenlyAndTheWholeOrderIsAPermutation) {
-  for (const size_t m : {1000U, 3999U, 4000U}) {
-    for (const double start : {0.0, 0.31, 0.97}) {
-      SpreadOrder order(m, start);
-      for (const size_t count : {16U, 100U, 128U, 256U, 1000U}) {
-        EXPECT_LE(LargestGap(order.Run(0, count), m), 3 * m / count + 2) << m << " " << start << " " << count;
-      }
-      EXPECT_LE(LargestGap(order.Run(128, 384), m), 3 * m / 256 + 2);
-      std::vector<size_t> all = order.Run(0, m);
-      std::sort(all.begin(), all.end());
-      for (size_t k = 0; k < m; ++k) ASSERT_EQ(all[k], k);
-    }
-  }
-}
-
-// Values along the order: scatter at random, or a smooth trend.
+// Values along the recording: scatter at random, or a smooth trend.
 struct Values {
   std::vector<double> scatter, trend;
   double Total(const std::vector<double>& y) const {
@@ -61,39 +34,6 @@ Values SomeValues(size_t total) {
     values.trend.push_back(std::sin(6.0 * std::numbers::pi * x) + 0.5 * x);
   }
   return values;
-}
-
-// Over many draws of n = 200 of N = 4 000 spread from random starts: on values that scatter at
-// random along the order, the stated variance is the draws' mean squared error. On a smooth
-// trend it is less: the gaps' three lengths leave an error that successive differences do not
-// see. This is why the points a density is evaluated at are a StratifiedDraw.
-TEST(SpreadSumVariance, IsTheErrorOfASpreadDrawOfScatterAndUnderstatesItOnATrend) {
-  constexpr size_t kTotal = 4000, kDrawn = 200;
-  constexpr int kDraws = 400;
-  const Values values = SomeValues(kTotal);
-  std::mt19937_64 rng(8);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  for (const bool smooth : {false, true}) {
-    const std::vector<double>& y = smooth ? values.trend : values.scatter;
-    double squared_error = 0.0, stated = 0.0;
-    for (int draw = 0; draw < kDraws; ++draw) {
-      const std::vector<size_t> at = SpreadOrder(kTotal, uniform(rng)).Run(0, kDrawn);
-      std::vector<double> drawn;
-      double sum = 0.0;
-      for (const size_t t : at) {
-        drawn.push_back(y[t]);
-        sum += y[t];
-      }
-      const double error = sum * kTotal / kDrawn - values.Total(y);
-      squared_error += error * error / kDraws;
-      stated += SpreadSumVariance(at, drawn, kTotal) / kDraws;
-    }
-    if (smooth) {
-      EXPECT_LT(stated, squared_error);
-    } else {
-      EXPECT_NEAR(stated / squared_error, 1.0, 0.2);
-    }
-  }
 }
 
 // A stratified draw holds one sample a stratum at every size, nested as it grows by any count,

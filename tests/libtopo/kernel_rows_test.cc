@@ -1,6 +1,7 @@
 // The vectorised kernel loops against the library functions they stand in for.
 #include "kernel_rows.h"
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -55,6 +56,30 @@ TEST(SumLogTurnAngles, MatchesLogOfTheAngleFromTinyToAHalfTurn) {
   // An angle below single precision's range counts at its least normal.
   const double tiny_s = 1e-45, one = 1.0;
   EXPECT_NEAR(topo::SumLogTurnAngles(&tiny_s, &one, 1), std::log(1.17549435e-38), 1.2e-7 * 88.0);
+}
+
+// Lengths that fill the eight lanes, leave a tail, and are all tail, against sums in double.
+TEST(KernelRowMoments, SumsWeightedPlainAndSquaredAtEveryLength) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> uniform(0.0F, 1.0F);
+  for (const size_t n : {0U, 1U, 7U, 8U, 9U, 300U, 1027U}) {
+    std::vector<float> k(n), w(n), b(n, 0.5F);
+    double weighted = 0.0, plain = 0.0, squares = 0.0;
+    for (size_t r = 0; r < n; ++r) {
+      k[r] = uniform(rng);
+      w[r] = 1.0F + std::floor(3.0F * uniform(rng));
+      weighted += static_cast<double>(w[r]) * k[r];
+      plain += k[r];
+      squares += static_cast<double>(k[r]) * k[r];
+    }
+    std::array<float, 3> moments{-1.0F, -1.0F, -1.0F};
+    topo::KernelRowMoments(k.data(), w.data(), n, moments.data());
+    EXPECT_NEAR(moments[0], weighted, 1e-6 * (1.0 + weighted)) << n;
+    EXPECT_NEAR(moments[1], plain, 1e-6 * (1.0 + plain)) << n;
+    EXPECT_NEAR(moments[2], squares, 1e-6 * (1.0 + squares)) << n;
+    topo::AddScaled(b.data(), k.data(), n, 2.0F);
+    for (size_t r = 0; r < n; ++r) ASSERT_FLOAT_EQ(b[r], 0.5F + 2.0F * k[r]);
+  }
 }
 
 TEST(AxisAngleSquared, MatchesTheAngleBetweenAxesIncludingTinyOnes) {
