@@ -214,6 +214,9 @@ class SampledKernels {
     if (drawn.size() == 0) return;
     samples_.RowSquaredDistances(t, drawn, kernel_);
     ExpScaled(kernel_.data(), drawn.size(), scale_);
+    // Room for the references to double at least once without a reallocation (each a malloc,
+    // which over the 2-D MI's cheap kernels showed in the profile).
+    if (rows_[t].capacity() < rows_[t].size() + drawn.size()) rows_[t].reserve(2 * (rows_[t].size() + drawn.size()));
     rows_[t].insert(rows_[t].end(), kernel_.begin(), kernel_.end());
   }
   const Samples& samples_;

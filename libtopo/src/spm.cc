@@ -8,10 +8,15 @@ namespace {
 
 using Complex = std::complex<double>;
 
+// p / q written out: std::complex's division (__divdc3) and log (clog, whose x² + y² - 1 sorts
+// its terms with qsort) guard against infinities no pose has, and took a quarter of the 2-D
+// MI's time.
+Complex Divide(Complex p, Complex q) { return p * std::conj(q) / std::norm(q); }
+
 // (e^z - 1) / z, continuous at z = 0 where it is 1; the series keeps precision for small |z|.
 Complex ExpM1OverZ(Complex z) {
-  if (std::abs(z) < 1e-5) return 1.0 + z / 2.0 + z * z / 6.0;
-  return (std::exp(z) - 1.0) / z;
+  if (std::norm(z) < 1e-10) return 1.0 + z / 2.0 + z * z / 6.0;
+  return Divide(std::exp(z) - 1.0, z);
 }
 
 }  // namespace
@@ -40,7 +45,7 @@ Spm Spm::operator*(const Spm& rhs) const {
 
 Spm Spm::Inverse() const {
   // Linear part (a + ib)^-1; translation -(a + ib)^-1 (e + if).
-  const Complex inv = 1.0 / Complex(a_, b_);
+  const Complex inv = Divide(1.0, Complex(a_, b_));
   const Complex t = -inv * Complex(e_, f_);
   return {inv.real(), inv.imag(), t.real(), t.imag()};
 }
@@ -55,8 +60,13 @@ Spm Exp(const Xi& xi) {
 }
 
 Xi Log(const Spm& m) {
-  const Complex z = std::log(Complex(m.a(), m.b()));  // principal branch: arg in (-pi, pi]
-  const Complex v = Complex(m.e(), m.f()) / ExpM1OverZ(z);
+  // The principal branch, arg in (-pi, pi]; log |a + ib| as log1p(a² + b² - 1), which keeps the
+  // precision of a scale near 1.
+  const double a = m.a(), b = m.b();
+  const Complex z(0.5 * std::log1p((a - 1.0) * (a + 1.0) + b * b), std::atan2(b, a));
+  // (e^z - 1) / z with e^z = a + ib itself, where the series is not needed.
+  const Complex expm1_over_z = std::norm(z) < 1e-10 ? ExpM1OverZ(z) : Divide(Complex(a - 1.0, b), z);
+  const Complex v = Divide(Complex(m.e(), m.f()), expm1_over_z);
   return {v.real(), v.imag(), z.imag(), z.real()};
 }
 
