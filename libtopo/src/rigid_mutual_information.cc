@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <span>
@@ -210,6 +211,7 @@ double EntropyOf(const Motions& motions, const PoseNoise& noise, const RigidMutu
   std::vector<Eigen::Quaterniond> turns;
   std::vector<Eigen::Vector3d> turn_shifts, shifts;
   std::vector<double> half_sines, half_cosines;
+  turns.reserve(n), turn_shifts.reserve(n), half_sines.reserve(n), half_cosines.reserve(n);
   size_t identities = 0;
   for (size_t k = 0; k < n; ++k) {
     Eigen::Quaterniond turn = motions.turns[k];
@@ -307,6 +309,8 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
     // g(t) g(t0)^-1 turns by q(t) q(t0)* and shifts by x(t) - q(t) q(t0)* x(t0).
     const Eigen::Quaterniond first_inverse = g.turns[g.posed[0]].conjugate();
     Motions motions;
+    motions.turns.reserve(g.posed.size());
+    motions.shifts.reserve(g.posed.size());
     for (const size_t t : g.posed) {
       motions.turns.push_back(g.turns[t] * first_inverse);
       motions.shifts.push_back(g.at[t] - motions.turns.back() * g.at[g.posed[0]]);
@@ -317,21 +321,21 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
   Eigen::MatrixXd mi = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
   mi.diagonal().setZero();
   ForEachPairInParallel(n, [&](int i, int j) {
+    const QuaternionTrack &gi = poses[i], &gj = poses[j];
     std::vector<size_t> common;
-    for (size_t t = 0; t < std::min(tracks[i].poses.size(), tracks[j].poses.size()); ++t) {
-      if (tracks[i].poses[t] && tracks[j].poses[t]) common.push_back(t);
-    }
+    std::set_intersection(gi.posed.begin(), gi.posed.end(), gj.posed.begin(), gj.posed.end(), std::back_inserter(common));
     if (common.size() < options.min_common_frames) return;
     // H(xi_j|i) = H(xi_{j|i}) (Eq. 11): j's pose in i's frame, g_i^-1 g_j (turn q_i* q_j, shift
     // q_i* (x_j - x_i)), as a motion since the first common frame (Eq. 16). It serves i given j
     // too: that motion is this one inverted and conjugated by a fixed transform, which leaves
     // angles and every d unchanged.
-    const QuaternionTrack &gi = poses[i], &gj = poses[j];
     auto turn = [&](size_t t) { return gi.turns[t].conjugate() * gj.turns[t]; };
     auto shift = [&](size_t t) { return Eigen::Vector3d(gi.turns[t].conjugate() * (gj.at[t] - gi.at[t])); };
     const Eigen::Quaterniond first_inverse = turn(common[0]).conjugate();
     const Eigen::Vector3d first_shift = shift(common[0]);
     Motions motions;
+    motions.turns.reserve(common.size());
+    motions.shifts.reserve(common.size());
     for (const size_t t : common) {
       motions.turns.push_back(turn(t) * first_inverse);
       motions.shifts.push_back(shift(t) - motions.turns.back() * first_shift);
