@@ -51,7 +51,7 @@ void AddRigidMiOptions(CLI::App* cmd, RigidMiArgs& args) {
   cmd->add_option("--mi", args.method,
                   "How the MI's entropies (3-D, or the paper's 2-D) sum the log density over the "
                   "frames and the kernel over the other frames: sampled (default: the densities "
-                  "at some frames, each over some references, both spread evenly over the "
+                  "at some frames, each over some references, both stratified draws over the "
                   "recording from a fixed seed and scaled to all, as many as --mi-tolerance "
                   "asks; linear in frames) or exact (every frame over "
                   "every other: quadratic in frames, for small data and checks)")
@@ -63,8 +63,8 @@ void AddRigidMiOptions(CLI::App* cmd, RigidMiArgs& args) {
                   "frames over 256 references and met by further draws where needed (kinds of "
                   "motion of at most 1 024 frames are summed exactly); the 3-D MI, a difference "
                   "of three entropies, then has a standard error of at most 1.22 times it, the "
-                  "paper's 2-D MI (four) of at most it. The measure overstates it on smooth "
-                  "motion: there the errors are about half of it")
+                  "paper's 2-D MI (four) of at most it. Each draw stops below its share, so that "
+                  "on smooth motion the errors' rms is about 0.55 of it")
       ->check(CLI::Range(1e-6, 10.0))
       ->capture_default_str();
   cmd->add_option("--mi-references", args.references,

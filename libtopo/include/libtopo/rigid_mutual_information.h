@@ -22,7 +22,7 @@
 // from dot products of the axes' directions w and moments m = p x w (Plücker coordinates): D =
 // |w1.m2 + w2.m1| / |w1 x w2|. Each frame's kernel sum is then one vectorised pass over the
 // other frames (MiMethod::kExact, quadratic in frames), or the passes of some frames over some
-// references, both spread over the recording, as many as the tolerance on the entropy's
+// references, both stratified draws over the recording, as many as the tolerance on the entropy's
 // standard error asks (kSampled; mi_method.h).
 #pragma once
 
