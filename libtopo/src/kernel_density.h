@@ -7,11 +7,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <numeric>
-#include <tuple>
 #include <random>
-#include <utility>
 #include <span>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -20,12 +19,6 @@
 #include "libtopo/mi_method.h"
 
 namespace topo {
-
-inline std::vector<size_t> AllOf(size_t n) {
-  std::vector<size_t> all(n);
-  std::iota(all.begin(), all.end(), size_t{0});
-  return all;
-}
 
 // The rows `indices` of a column-major array, gathered a column at a time (Eigen's indexed view
 // gathers a row at a time across the columns: measured, a third of a sampled MI's time).
@@ -78,12 +71,6 @@ class StratifiedDraw {
   // Stratum h: its first sample and one past its last.
   std::pair<size_t, size_t> Stratum(size_t h) const { return {lo_[h], hi_[h]}; }
   double Size(size_t h) const { return static_cast<double>(hi_[h] - lo_[h]); }
-  // Every stratum's size, in stratum order.
-  std::vector<double> Sizes() const {
-    std::vector<double> sizes;
-    for (size_t h = 0; h < at_.size(); ++h) sizes.push_back(Size(h));
-    return sizes;
-  }
   // Splits `count` strata (all that can split, where fewer can); returns the samples added.
   std::vector<size_t> Grow(size_t count) {
     constexpr double kPhi = 0.6180339887498949;

@@ -296,8 +296,8 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
   const auto n = static_cast<int>(tracks.size());
   std::vector<PoseNoise> noise(n);
   for (int s = 0; s < n; ++s) noise[s] = RigidPoseNoise(tracks[s]);
-  // Every motion below comes from quaternion products: measured, a third of the time
-  // isometry products and rotation matrices took.
+  // Every motion below comes from quaternion products: isometry products, rotation matrices and
+  // an atan2 a frame took about a third of a sampled MI's time (measured at tolerance 0.2).
   std::vector<QuaternionTrack> poses;
   for (const auto& track : tracks) poses.emplace_back(track);
   // H(xi_j): each segment's own motion since its first posed frame, in the world (Eq. 15).

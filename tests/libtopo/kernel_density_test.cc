@@ -4,8 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 #include <limits>
+#include <numbers>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -64,7 +65,9 @@ TEST(StratifiedDraw, HoldsOneSampleAStratumAsItGrows) {
         for (const size_t t : before) EXPECT_TRUE(std::binary_search(kept.begin(), kept.end(), t));
         before = at;
       }
-      EXPECT_EQ(draw.at(), topo::AllOf(m));
+      std::vector<size_t> every(m);
+      std::iota(every.begin(), every.end(), size_t{0});
+      EXPECT_EQ(draw.at(), every);
     }
   }
 }
