@@ -174,22 +174,19 @@ class SampledKernels {
  public:
   SampledKernels(const Samples& samples, float scale) : samples_(samples), scale_(scale), rows_(samples.size()),
                                                         column_of_(samples.size(), kNotDrawn) {}
-  // Adds the kernel of `points` over every reference so far (new points), or of every point so
-  // far over `references` (new references).
+  // Adds the kernel of new `points` over every reference so far, or of the drawn `points` over
+  // new `references`.
   void AddPoints(const std::vector<size_t>& points) {
     const Samples drawn = samples_.Subset(columns_);
-    for (const size_t t : points) {
-      points_.push_back(t);
-      Append(t, drawn);
-    }
+    for (const size_t t : points) Append(t, drawn);
   }
-  void AddReferences(const std::vector<size_t>& references) {
+  void AddReferences(const std::vector<size_t>& references, const std::vector<size_t>& points) {
     for (const size_t s : references) {
       column_of_[s] = columns_.size();
       columns_.push_back(s);
     }
     const Samples drawn = samples_.Subset(references);
-    for (const size_t t : points_) Append(t, drawn);
+    for (const size_t t : points) Append(t, drawn);
   }
   // Each reference's column; kNotDrawn for other samples.
   size_t ColumnOf(size_t s) const { return column_of_[s]; }
@@ -209,7 +206,7 @@ class SampledKernels {
   const Samples& samples_;
   float scale_;
   std::vector<std::vector<float>> rows_;
-  std::vector<size_t> columns_, column_of_, points_;
+  std::vector<size_t> columns_, column_of_;
   Eigen::ArrayXf kernel_;
 };
 
@@ -294,7 +291,7 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
   StratifiedDraw points(m, sampled.first_points, rng());
   StratifiedDraw references(m, std::min(sampled.first, most), rng());
   SampledKernels<Samples> kernels(samples, scale);
-  kernels.AddReferences(references.at());
+  kernels.AddReferences(references.at(), {});
   kernels.AddPoints(points.at());
   const double nd = static_cast<double>(n), md = static_cast<double>(m);
   const double allowed = 0.5 * sampled.tolerance * sampled.tolerance * md * nd;  // of the sum, each way
@@ -334,7 +331,7 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
     if (more_points) kernels.AddPoints(points.Grow(grown(point_variance, points.at().size())));
     if (more_references) {
       const size_t r = references.at().size();
-      kernels.AddReferences(references.Grow(std::min(grown(reference_variance, r), most - r)));
+      kernels.AddReferences(references.Grow(std::min(grown(reference_variance, r), most - r)), points.at());
     }
   }
 }
