@@ -167,46 +167,63 @@ std::vector<double> ExactOthersSums(const Samples& samples, float scale) {
 // A sample that is no drawn reference.
 inline constexpr size_t kNotDrawn = std::numeric_limits<size_t>::max();
 
-// kSampled's state: the kernel of every drawn point over every drawn reference (`rows`, one a
-// point, its columns the references in the order they were drawn).
+// kSampled's state: the kernel of every drawn point over every drawn reference, one row a point
+// (its columns the references in the order they were drawn), the rows in one buffer with room
+// for `room` columns each. A row a vector of its own was a malloc and fresh pages each time the
+// references grew: measured, a quarter of the 2-D MI's time.
 template <typename Samples>
 class SampledKernels {
  public:
-  SampledKernels(const Samples& samples, float scale) : samples_(samples), scale_(scale), rows_(samples.size()),
-                                                        column_of_(samples.size(), kNotDrawn) {}
+  SampledKernels(const Samples& samples, float scale, size_t room)
+      : samples_(samples), scale_(scale), room_(std::max<size_t>(room, 1)), row_of_(samples.size(), kNotDrawn),
+        column_of_(samples.size(), kNotDrawn) {}
   // Adds the kernel of new `points` over every reference so far, or of the drawn `points` over
   // new `references`.
   void AddPoints(const std::vector<size_t>& points) {
+    kernels_.resize((rows_ + points.size()) * room_);
     const Samples drawn = samples_.Subset(columns_);
-    for (const size_t t : points) Append(t, drawn);
+    for (const size_t t : points) {
+      row_of_[t] = rows_++;
+      Fill(t, drawn, 0);
+    }
   }
   void AddReferences(const std::vector<size_t>& references, const std::vector<size_t>& points) {
+    const size_t before = columns_.size();
     for (const size_t s : references) {
       column_of_[s] = columns_.size();
       columns_.push_back(s);
     }
+    if (columns_.size() > room_) Widen(std::max(2 * room_, columns_.size()));
     const Samples drawn = samples_.Subset(references);
-    for (const size_t t : points) Append(t, drawn);
+    for (const size_t t : points) Fill(t, drawn, before);
   }
   // Each reference's column; kNotDrawn for other samples.
   size_t ColumnOf(size_t s) const { return column_of_[s]; }
-  std::span<const float> Row(size_t t) const { return rows_[t]; }
+  std::span<const float> Row(size_t t) const { return {kernels_.data() + row_of_[t] * room_, columns_.size()}; }
   size_t Columns() const { return columns_.size(); }
 
  private:
-  void Append(size_t t, const Samples& drawn) {
+  // Point t's kernel over `drawn`, into its row from column `from`.
+  void Fill(size_t t, const Samples& drawn, size_t from) {
     if (drawn.size() == 0) return;
     samples_.RowSquaredDistances(t, drawn, kernel_);
     ExpScaled(kernel_.data(), drawn.size(), scale_);
-    // Room for the references to double at least once without a reallocation (each a malloc,
-    // which over the 2-D MI's cheap kernels showed in the profile).
-    if (rows_[t].capacity() < rows_[t].size() + drawn.size()) rows_[t].reserve(2 * (rows_[t].size() + drawn.size()));
-    rows_[t].insert(rows_[t].end(), kernel_.begin(), kernel_.end());
+    std::copy(kernel_.begin(), kernel_.end(), kernels_.begin() + static_cast<std::ptrdiff_t>(row_of_[t] * room_ + from));
+  }
+  void Widen(size_t room) {
+    std::vector<float> wider(rows_ * room);
+    for (size_t r = 0; r < rows_; ++r) {
+      const auto from = kernels_.begin() + static_cast<std::ptrdiff_t>(r * room_);
+      std::copy(from, from + static_cast<std::ptrdiff_t>(room_), wider.begin() + static_cast<std::ptrdiff_t>(r * room));
+    }
+    kernels_ = std::move(wider);
+    room_ = room;
   }
   const Samples& samples_;
   float scale_;
-  std::vector<std::vector<float>> rows_;
-  std::vector<size_t> columns_, column_of_;
+  size_t room_, rows_ = 0;
+  std::vector<float> kernels_;
+  std::vector<size_t> row_of_, columns_, column_of_;
   Eigen::ArrayXf kernel_;
 };
 
@@ -290,7 +307,7 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
   const size_t most = std::min(m, sampled.most);
   StratifiedDraw points(m, sampled.first_points, rng());
   StratifiedDraw references(m, std::min(sampled.first, most), rng());
-  SampledKernels<Samples> kernels(samples, scale);
+  SampledKernels<Samples> kernels(samples, scale, 2 * references.at().size());
   kernels.AddReferences(references.at(), {});
   kernels.AddPoints(points.at());
   const double nd = static_cast<double>(n), md = static_cast<double>(m);
