@@ -13,10 +13,9 @@
 namespace topo {
 namespace {
 
-// The q quantile of `values`, interpolated between the two nearest order statistics (as from
-// the sorted values, by selection: linear, not n log n). Reorders `values`.
-double Quantile(std::vector<double>& values, double q) {
-  const double pos = q * static_cast<double>(values.size() - 1);
+// The value at fractional position `pos` of the sorted `values`, interpolated between the two
+// nearest order statistics, found by selection (linear, not n log n). Reorders `values`.
+double ValueAtSortedPosition(std::span<double> values, double pos) {
   const auto lo = static_cast<size_t>(std::floor(pos));
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(lo), values.end());
   const double below = values[lo];
@@ -24,6 +23,17 @@ double Quantile(std::vector<double>& values, double q) {
                            ? *std::min_element(values.begin() + static_cast<std::ptrdiff_t>(lo) + 1, values.end())
                            : below;
   return below + (pos - static_cast<double>(lo)) * (above - below);
+}
+
+// The interquartile range of `values`; reorders them. Selecting the upper quartile's order
+// statistic leaves every value below it before it, and from 3 values on the lower quartile's two
+// order statistics are among those and it: the second selection searches that part alone (the
+// same values in about two thirds of the time).
+double InterquartileRange(std::vector<double>& values) {
+  const double last = static_cast<double>(values.size() - 1);
+  const double upper = ValueAtSortedPosition(values, 0.75 * last);
+  const size_t searched = values.size() >= 3 ? static_cast<size_t>(std::floor(0.75 * last)) + 1 : values.size();
+  return upper - ValueAtSortedPosition({values.data(), searched}, 0.25 * last);
 }
 
 // K_R's samples: the centres (u_x, u_y) divided by the per-axis bandwidths, so that the product
@@ -119,7 +129,7 @@ double SilvermanBandwidth(std::span<const double> values, int dims) {
   for (const double v : values) var += (v - mean) * (v - mean);
   const double sd = std::sqrt(var / (n - 1.0));
   std::vector<double> copy(values.begin(), values.end());
-  const double iqr = Quantile(copy, 0.75) - Quantile(copy, 0.25);
+  const double iqr = InterquartileRange(copy);
   const double sigma = iqr > 0.0 ? std::min(sd, iqr / 1.349) : sd;
   const double d = dims;
   return std::pow(4.0 / (n * (d + 2.0)), 1.0 / (d + 4.0)) * sigma;

@@ -131,6 +131,38 @@ TEST(MotionEntropy, SilvermanBandwidthFollowsTheRule) {
   EXPECT_NEAR(SilvermanBandwidth(values, 2), before, 0.02);
 }
 
+// The rule's robust scale from a sorted copy, as the quartiles are defined (interpolated between
+// the nearest order statistics), against the selections SilvermanBandwidth makes, at every size
+// from 2 up, ties included.
+TEST(MotionEntropy, SilvermanBandwidthsQuartilesAreThoseOfTheSortedValues) {
+  std::mt19937_64 rng(11);
+  std::cauchy_distribution<double> heavy(0.0, 1.0);
+  int scale_from_quartiles = 0;
+  for (size_t n = 2; n <= 60; ++n) {
+    std::vector<double> values(n);
+    for (double& v : values) v = n % 7 == 0 ? std::round(heavy(rng)) : heavy(rng);
+    std::vector<double> sorted = values;
+    std::sort(sorted.begin(), sorted.end());
+    const auto quantile = [&](double q) {
+      const double pos = q * static_cast<double>(n - 1);
+      const auto lo = static_cast<size_t>(std::floor(pos));
+      const double above = lo + 1 < n ? sorted[lo + 1] : sorted[lo];
+      return sorted[lo] + (pos - static_cast<double>(lo)) * (above - sorted[lo]);
+    };
+    double mean = 0.0, var = 0.0;
+    for (const double v : values) mean += v / static_cast<double>(n);
+    for (const double v : values) var += (v - mean) * (v - mean);
+    const double sd = std::sqrt(var / static_cast<double>(n - 1));
+    const double iqr = quantile(0.75) - quantile(0.25);
+    if (iqr > 0.0 && iqr / 1.349 < sd) ++scale_from_quartiles;
+    const double sigma = iqr > 0.0 ? std::min(sd, iqr / 1.349) : sd;
+    EXPECT_DOUBLE_EQ(SilvermanBandwidth(values, 2), std::pow(4.0 / (4.0 * static_cast<double>(n)), 1.0 / 6.0) * sigma)
+        << n << " values";
+  }
+  // Heavy tails: the quartiles, not the standard deviation, set nearly every one.
+  EXPECT_GE(scale_from_quartiles, 50);
+}
+
 TEST(MotionEntropy, ExactJointIsFiniteAndVeryLow) {
   std::vector<ScaledTwist> taus(100, Rotation(0.4, {3.0, 4.0}));
   const double h = ScaledTwistEntropy(taus);
