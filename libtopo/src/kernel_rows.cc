@@ -82,7 +82,7 @@ inline float LogOfNormal(float x) {
 
 }  // namespace
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 double SumLogTurnAngles(const double* s, const double* c, std::size_t n) {
   constexpr float kHalfPi = 1.57079632679F;
   // A block's logs in one vectorised pass, then summed in double (a floating-point sum is kept
@@ -106,13 +106,13 @@ double SumLogTurnAngles(const double* s, const double* c, std::size_t n) {
   return sum;
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void AxisLineSquaredDistances(const double* const* columns, const double* features, std::size_t n,
                               double parallel_sin2, float* __restrict out) {
   for (std::size_t r = 0; r < n; ++r) out[r] = AxisLineSquaredDistance(features, columns, r, parallel_sin2);
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void AxisLinePairSquaredDistances(const double* const* columns, const std::size_t* a, const std::size_t* b, std::size_t n,
                                   double parallel_sin2, float* __restrict out) {
   std::array<const double*, kAxisLineFeatures> at;
@@ -126,21 +126,21 @@ void AxisLinePairSquaredDistances(const double* const* columns, const std::size_
   }
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void AxisAngleSquared(const float* const* columns, const float* u, std::size_t n, float* __restrict out) {
   for (std::size_t r = 0; r < n; ++r) {
     out[r] = AxisAngleSquaredOf(u[0], u[1], u[2], columns[0][r], columns[1][r], columns[2][r]);
   }
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void AxisAnglePairSquared(const float* const* columns, const std::size_t* a, const std::size_t* b, std::size_t n,
                           float* __restrict out) {
   const float *x = columns[0], *y = columns[1], *z = columns[2];
   for (std::size_t r = 0; r < n; ++r) out[r] = AxisAngleSquaredOf(x[a[r]], y[a[r]], z[a[r]], x[b[r]], y[b[r]], z[b[r]]);
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void PlaneSquaredDistances(const double* x, const double* y, double x0, double y0, std::size_t n,
                            float* __restrict out) {
   for (std::size_t r = 0; r < n; ++r) {
@@ -149,7 +149,7 @@ void PlaneSquaredDistances(const double* x, const double* y, double x0, double y
   }
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void WrappedAngleSquared(const double* a, double a0, std::size_t n, float* __restrict out) {
   constexpr double kTurn = 2.0 * std::numbers::pi, kPerTurn = 1.0 / kTurn;
   for (std::size_t r = 0; r < n; ++r) {
@@ -159,7 +159,7 @@ void WrappedAngleSquared(const double* a, double a0, std::size_t n, float* __res
   }
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void KernelRowMoments(const float* k, const float* w, std::size_t n, float* moments) {
   // Eight lanes as a GCC vector (GCC does not vectorise lane arrays in a loop by itself here).
   using Lanes = float __attribute__((vector_size(32)));
@@ -187,12 +187,12 @@ void KernelRowMoments(const float* k, const float* w, std::size_t n, float* mome
   }
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void AddScaled(float* __restrict b, const float* k, std::size_t n, float c) {
   for (std::size_t r = 0; r < n; ++r) b[r] += c * k[r];
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void ExpScaled(float* __restrict x, std::size_t n, float scale) {
   // e^a = 2^y, y = a log2(e) = k + g with k = round(y), |g| <= 1/2; 2^g = e^(g ln 2) by its Taylor
   // series to degree 6 (remainder below 1.3e-7), 2^k by building the float's exponent bits.

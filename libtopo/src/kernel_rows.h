@@ -1,7 +1,10 @@
 // The MI estimators' innermost loops: one sample against a row of others. They are plain loops so that
-// the compiler vectorises them, built for x86-64-v3 (AVX2, FMA) beside the baseline and picked at
-// run time (GCC target_clones). Eigen's float exp is scalar without SSE4.1 and glibc's expf is
-// scalar: measured, 2.9 ns an element against 0.4 here; glibc's acos is scalar too.
+// the compiler vectorises them, built for x86-64-v4 (AVX-512) and x86-64-v3 (AVX2, FMA) beside the
+// baseline and picked at run time (GCC target_clones; the results are the same bits on each, as
+// measured on the MI matrices of `synth random` and `synth humanoid`). AVX-512 over AVX2 took the
+// 3-D MI from 44 to 35 ms (sampled) and 1.40 to 0.89 s (exact) on the AMD EPYC (Zen 5) these
+// figures come from. Eigen's float exp is scalar without SSE4.1 and glibc's expf is scalar:
+// measured, 2.9 ns an element against 0.4 here; glibc's acos is scalar too.
 #pragma once
 
 #include <cstddef>
