@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <random>
 #include <span>
 #include <tuple>
@@ -153,9 +154,9 @@ template <typename Samples>
 std::vector<double> ExactOthersSums(const Samples& samples, float scale) {
   const size_t m = samples.size();
   std::vector<double> sums(m);
-  Eigen::ArrayXf kernel;
+  Eigen::ArrayXf kernel(static_cast<Eigen::Index>(m));
   for (size_t t = 0; t < m; ++t) {
-    samples.RowSquaredDistances(t, samples, kernel);
+    samples.RowSquaredDistances(t, samples, kernel.data());
     // A term that underflows (below e^-88) is far below the 1 / n bound.
     ExpScaled(kernel.data(), m, scale);
     kernel(static_cast<Eigen::Index>(t)) = 0.0F;
@@ -169,8 +170,9 @@ inline constexpr size_t kNotDrawn = std::numeric_limits<size_t>::max();
 
 // kSampled's state: the kernel of every drawn point over every drawn reference, one row a point
 // (its columns the references in the order they were drawn), the rows in one buffer with room
-// for `room` columns each. A row a vector of its own was a malloc and fresh pages each time the
-// references grew: measured, a quarter of the 2-D MI's time.
+// for `room` columns each, written in place and never cleared first. A row a vector of its own
+// was a malloc and fresh pages each time the references grew (measured, a quarter of the 2-D
+// MI's time), and a zeroed buffer with each row copied in, a tenth of the 3-D MI's.
 template <typename Samples>
 class SampledKernels {
  public:
@@ -180,7 +182,7 @@ class SampledKernels {
   // Adds the kernel of new `points` over every reference so far, or of the drawn `points` over
   // new `references`.
   void AddPoints(const std::vector<size_t>& points) {
-    kernels_.resize((rows_ + points.size()) * room_);
+    Reshape(rows_ + points.size(), room_);
     const Samples drawn = samples_.Subset(columns_);
     for (const size_t t : points) {
       row_of_[t] = rows_++;
@@ -189,42 +191,41 @@ class SampledKernels {
   }
   void AddReferences(const std::vector<size_t>& references, const std::vector<size_t>& points) {
     const size_t before = columns_.size();
+    if (before + references.size() > room_) Reshape(rows_, std::max(2 * room_, before + references.size()));
     for (const size_t s : references) {
       column_of_[s] = columns_.size();
       columns_.push_back(s);
     }
-    if (columns_.size() > room_) Widen(std::max(2 * room_, columns_.size()));
     const Samples drawn = samples_.Subset(references);
     for (const size_t t : points) Fill(t, drawn, before);
   }
   // Each reference's column; kNotDrawn for other samples.
   size_t ColumnOf(size_t s) const { return column_of_[s]; }
-  std::span<const float> Row(size_t t) const { return {kernels_.data() + row_of_[t] * room_, columns_.size()}; }
+  std::span<const float> Row(size_t t) const { return {kernels_.get() + row_of_[t] * room_, columns_.size()}; }
   size_t Columns() const { return columns_.size(); }
 
  private:
   // Point t's kernel over `drawn`, into its row from column `from`.
   void Fill(size_t t, const Samples& drawn, size_t from) {
-    if (drawn.size() == 0) return;
-    samples_.RowSquaredDistances(t, drawn, kernel_);
-    ExpScaled(kernel_.data(), drawn.size(), scale_);
-    std::copy(kernel_.begin(), kernel_.end(), kernels_.begin() + static_cast<std::ptrdiff_t>(row_of_[t] * room_ + from));
+    float* row = kernels_.get() + row_of_[t] * room_ + from;
+    samples_.RowSquaredDistances(t, drawn, row);
+    ExpScaled(row, drawn.size(), scale_);
   }
-  void Widen(size_t room) {
-    std::vector<float> wider(rows_ * room);
-    for (size_t r = 0; r < rows_; ++r) {
-      const auto from = kernels_.begin() + static_cast<std::ptrdiff_t>(r * room_);
-      std::copy(from, from + static_cast<std::ptrdiff_t>(room_), wider.begin() + static_cast<std::ptrdiff_t>(r * room));
-    }
+  // Room for `rows` rows of `room` columns, the rows so far and their columns so far kept: a new
+  // buffer where they do not fit, with room to double.
+  void Reshape(size_t rows, size_t room) {
+    if (room == room_ && rows <= row_capacity_) return;
+    const size_t capacity = std::max(rows, 2 * row_capacity_);
+    auto wider = std::make_unique_for_overwrite<float[]>(capacity * room);
+    for (size_t r = 0; r < rows_; ++r) std::copy_n(kernels_.get() + r * room_, columns_.size(), wider.get() + r * room);
     kernels_ = std::move(wider);
-    room_ = room;
+    row_capacity_ = capacity, room_ = room;
   }
   const Samples& samples_;
   float scale_;
-  size_t room_, rows_ = 0;
-  std::vector<float> kernels_;
+  size_t room_, rows_ = 0, row_capacity_ = 0;
+  std::unique_ptr<float[]> kernels_;
   std::vector<size_t> row_of_, columns_, column_of_;
-  Eigen::ArrayXf kernel_;
 };
 
 // One drawn point's log density from its row, the references standing for strata of

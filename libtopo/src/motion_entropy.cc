@@ -45,10 +45,9 @@ class ScaledCentres {
   }
   size_t size() const { return static_cast<size_t>(xy_.rows()); }
   ScaledCentres Subset(const std::vector<size_t>& indices) const { return ScaledCentres(RowsOf(xy_, indices)); }
-  void RowSquaredDistances(size_t k, const ScaledCentres& o, Eigen::ArrayXf& d2) const {
-    d2.resize(o.xy_.rows());
+  void RowSquaredDistances(size_t k, const ScaledCentres& o, float* d2) const {
     const auto row = static_cast<Eigen::Index>(k);
-    PlaneSquaredDistances(o.xy_.col(0).data(), o.xy_.col(1).data(), xy_(row, 0), xy_(row, 1), o.size(), d2.data());
+    PlaneSquaredDistances(o.xy_.col(0).data(), o.xy_.col(1).data(), xy_(row, 0), xy_(row, 1), o.size(), d2);
   }
 
  private:
@@ -64,9 +63,8 @@ class DoubledAngles {
       : a_(Eigen::Map<const Eigen::ArrayXd>(angles.data(), static_cast<Eigen::Index>(angles.size()))) {}
   size_t size() const { return static_cast<size_t>(a_.size()); }
   DoubledAngles Subset(const std::vector<size_t>& indices) const { return DoubledAngles(RowsOf(a_, indices)); }
-  void RowSquaredDistances(size_t k, const DoubledAngles& o, Eigen::ArrayXf& d2) const {
-    d2.resize(o.a_.size());
-    WrappedAngleSquared(o.a_.data(), a_(static_cast<Eigen::Index>(k)), o.size(), d2.data());
+  void RowSquaredDistances(size_t k, const DoubledAngles& o, float* d2) const {
+    WrappedAngleSquared(o.a_.data(), a_(static_cast<Eigen::Index>(k)), o.size(), d2);
   }
 
  private:

@@ -51,8 +51,8 @@ Eigen::Quaterniond TurnOf(const Eigen::Matrix3d& rotation) {
 
 // A kind of motion's samples as the kernel sees them, one feature a column so that the squared
 // distances d² of one sample from a set of others are one vectorised pass over those columns.
-// Each kind provides Subset(indices) and RowSquaredDistances(k, others, d2), d² in single
-// precision: the kernel exp(-d² / 2h²) needs d² to a relative 1e-7, not to an absolute one.
+// Each kind provides Subset(indices) and RowSquaredDistances(k, others, d2), d² into others.size()
+// floats, in single precision: the kernel exp(-d² / 2h²) needs d² to a relative 1e-7, not to an absolute one.
 
 // Rotations: each axis as a line (unit direction w, the axis point p nearest the origin, moment
 // m = p x w) and its slide term (slide / s)², s = 2 sin(theta / 2).
@@ -93,15 +93,14 @@ class AxisLines {
   }
   size_t size() const { return static_cast<size_t>(f_.rows()); }
   AxisLines Subset(const std::vector<size_t>& indices) const { return AxisLines(RowsOf(f_, indices)); }
-  void RowSquaredDistances(size_t k, const AxisLines& o, Eigen::ArrayXf& d2) const {
+  void RowSquaredDistances(size_t k, const AxisLines& o, float* d2) const {
     std::array<double, kAxisLineFeatures> row;
     std::array<const double*, kAxisLineFeatures> columns;
     for (int c = 0; c < kAxisLineFeatures; ++c) {
       row[c] = f_(static_cast<Eigen::Index>(k), c);
       columns[c] = o.f_.col(c).data();
     }
-    d2.resize(o.f_.rows());
-    AxisLineSquaredDistances(columns.data(), row.data(), o.size(), kParallelSin2, d2.data());
+    AxisLineSquaredDistances(columns.data(), row.data(), o.size(), kParallelSin2, d2);
   }
   // d² of line a[r] from line b[r], for every r.
   void PairSquaredDistances(const std::vector<size_t>& a, const std::vector<size_t>& b, Eigen::ArrayXf& d2) const {
@@ -132,12 +131,11 @@ class ShiftAxes {
   }
   size_t size() const { return static_cast<size_t>(u_.rows()); }
   ShiftAxes Subset(const std::vector<size_t>& indices) const { return ShiftAxes(RowsOf(u_, indices)); }
-  void RowSquaredDistances(size_t k, const ShiftAxes& o, Eigen::ArrayXf& d2) const {
+  void RowSquaredDistances(size_t k, const ShiftAxes& o, float* d2) const {
     const std::array<float, 3> u{u_(static_cast<Eigen::Index>(k), 0), u_(static_cast<Eigen::Index>(k), 1),
                                  u_(static_cast<Eigen::Index>(k), 2)};
     const std::array<const float*, 3> columns{o.u_.col(0).data(), o.u_.col(1).data(), o.u_.col(2).data()};
-    d2.resize(o.u_.rows());
-    AxisAngleSquared(columns.data(), u.data(), o.size(), d2.data());
+    AxisAngleSquared(columns.data(), u.data(), o.size(), d2);
   }
   void PairSquaredDistances(const std::vector<size_t>& a, const std::vector<size_t>& b, Eigen::ArrayXf& d2) const {
     const std::array<const float*, 3> columns{u_.col(0).data(), u_.col(1).data(), u_.col(2).data()};
@@ -167,7 +165,8 @@ double Bandwidth(const Samples& samples, int dims, double floor) {
   if (m <= kAllPairsUpTo) {
     pairs.reserve(m * (m - 1) / 2);
     for (size_t t = 0; t + 1 < m; ++t) {
-      samples.RowSquaredDistances(t, samples, d2);
+      d2.resize(static_cast<Eigen::Index>(m));
+      samples.RowSquaredDistances(t, samples, d2.data());
       pairs.insert(pairs.end(), d2.begin() + static_cast<Eigen::Index>(t) + 1, d2.end());
     }
     median = Median(pairs);
@@ -276,9 +275,9 @@ PoseNoise RigidPoseNoise(const RigidTrack& track) {
 
 double SharedCentreDistanceSq(const Eigen::Isometry3d& g1, const Eigen::Isometry3d& g2) {
   const AxisLines lines({TurnOf(g1.linear()), TurnOf(g2.linear())}, {g1.translation(), g2.translation()});
-  Eigen::ArrayXf d2;
-  lines.RowSquaredDistances(0, lines, d2);
-  return d2(1);
+  std::array<float, 2> d2;
+  lines.RowSquaredDistances(0, lines, d2.data());
+  return d2[1];
 }
 
 double RigidMotionEntropy(const std::vector<Eigen::Isometry3d>& motions, const PoseNoise& noise,
