@@ -201,6 +201,9 @@ class SampledKernels {
   }
   // Each reference's column; kNotDrawn for other samples.
   size_t ColumnOf(size_t s) const { return column_of_[s]; }
+  // Each drawn point's row, numbered in the order they were drawn.
+  size_t RowOf(size_t t) const { return row_of_[t]; }
+  size_t Rows() const { return rows_; }
   std::span<const float> Row(size_t t) const { return {kernels_.get() + row_of_[t] * room_, columns_.size()}; }
   size_t Columns() const { return columns_.size(); }
 
@@ -313,11 +316,20 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
   kernels.AddPoints(points.at());
   const double nd = static_cast<double>(n), md = static_cast<double>(m);
   const double allowed = 0.5 * sampled.tolerance * sampled.tolerance * md * nd;  // of the sum, each way
+  // Each drawn point's density by its row, known for the rows before `known_rows` until the
+  // references change: a round that adds points alone reuses the others'.
+  std::vector<PointDensity> density_of_row;
+  size_t known_rows = 0;
+  Eigen::ArrayXf column_sizes;
   while (true) {
-    Eigen::ArrayXf column_sizes(static_cast<Eigen::Index>(kernels.Columns()));
-    for (size_t h = 0; h < references.at().size(); ++h) {
-      column_sizes(static_cast<Eigen::Index>(kernels.ColumnOf(references.at()[h]))) = static_cast<float>(references.Size(h));
+    if (static_cast<size_t>(column_sizes.size()) != kernels.Columns()) {
+      column_sizes.resize(static_cast<Eigen::Index>(kernels.Columns()));
+      for (size_t h = 0; h < references.at().size(); ++h) {
+        column_sizes(static_cast<Eigen::Index>(kernels.ColumnOf(references.at()[h]))) = static_cast<float>(references.Size(h));
+      }
+      known_rows = 0;
     }
+    density_of_row.resize(kernels.Rows());
     std::vector<double> logs;
     Eigen::ArrayXf b = Eigen::ArrayXf::Zero(column_sizes.size());
     double sum = 0.0;
@@ -325,7 +337,10 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
       const size_t t = points.at()[h];
       const std::span<const float> row = kernels.Row(t);
       const size_t own = kernels.ColumnOf(t);
-      const PointDensity density = StratifiedLogDensity(row, column_sizes, md, own, m, n, options.leave_one_out);
+      PointDensity& density = density_of_row[kernels.RowOf(t)];
+      if (kernels.RowOf(t) >= known_rows) {
+        density = StratifiedLogDensity(row, column_sizes, md, own, m, n, options.leave_one_out);
+      }
       logs.push_back(log_self + density.log_density);
       sum += points.Size(h) * logs.back();
       const auto coefficient = static_cast<float>(points.Size(h) * density.d_log);
@@ -333,6 +348,7 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
       AddScaled(b.data(), row.data(), row.size(), coefficient);
       if (own != kNotDrawn) b(static_cast<Eigen::Index>(own)) -= coefficient * row[own];
     }
+    known_rows = kernels.Rows();
     std::vector<double> b_by_stratum;
     for (const size_t s : references.at()) b_by_stratum.push_back(b(static_cast<Eigen::Index>(kernels.ColumnOf(s))));
     const double point_variance = points.SumVariance(logs);
