@@ -5,6 +5,7 @@ add_library(libtopo
   src/kernel_rows.cc
   src/edge_alternatives.cc
   src/known_motion.cc
+  src/motion_arrays.cc
   src/mutual_information.cc
   src/recovered_skeleton.cc
   src/relative_motion.cc
@@ -20,8 +21,10 @@ add_library(libtopo
   src/topology.cc
 )
 set_target_properties(libtopo PROPERTIES OUTPUT_NAME topo)
-# The kernel loops vectorise only when their selects need not keep floating-point traps.
-set_source_files_properties(src/kernel_rows.cc PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+# The kernel loops vectorise only when their selects need not keep floating-point traps and their
+# square roots need not set errno (nothing here reads it).
+set_source_files_properties(src/kernel_rows.cc src/motion_arrays.cc PROPERTIES COMPILE_OPTIONS
+                            "-fno-trapping-math;-fno-math-errno")
 target_include_directories(libtopo PUBLIC include)
 target_link_libraries(libtopo
   PUBLIC Eigen3::Eigen

@@ -8,8 +8,9 @@
 #include <cstring>
 #include <limits>
 
-// Built with -fno-trapping-math (CMakeLists.txt): without it GCC keeps the selects below as
-// branches and vectorises neither loop.
+// Built with -fno-trapping-math and -fno-math-errno (CMakeLists.txt): without the first GCC
+// keeps the selects below as branches, without the second it keeps each square root a call that
+// may set errno, and vectorises neither loop.
 
 namespace topo {
 

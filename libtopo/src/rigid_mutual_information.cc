@@ -13,6 +13,7 @@
 
 #include "kernel_density.h"
 #include "kernel_rows.h"
+#include "motion_arrays.h"
 #include "pairwise.h"
 
 namespace topo {
@@ -42,13 +43,6 @@ class SplitMix64 {
   std::uint64_t state_;
 };
 
-// A rotation as its unit quaternion with w >= 0: a turn of at most pi.
-Eigen::Quaterniond TurnOf(const Eigen::Matrix3d& rotation) {
-  Eigen::Quaterniond q(rotation);
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-  return q;
-}
-
 // A kind of motion's samples as the kernel sees them, one feature a column so that the squared
 // distances d² of one sample from a set of others are one vectorised pass over those columns.
 // Each kind provides Subset(indices) and RowSquaredDistances(k, others, d2), d² into others.size()
@@ -58,38 +52,23 @@ Eigen::Quaterniond TurnOf(const Eigen::Matrix3d& rotation) {
 // m = p x w) and its slide term (slide / s)², s = 2 sin(theta / 2).
 class AxisLines {
  public:
-  // Motions x -> R x + t, each given as R's unit quaternion (w >= 0, so that the turn is at most
-  // pi; not the identity) and t. With s = |vec| = sin(theta / 2) and w = cos(theta / 2), the
-  // axis, its point and its slide term need no trigonometry.
-  AxisLines(const std::vector<Eigen::Quaterniond>& turns, const std::vector<Eigen::Vector3d>& shifts)
-      : f_(turns.size(), kAxisLineFeatures) {
+  // Turns that are not the identity (w >= 0, so that each is at most pi) and their half sines
+  // |vec| = sin(theta / 2): with w = cos(theta / 2), the axis, its point and its slide term need
+  // no trigonometry.
+  AxisLines(const MotionArrays& turns, const std::vector<double>& half_sines) : f_(turns.size(), kAxisLineFeatures) {
+    const size_t n = turns.size();
     // Lines are compared wherever the origin is: put it at the axes' mean nearest point, so that
     // moments and |p|² are no larger than the axes' spread and lose the least to rounding. The
     // nearest points wait in p's columns.
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (Eigen::Index k = 0; k < f_.rows(); ++k) {
-      const auto& turn = turns[static_cast<size_t>(k)];
-      const auto& t = shifts[static_cast<size_t>(k)];
-      const double half_sine = turn.vec().norm();
-      const Eigen::Vector3d w = turn.vec() / half_sine;
-      const Eigen::Vector3d nearest = NearestAxisPoint(w, turn.w() / half_sine, t);
-      const double slide_term = w.dot(t) / (2.0 * half_sine);
-      f_(k, 0) = w.x(), f_(k, 1) = w.y(), f_(k, 2) = w.z();
-      f_(k, 6) = nearest.x(), f_(k, 7) = nearest.y(), f_(k, 8) = nearest.z();
-      f_(k, 10) = slide_term * slide_term;
-      centre += nearest;
+    NearestAxisPoints(turns, half_sines.data(), f_.col(6).data(), f_.col(7).data(), f_.col(8).data());
+    std::array<double, 3> centre{0.0, 0.0, 0.0};
+    for (int c = 0; c < 3; ++c) {
+      for (size_t k = 0; k < n; ++k) centre[c] += f_(static_cast<Eigen::Index>(k), 6 + c);
+      centre[c] /= static_cast<double>(std::max<size_t>(n, 1));
     }
-    centre /= static_cast<double>(std::max<Eigen::Index>(f_.rows(), 1));
-    for (Eigen::Index k = 0; k < f_.rows(); ++k) {
-      const Eigen::Vector3d w(f_(k, 0), f_(k, 1), f_(k, 2));
-      // The axis point nearest the new origin.
-      const Eigen::Vector3d q = Eigen::Vector3d(f_(k, 6), f_(k, 7), f_(k, 8)) - centre;
-      const Eigen::Vector3d p = q - w.dot(q) * w;
-      const Eigen::Vector3d m = p.cross(w);
-      f_(k, 3) = m.x(), f_(k, 4) = m.y(), f_(k, 5) = m.z();
-      f_(k, 6) = p.x(), f_(k, 7) = p.y(), f_(k, 8) = p.z();
-      f_(k, 9) = p.squaredNorm();
-    }
+    std::array<double*, kAxisLineFeatures> columns;
+    for (int c = 0; c < kAxisLineFeatures; ++c) columns[c] = f_.col(c).data();
+    AxisLineFeatures(turns, half_sines.data(), centre.data(), columns.data());
   }
   size_t size() const { return static_cast<size_t>(f_.rows()); }
   AxisLines Subset(const std::vector<size_t>& indices) const { return AxisLines(RowsOf(f_, indices)); }
@@ -113,12 +92,6 @@ class AxisLines {
  private:
   // Below this sin² of the angle between two axes, w1.m2 + w2.m1 over |w1 x w2| is all rounding.
   static constexpr double kParallelSin2 = 1e-9;
-  // g x = R (x - p) + p + slide w; in the plane normal to w, (I - R) p = t_perp is solved by
-  // p = (t_perp + cot(theta / 2) w x t_perp) / 2.
-  static Eigen::Vector3d NearestAxisPoint(const Eigen::Vector3d& w, double half_cotangent, const Eigen::Vector3d& t) {
-    const Eigen::Vector3d t_perp = t - w.dot(t) * w;
-    return 0.5 * (t_perp + half_cotangent * w.cross(t_perp));
-  }
   explicit AxisLines(Eigen::ArrayXXd features) : f_(std::move(features)) {}
   Eigen::ArrayXXd f_;
 };
@@ -196,65 +169,74 @@ double KindLogDensitySum(const Samples& samples, int dims, double floor, size_t 
                        static_cast<float>(-1.0 / (2.0 * h * h)), n, {options.method, options.sampled});
 }
 
-// Motions x -> R x + t, each as R's unit quaternion (either sign) and t.
-struct Motions {
-  std::vector<Eigen::Quaterniond> turns;
-  std::vector<Eigen::Vector3d> shifts;
-};
-
-// RigidMotionEntropy's estimate.
-double EntropyOf(const Motions& motions, const PoseNoise& noise, const RigidMutualInformationOptions& options) {
-  const size_t n = motions.turns.size();
+// RigidMotionEntropy's estimate, of motions whose turns are unit quaternions of either sign
+// (made w >= 0 here).
+double EntropyOf(MotionArrays& motions, const PoseNoise& noise, const RigidMutualInformationOptions& options) {
+  const size_t n = motions.size();
+  std::vector<double> half_sine(n), shift_length(n);
+  CanonicalTurns(motions, half_sine.data(), shift_length.data());
   // With w >= 0, theta = 2 atan2(|vec|, w) exceeds a < pi exactly where |vec| > sin(a / 2).
   const double least_half_sine = std::sin(0.5 * std::min(options.rotation_sigmas * noise.angle, std::numbers::pi));
-  std::vector<Eigen::Quaterniond> turns;
-  std::vector<Eigen::Vector3d> turn_shifts, shifts;
-  std::vector<double> half_sines, half_cosines;
-  turns.reserve(n), turn_shifts.reserve(n), half_sines.reserve(n), half_cosines.reserve(n);
+  const double least_shift = options.shift_sigmas * noise.shift;
+  std::vector<size_t> turned;
+  std::vector<Eigen::Vector3d> shifts;
+  turned.reserve(n);
   size_t identities = 0;
   for (size_t k = 0; k < n; ++k) {
-    Eigen::Quaterniond turn = motions.turns[k];
-    if (turn.w() < 0.0) turn.coeffs() = -turn.coeffs();
-    const double half_sine = turn.vec().norm();
-    const Eigen::Vector3d& t = motions.shifts[k];
-    if (half_sine > least_half_sine && half_sine > 0.0) {
-      turns.push_back(turn);
-      turn_shifts.push_back(t);
-      half_sines.push_back(half_sine);
-      half_cosines.push_back(turn.w());
-    } else if (t.norm() > options.shift_sigmas * noise.shift && t.norm() > 0.0) {
-      shifts.push_back(t.normalized());
+    if (half_sine[k] > least_half_sine && half_sine[k] > 0.0) {
+      turned.push_back(k);
+    } else if (shift_length[k] > least_shift && shift_length[k] > 0.0) {
+      shifts.emplace_back(motions.tx[k] / shift_length[k], motions.ty[k] / shift_length[k], motions.tz[k] / shift_length[k]);
     } else {
       ++identities;
     }
   }
+  const MotionArrays turns = turned.size() == n ? std::move(motions) : motions.Gather(turned);
+  std::vector<double> half_sines(turned.size());
+  for (size_t k = 0; k < turned.size(); ++k) half_sines[k] = half_sine[turned[k]];
   // Condition 4: the identities are one atom of unit weight, leave-one-out (n_I - 1) / (n - 1).
   const double nd = static_cast<double>(n);
   double log_density_sum = 0.0;
   for (size_t k = 0; k < identities; ++k) {
     log_density_sum += std::log(std::max((static_cast<double>(identities) - 1.0) / (nd - 1.0), 1.0 / nd));
   }
-  log_density_sum += KindLogDensitySum(AxisLines(turns, turn_shifts), 3, options.min_centre_bandwidth, n, options);
+  log_density_sum += KindLogDensitySum(AxisLines(turns, half_sines), 3, options.min_centre_bandwidth, n, options);
   log_density_sum += KindLogDensitySum(ShiftAxes(shifts), 1, options.min_direction_bandwidth, n, options);
-  const double log_theta_sum = SumLogTurnAngles(half_sines.data(), half_cosines.data(), half_sines.size());
+  const double log_theta_sum = SumLogTurnAngles(half_sines.data(), turns.w.data(), half_sines.size());
   const double jacobian = options.jacobian ? 5.0 * log_theta_sum / nd : 0.0;
   return -log_density_sum / nd + jacobian;
 }
 
-// A track's poses as unit quaternions and translations; `posed`, the frames that have one.
+// A track's poses as unit quaternions and translations over `posed`, the frames that have one.
 struct QuaternionTrack {
-  explicit QuaternionTrack(const RigidTrack& track) : turns(track.poses.size()), at(track.poses.size()) {
+  explicit QuaternionTrack(const RigidTrack& track) {
     for (size_t t = 0; t < track.poses.size(); ++t) {
-      if (!track.poses[t]) continue;
-      posed.push_back(t);
-      turns[t] = Eigen::Quaterniond(track.poses[t]->linear()).normalized();
-      at[t] = track.poses[t]->translation();
+      if (track.poses[t]) posed.push_back(t);
+    }
+    poses.resize(posed.size());
+    for (size_t k = 0; k < posed.size(); ++k) {
+      const Eigen::Isometry3d& pose = *track.poses[posed[k]];
+      const Eigen::Quaterniond turn = Eigen::Quaterniond(pose.linear()).normalized();
+      poses.w[k] = turn.w(), poses.x[k] = turn.x(), poses.y[k] = turn.y(), poses.z[k] = turn.z();
+      poses.tx[k] = pose.translation().x(), poses.ty[k] = pose.translation().y(), poses.tz[k] = pose.translation().z();
     }
   }
   std::vector<size_t> posed;
-  std::vector<Eigen::Quaterniond> turns;
-  std::vector<Eigen::Vector3d> at;
+  MotionArrays poses;
 };
+
+// Isometries as motion arrays.
+MotionArrays ArraysOf(const std::vector<Eigen::Isometry3d>& motions) {
+  MotionArrays arrays;
+  arrays.resize(motions.size());
+  for (size_t k = 0; k < motions.size(); ++k) {
+    const Eigen::Quaterniond turn(motions[k].linear());
+    arrays.w[k] = turn.w(), arrays.x[k] = turn.x(), arrays.y[k] = turn.y(), arrays.z[k] = turn.z();
+    const Eigen::Vector3d& t = motions[k].translation();
+    arrays.tx[k] = t.x(), arrays.ty[k] = t.y(), arrays.tz[k] = t.z();
+  }
+  return arrays;
+}
 
 }  // namespace
 
@@ -274,7 +256,10 @@ PoseNoise RigidPoseNoise(const RigidTrack& track) {
 }
 
 double SharedCentreDistanceSq(const Eigen::Isometry3d& g1, const Eigen::Isometry3d& g2) {
-  const AxisLines lines({TurnOf(g1.linear()), TurnOf(g2.linear())}, {g1.translation(), g2.translation()});
+  MotionArrays turns = ArraysOf({g1, g2});
+  std::vector<double> half_sines(2), shift_lengths(2);
+  CanonicalTurns(turns, half_sines.data(), shift_lengths.data());
+  const AxisLines lines(turns, half_sines);
   std::array<float, 2> d2;
   lines.RowSquaredDistances(0, lines, d2.data());
   return d2[1];
@@ -282,12 +267,8 @@ double SharedCentreDistanceSq(const Eigen::Isometry3d& g1, const Eigen::Isometry
 
 double RigidMotionEntropy(const std::vector<Eigen::Isometry3d>& motions, const PoseNoise& noise,
                           const RigidMutualInformationOptions& options) {
-  Motions as_turns;
-  for (const auto& g : motions) {
-    as_turns.turns.push_back(Eigen::Quaterniond(g.linear()));
-    as_turns.shifts.push_back(g.translation());
-  }
-  return EntropyOf(as_turns, noise, options);
+  MotionArrays arrays = ArraysOf(motions);
+  return EntropyOf(arrays, noise, options);
 }
 
 Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& tracks,
@@ -295,8 +276,9 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
   const auto n = static_cast<int>(tracks.size());
   std::vector<PoseNoise> noise(n);
   for (int s = 0; s < n; ++s) noise[s] = RigidPoseNoise(tracks[s]);
-  // Every motion below comes from quaternion products: isometry products, rotation matrices and
-  // an atan2 a frame took about a third of a sampled MI's time (measured at tolerance 0.2).
+  // Every motion below comes from quaternion products over arrays of frames: isometry products,
+  // rotation matrices and an atan2 a frame took about a third of a sampled MI's time (measured
+  // at tolerance 0.2), and quaternion objects a frame at a time a third again.
   std::vector<QuaternionTrack> poses;
   for (const auto& track : tracks) poses.emplace_back(track);
   // H(xi_j): each segment's own motion since its first posed frame, in the world (Eq. 15).
@@ -305,15 +287,8 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
   for (int s = 0; s < n; ++s) {
     const QuaternionTrack& g = poses[s];
     if (g.posed.size() < 2) continue;
-    // g(t) g(t0)^-1 turns by q(t) q(t0)* and shifts by x(t) - q(t) q(t0)* x(t0).
-    const Eigen::Quaterniond first_inverse = g.turns[g.posed[0]].conjugate();
-    Motions motions;
-    motions.turns.reserve(g.posed.size());
-    motions.shifts.reserve(g.posed.size());
-    for (const size_t t : g.posed) {
-      motions.turns.push_back(g.turns[t] * first_inverse);
-      motions.shifts.push_back(g.at[t] - motions.turns.back() * g.at[g.posed[0]]);
-    }
+    MotionArrays motions;
+    MotionsSinceFirst(g.poses, motions);
     // A motion against the first frame carries the noise of two poses.
     marginal[s] = EntropyOf(motions, {std::sqrt(2.0) * noise[s].angle, std::sqrt(2.0) * noise[s].shift}, options);
   }
@@ -324,21 +299,27 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
     std::vector<size_t> common;
     std::set_intersection(gi.posed.begin(), gi.posed.end(), gj.posed.begin(), gj.posed.end(), std::back_inserter(common));
     if (common.size() < options.min_common_frames) return;
-    // H(xi_j|i) = H(xi_{j|i}) (Eq. 11): j's pose in i's frame, g_i^-1 g_j (turn q_i* q_j, shift
-    // q_i* (x_j - x_i)), as a motion since the first common frame (Eq. 16). It serves i given j
-    // too: that motion is this one inverted and conjugated by a fixed transform, which leaves
-    // angles and every d unchanged.
-    auto turn = [&](size_t t) { return gi.turns[t].conjugate() * gj.turns[t]; };
-    auto shift = [&](size_t t) { return Eigen::Vector3d(gi.turns[t].conjugate() * (gj.at[t] - gi.at[t])); };
-    const Eigen::Quaterniond first_inverse = turn(common[0]).conjugate();
-    const Eigen::Vector3d first_shift = shift(common[0]);
-    Motions motions;
-    motions.turns.reserve(common.size());
-    motions.shifts.reserve(common.size());
-    for (const size_t t : common) {
-      motions.turns.push_back(turn(t) * first_inverse);
-      motions.shifts.push_back(shift(t) - motions.turns.back() * first_shift);
+    // H(xi_j|i) = H(xi_{j|i}) (Eq. 11): j's pose in i's frame, g_i^-1 g_j, as a motion since
+    // the first common frame (Eq. 16). It serves i given j too: that motion is this one inverted
+    // and conjugated by a fixed transform, which leaves angles and every d unchanged.
+    MotionArrays relative, motions;
+    if (common.size() == gi.posed.size() && common.size() == gj.posed.size()) {
+      RelativePoses(gi.poses, gj.poses, relative);
+    } else {
+      // Each track's place of each common frame.
+      std::vector<size_t> at_i, at_j;
+      for (size_t a = 0, b = 0; a < gi.posed.size() && b < gj.posed.size();) {
+        if (gi.posed[a] < gj.posed[b]) {
+          ++a;
+        } else if (gj.posed[b] < gi.posed[a]) {
+          ++b;
+        } else {
+          at_i.push_back(a++), at_j.push_back(b++);
+        }
+      }
+      RelativePoses(gi.poses.Gather(at_i), gj.poses.Gather(at_j), relative);
     }
+    MotionsSinceFirst(relative, motions);
     // A relative motion since the first frame carries the noise of four poses: two segments in
     // two frames, so its standard deviation is sqrt(2) hypot(sigma_i, sigma_j).
     const PoseNoise pair{2.0 * std::hypot(noise[i].angle, noise[j].angle) / std::sqrt(2.0),

@@ -1,0 +1,172 @@
+#include "motion_arrays.h"
+
+#include <cmath>
+
+// Built with -fno-trapping-math and -fno-math-errno (CMakeLists.txt), so that the selects and
+// square roots below vectorise.
+
+namespace topo {
+
+void MotionArrays::resize(std::size_t n) {
+  for (auto* component : {&w, &x, &y, &z, &tx, &ty, &tz}) component->resize(n);
+}
+
+MotionArrays MotionArrays::Gather(const std::vector<std::size_t>& indices) const {
+  MotionArrays out;
+  out.resize(indices.size());
+  const std::vector<double>* from[] = {&w, &x, &y, &z, &tx, &ty, &tz};
+  std::vector<double>* to[] = {&out.w, &out.x, &out.y, &out.z, &out.tx, &out.ty, &out.tz};
+  for (int c = 0; c < 7; ++c) {
+    for (std::size_t k = 0; k < indices.size(); ++k) (*to[c])[k] = (*from[c])[indices[k]];
+  }
+  return out;
+}
+
+namespace {
+
+// The loops below take each component as a parameter of its own: GCC trusts __restrict there,
+// and not on local pointers (no loop here vectorised with them).
+
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+void RelativePosesOf(const double* __restrict aw, const double* __restrict ax, const double* __restrict ay,
+                     const double* __restrict az, const double* __restrict atx, const double* __restrict aty,
+                     const double* __restrict atz, const double* __restrict bw, const double* __restrict bx,
+                     const double* __restrict by, const double* __restrict bz, const double* __restrict btx,
+                     const double* __restrict bty, const double* __restrict btz, std::size_t n, double* __restrict ow,
+                     double* __restrict ox, double* __restrict oy, double* __restrict oz, double* __restrict otx,
+                     double* __restrict oty, double* __restrict otz) {
+  for (std::size_t k = 0; k < n; ++k) {
+    // conj(q_a) q_b, q_a's vector part negated.
+    const double s = aw[k], u0 = -ax[k], u1 = -ay[k], u2 = -az[k];
+    ow[k] = s * bw[k] - u0 * bx[k] - u1 * by[k] - u2 * bz[k];
+    ox[k] = s * bx[k] + u0 * bw[k] + u1 * bz[k] - u2 * by[k];
+    oy[k] = s * by[k] - u0 * bz[k] + u1 * bw[k] + u2 * bx[k];
+    oz[k] = s * bz[k] + u0 * by[k] - u1 * bx[k] + u2 * bw[k];
+    // v' = v + s c + u x c with c = 2 u x v: v turned by the unit quaternion (s, u).
+    const double v0 = btx[k] - atx[k], v1 = bty[k] - aty[k], v2 = btz[k] - atz[k];
+    const double c0 = 2.0 * (u1 * v2 - u2 * v1), c1 = 2.0 * (u2 * v0 - u0 * v2), c2 = 2.0 * (u0 * v1 - u1 * v0);
+    otx[k] = v0 + s * c0 + (u1 * c2 - u2 * c1);
+    oty[k] = v1 + s * c1 + (u2 * c0 - u0 * c2);
+    otz[k] = v2 + s * c2 + (u0 * c1 - u1 * c0);
+  }
+}
+
+// q_k f and t_k - R(q_k f) t for f = (fw, f0, f1, f2).
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+void MotionsSinceOf(const double* __restrict gw, const double* __restrict gx, const double* __restrict gy,
+                    const double* __restrict gz, const double* __restrict gtx, const double* __restrict gty,
+                    const double* __restrict gtz, std::size_t n, double fw, double f0, double f1, double f2, double t0,
+                    double t1, double t2, double* __restrict ow, double* __restrict ox, double* __restrict oy,
+                    double* __restrict oz, double* __restrict otx, double* __restrict oty, double* __restrict otz) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const double s = gw[k] * fw - gx[k] * f0 - gy[k] * f1 - gz[k] * f2;
+    const double u0 = gw[k] * f0 + gx[k] * fw + gy[k] * f2 - gz[k] * f1;
+    const double u1 = gw[k] * f1 - gx[k] * f2 + gy[k] * fw + gz[k] * f0;
+    const double u2 = gw[k] * f2 + gx[k] * f1 - gy[k] * f0 + gz[k] * fw;
+    ow[k] = s, ox[k] = u0, oy[k] = u1, oz[k] = u2;
+    const double c0 = 2.0 * (u1 * t2 - u2 * t1), c1 = 2.0 * (u2 * t0 - u0 * t2), c2 = 2.0 * (u0 * t1 - u1 * t0);
+    otx[k] = gtx[k] - (t0 + s * c0 + (u1 * c2 - u2 * c1));
+    oty[k] = gty[k] - (t1 + s * c1 + (u2 * c0 - u0 * c2));
+    otz[k] = gtz[k] - (t2 + s * c2 + (u0 * c1 - u1 * c0));
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+void CanonicalTurnsOf(double* __restrict w, double* __restrict x, double* __restrict y, double* __restrict z,
+                      const double* __restrict tx, const double* __restrict ty, const double* __restrict tz,
+                      std::size_t n, double* __restrict half_sine, double* __restrict shift_length) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const double sign = w[k] < 0.0 ? -1.0 : 1.0;
+    w[k] *= sign, x[k] *= sign, y[k] *= sign, z[k] *= sign;
+    half_sine[k] = std::sqrt(x[k] * x[k] + y[k] * y[k] + z[k] * z[k]);
+    shift_length[k] = std::sqrt(tx[k] * tx[k] + ty[k] * ty[k] + tz[k] * tz[k]);
+  }
+}
+
+// Of a turn (w >= 0, half sine s > 0) and its shift t: the unit axis a, cot(theta / 2), and the
+// axis point nearest the origin: g x = R (x - p) + p + slide a, and in the plane normal to a,
+// (I - R) p = t_perp is solved by p = (t_perp + cot(theta / 2) a x t_perp) / 2.
+struct Axis {
+  double a0, a1, a2, slide, p0, p1, p2;
+};
+inline Axis AxisOf(double w, double x, double y, double z, double s, double t0, double t1, double t2) {
+  const double a0 = x / s, a1 = y / s, a2 = z / s, cot = w / s;
+  const double slide = a0 * t0 + a1 * t1 + a2 * t2;
+  const double q0 = t0 - slide * a0, q1 = t1 - slide * a1, q2 = t2 - slide * a2;
+  return {a0, a1, a2, slide,
+          0.5 * (q0 + cot * (a1 * q2 - a2 * q1)), 0.5 * (q1 + cot * (a2 * q0 - a0 * q2)),
+          0.5 * (q2 + cot * (a0 * q1 - a1 * q0))};
+}
+
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+void NearestAxisPointsOf(const double* __restrict w, const double* __restrict x, const double* __restrict y,
+                         const double* __restrict z, const double* __restrict tx, const double* __restrict ty,
+                         const double* __restrict tz, const double* __restrict half_sine, std::size_t n,
+                         double* __restrict px, double* __restrict py, double* __restrict pz) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const Axis axis = AxisOf(w[k], x[k], y[k], z[k], half_sine[k], tx[k], ty[k], tz[k]);
+    px[k] = axis.p0, py[k] = axis.p1, pz[k] = axis.p2;
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+void AxisLineFeaturesOf(const double* __restrict w, const double* __restrict x, const double* __restrict y,
+                        const double* __restrict z, const double* __restrict tx, const double* __restrict ty,
+                        const double* __restrict tz, const double* __restrict half_sine, std::size_t n, double c0,
+                        double c1, double c2, double* __restrict w0, double* __restrict w1, double* __restrict w2,
+                        double* __restrict m0, double* __restrict m1, double* __restrict m2, double* __restrict p0,
+                        double* __restrict p1, double* __restrict p2, double* __restrict p_squared,
+                        double* __restrict slide_term) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const double s = half_sine[k];
+    const Axis axis = AxisOf(w[k], x[k], y[k], z[k], s, tx[k], ty[k], tz[k]);
+    // The axis point nearest the centre, and its moment p x a.
+    const double q0 = axis.p0 - c0, q1 = axis.p1 - c1, q2 = axis.p2 - c2;
+    const double along = axis.a0 * q0 + axis.a1 * q1 + axis.a2 * q2;
+    const double r0 = q0 - along * axis.a0, r1 = q1 - along * axis.a1, r2 = q2 - along * axis.a2;
+    w0[k] = axis.a0, w1[k] = axis.a1, w2[k] = axis.a2;
+    m0[k] = r1 * axis.a2 - r2 * axis.a1, m1[k] = r2 * axis.a0 - r0 * axis.a2, m2[k] = r0 * axis.a1 - r1 * axis.a0;
+    p0[k] = r0, p1[k] = r1, p2[k] = r2;
+    p_squared[k] = r0 * r0 + r1 * r1 + r2 * r2;
+    const double slide_over_chord = axis.slide / (2.0 * s);
+    slide_term[k] = slide_over_chord * slide_over_chord;
+  }
+}
+
+}  // namespace
+
+void RelativePoses(const MotionArrays& a, const MotionArrays& b, MotionArrays& out) {
+  out.resize(a.size());
+  RelativePosesOf(a.w.data(), a.x.data(), a.y.data(), a.z.data(), a.tx.data(), a.ty.data(), a.tz.data(), b.w.data(),
+                  b.x.data(), b.y.data(), b.z.data(), b.tx.data(), b.ty.data(), b.tz.data(), a.size(), out.w.data(),
+                  out.x.data(), out.y.data(), out.z.data(), out.tx.data(), out.ty.data(), out.tz.data());
+}
+
+void MotionsSinceFirst(const MotionArrays& g, MotionArrays& out) {
+  out.resize(g.size());
+  if (g.size() == 0) return;
+  // q_0's conjugate, and t_0.
+  MotionsSinceOf(g.w.data(), g.x.data(), g.y.data(), g.z.data(), g.tx.data(), g.ty.data(), g.tz.data(), g.size(),
+                 g.w[0], -g.x[0], -g.y[0], -g.z[0], g.tx[0], g.ty[0], g.tz[0], out.w.data(), out.x.data(),
+                 out.y.data(), out.z.data(), out.tx.data(), out.ty.data(), out.tz.data());
+}
+
+void CanonicalTurns(MotionArrays& g, double* half_sine, double* shift_length) {
+  CanonicalTurnsOf(g.w.data(), g.x.data(), g.y.data(), g.z.data(), g.tx.data(), g.ty.data(), g.tz.data(), g.size(),
+                   half_sine, shift_length);
+}
+
+void NearestAxisPoints(const MotionArrays& turns, const double* half_sine, double* px, double* py, double* pz) {
+  NearestAxisPointsOf(turns.w.data(), turns.x.data(), turns.y.data(), turns.z.data(), turns.tx.data(),
+                      turns.ty.data(), turns.tz.data(), half_sine, turns.size(), px, py, pz);
+}
+
+void AxisLineFeatures(const MotionArrays& turns, const double* half_sine, const double* centre,
+                      double* const* columns) {
+  AxisLineFeaturesOf(turns.w.data(), turns.x.data(), turns.y.data(), turns.z.data(), turns.tx.data(),
+                     turns.ty.data(), turns.tz.data(), half_sine, turns.size(), centre[0], centre[1], centre[2],
+                     columns[0], columns[1], columns[2], columns[3], columns[4], columns[5], columns[6], columns[7],
+                     columns[8], columns[9], columns[10]);
+}
+
+}  // namespace topo
