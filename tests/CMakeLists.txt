@@ -29,11 +29,12 @@ mocaptopo_test(libtopo_tests
   libtopo/kernel_density_test.cc
   libtopo/kernel_rows_test.cc
   libtopo/motion_arrays_test.cc
+  libtopo/order_statistics_test.cc
   libtopo/rigid_mutual_information_test.cc
   libtopo/synthetic_topology_test.cc
 )
 target_link_libraries(libtopo_tests PRIVATE libtopo)
-# kernel_rows_test, motion_arrays_test and kernel_density_test reach the private loops and draws the MI is built on.
+# kernel_rows_test, motion_arrays_test, order_statistics_test and kernel_density_test reach the private loops and draws the MI is built on.
 target_include_directories(libtopo_tests PRIVATE ${PROJECT_SOURCE_DIR}/libtopo/src)
 
 mocaptopo_test(mocap_io_tests

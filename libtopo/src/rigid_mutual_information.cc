@@ -14,16 +14,11 @@
 #include "kernel_density.h"
 #include "kernel_rows.h"
 #include "motion_arrays.h"
+#include "order_statistics.h"
 #include "pairwise.h"
 
 namespace topo {
 namespace {
-
-// The upper median of `values`; reorders them.
-float Median(std::span<float> values) {
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
-  return values[values.size() / 2];
-}
 
 // Steele, Lea & Flood's SplitMix64: the pairs need independence, not the Mersenne twister's
 // period, which showed in the profile (with 16 384 pairs, a tenth of a sampled MI's time). Below(n): uniform in [0, n < 2^32) by Lemire's
@@ -142,7 +137,7 @@ double Bandwidth(const Samples& samples, int dims, double floor) {
       samples.RowSquaredDistances(t, samples, d2.data());
       pairs.insert(pairs.end(), d2.begin() + static_cast<Eigen::Index>(t) + 1, d2.end());
     }
-    median = Median(pairs);
+    median = UpperMedian(pairs);
   } else {
     std::vector<size_t> a(kScalePairs), b(kScalePairs);
     SplitMix64 random(m);
@@ -152,7 +147,7 @@ double Bandwidth(const Samples& samples, int dims, double floor) {
       b[k] = j >= a[k] ? j + 1 : j;
     }
     samples.PairSquaredDistances(a, b, d2);
-    median = Median({d2.data(), static_cast<size_t>(d2.size())});
+    median = UpperMedian({d2.data(), static_cast<size_t>(d2.size())});
   }
   const double chi2_median = dims == 3 ? 2.366 : 0.455;
   const double sigma = std::sqrt(median / (2.0 * chi2_median));
