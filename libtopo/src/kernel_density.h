@@ -176,9 +176,12 @@ inline constexpr size_t kNotDrawn = std::numeric_limits<size_t>::max();
 template <typename Samples>
 class SampledKernels {
  public:
-  SampledKernels(const Samples& samples, float scale, size_t room)
+  // Room for `rows` rows of `room` columns to begin with.
+  SampledKernels(const Samples& samples, float scale, size_t rows, size_t room)
       : samples_(samples), scale_(scale), room_(std::max<size_t>(room, 1)), row_of_(samples.size(), kNotDrawn),
-        column_of_(samples.size(), kNotDrawn) {}
+        column_of_(samples.size(), kNotDrawn) {
+    Reshape(rows, room_);
+  }
   // Adds the kernel of new `points` over every reference so far, or of the drawn `points` over
   // new `references`.
   void AddPoints(const std::vector<size_t>& points) {
@@ -217,7 +220,7 @@ class SampledKernels {
   // Room for `rows` rows of `room` columns, the rows so far and their columns so far kept: a new
   // buffer where they do not fit, with room to double.
   void Reshape(size_t rows, size_t room) {
-    if (room == room_ && rows <= row_capacity_) return;
+    if (room == room_ && rows <= row_capacity_ && kernels_) return;
     const size_t capacity = std::max(rows, 2 * row_capacity_);
     auto wider = std::make_unique_for_overwrite<float[]>(capacity * room);
     for (size_t r = 0; r < rows_; ++r) std::copy_n(kernels_.get() + r * room_, columns_.size(), wider.get() + r * room);
@@ -311,7 +314,10 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
   const size_t most = std::min(m, sampled.most);
   StratifiedDraw points(m, sampled.first_points, rng());
   StratifiedDraw references(m, std::min(sampled.first, most), rng());
-  SampledKernels<Samples> kernels(samples, scale, 2 * references.at().size());
+  // Room for the points to grow to four times their first draw and the references to twice
+  // theirs without moving the rows (the points grew to 2-2.5 times on `synth humanoid`'s MI, and
+  // moving the rows there took 4 % of its time). Memory is only touched as rows are written.
+  SampledKernels<Samples> kernels(samples, scale, std::min(m, 4 * points.at().size()), 2 * references.at().size());
   kernels.AddReferences(references.at(), {});
   kernels.AddPoints(points.at());
   const double nd = static_cast<double>(n), md = static_cast<double>(m);
