@@ -169,23 +169,26 @@ std::vector<double> ExactOthersSums(const Samples& samples, float scale) {
 inline constexpr size_t kNotDrawn = std::numeric_limits<size_t>::max();
 
 // kSampled's state: the kernel of every drawn point over every drawn reference, one row a point
-// (its columns the references in the order they were drawn), the rows in one buffer with room
-// for `room` columns each, written in place and never cleared first. A row a vector of its own
-// was a malloc and fresh pages each time the references grew (measured, a quarter of the 2-D
-// MI's time), and a zeroed buffer with each row copied in, a tenth of the 3-D MI's.
+// (its columns the references in the order they were drawn), written in place and never cleared
+// first, each row with room for `room` columns. The rows live in one buffer a thread, kept from
+// one sum to the next and grown (doubling) only past the largest so far: on this VM a fresh page
+// costs 5-10 us, and a row a vector of its own was a malloc and fresh pages each time the
+// references grew (measured, a quarter of the 2-D MI's time), one buffer a sum, moved as it grew,
+// most of a 100 000-frame 3-D MI's time. The buffer stays with its thread, as large as the
+// largest sum's draws (4 000 frames: about 1 MB; 100 000: tens of MB).
 template <typename Samples>
 class SampledKernels {
  public:
-  // Room for `rows` rows of `room` columns to begin with.
-  SampledKernels(const Samples& samples, float scale, size_t rows, size_t room)
+  // Room for `room` columns a row to begin with.
+  SampledKernels(const Samples& samples, float scale, size_t room)
       : samples_(samples), scale_(scale), room_(std::max<size_t>(room, 1)), row_of_(samples.size(), kNotDrawn),
-        column_of_(samples.size(), kNotDrawn) {
-    Reshape(rows, room_);
-  }
+        column_of_(samples.size(), kNotDrawn) {}
+  SampledKernels(const SampledKernels&) = delete;
+  SampledKernels& operator=(const SampledKernels&) = delete;
   // Adds the kernel of new `points` over every reference so far, or of the drawn `points` over
   // new `references`.
   void AddPoints(const std::vector<size_t>& points) {
-    Reshape(rows_ + points.size(), room_);
+    Reserve((rows_ + points.size()) * room_, rows_ * room_);
     const Samples drawn = samples_.Subset(columns_);
     for (const size_t t : points) {
       row_of_[t] = rows_++;
@@ -194,7 +197,7 @@ class SampledKernels {
   }
   void AddReferences(const std::vector<size_t>& references, const std::vector<size_t>& points) {
     const size_t before = columns_.size();
-    if (before + references.size() > room_) Reshape(rows_, std::max(2 * room_, before + references.size()));
+    if (before + references.size() > room_) Widen(std::max(2 * room_, before + references.size()));
     for (const size_t s : references) {
       column_of_[s] = columns_.size();
       columns_.push_back(s);
@@ -207,30 +210,44 @@ class SampledKernels {
   // Each drawn point's row, numbered in the order they were drawn.
   size_t RowOf(size_t t) const { return row_of_[t]; }
   size_t Rows() const { return rows_; }
-  std::span<const float> Row(size_t t) const { return {kernels_.get() + row_of_[t] * room_, columns_.size()}; }
+  std::span<const float> Row(size_t t) const { return {Buffer().data.get() + row_of_[t] * room_, columns_.size()}; }
   size_t Columns() const { return columns_.size(); }
 
  private:
+  struct ThreadBuffer {
+    std::unique_ptr<float[]> data;
+    size_t size = 0;
+  };
+  static ThreadBuffer& Buffer() {
+    thread_local ThreadBuffer buffer;
+    return buffer;
+  }
+  // Room for `size` floats, the first `kept` kept.
+  static void Reserve(size_t size, size_t kept) {
+    ThreadBuffer& buffer = Buffer();
+    if (size <= buffer.size) return;
+    const size_t grown = std::max(size, 2 * buffer.size);
+    auto larger = std::make_unique_for_overwrite<float[]>(grown);
+    if (kept > 0) std::copy_n(buffer.data.get(), kept, larger.get());
+    buffer.data = std::move(larger), buffer.size = grown;
+  }
   // Point t's kernel over `drawn`, into its row from column `from`.
   void Fill(size_t t, const Samples& drawn, size_t from) {
-    float* row = kernels_.get() + row_of_[t] * room_ + from;
+    float* row = Buffer().data.get() + row_of_[t] * room_ + from;
     samples_.RowSquaredDistances(t, drawn, row);
     ExpScaled(row, drawn.size(), scale_);
   }
-  // Room for `rows` rows of `room` columns, the rows so far and their columns so far kept: a new
-  // buffer where they do not fit, with room to double.
-  void Reshape(size_t rows, size_t room) {
-    if (room == room_ && rows <= row_capacity_ && kernels_) return;
-    const size_t capacity = std::max(rows, 2 * row_capacity_);
-    auto wider = std::make_unique_for_overwrite<float[]>(capacity * room);
-    for (size_t r = 0; r < rows_; ++r) std::copy_n(kernels_.get() + r * room_, columns_.size(), wider.get() + r * room);
-    kernels_ = std::move(wider);
-    row_capacity_ = capacity, room_ = room;
+  // Room for `room` columns a row, each row's columns so far kept: rows move to their new place
+  // from the last, which never overwrites a row not yet moved.
+  void Widen(size_t room) {
+    Reserve(rows_ * room, rows_ * room_);
+    float* data = Buffer().data.get();
+    for (size_t r = rows_; r-- > 1;) std::copy_backward(data + r * room_, data + r * room_ + columns_.size(), data + r * room + columns_.size());
+    room_ = room;
   }
   const Samples& samples_;
   float scale_;
-  size_t room_, rows_ = 0, row_capacity_ = 0;
-  std::unique_ptr<float[]> kernels_;
+  size_t room_, rows_ = 0;
   std::vector<size_t> row_of_, columns_, column_of_;
 };
 
@@ -314,10 +331,7 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
   const size_t most = std::min(m, sampled.most);
   StratifiedDraw points(m, sampled.first_points, rng());
   StratifiedDraw references(m, std::min(sampled.first, most), rng());
-  // Room for the points to grow to four times their first draw and the references to twice
-  // theirs without moving the rows (the points grew to 2-2.5 times on `synth humanoid`'s MI, and
-  // moving the rows there took 4 % of its time). Memory is only touched as rows are written.
-  SampledKernels<Samples> kernels(samples, scale, std::min(m, 4 * points.at().size()), 2 * references.at().size());
+  SampledKernels<Samples> kernels(samples, scale, 2 * references.at().size());
   kernels.AddReferences(references.at(), {});
   kernels.AddPoints(points.at());
   const double nd = static_cast<double>(n), md = static_cast<double>(m);
