@@ -175,7 +175,8 @@ inline constexpr size_t kNotDrawn = std::numeric_limits<size_t>::max();
 // costs 5-10 us, and a row a vector of its own was a malloc and fresh pages each time the
 // references grew (measured, a quarter of the 2-D MI's time), one buffer a sum, moved as it grew,
 // most of a 100 000-frame 3-D MI's time. The buffer stays with its thread, as large as the
-// largest sum's draws (4 000 frames: about 1 MB; 100 000: tens of MB).
+// largest sum's draws (4 000 frames: about 1 MB; the 100 000-frame benchmark's peak memory was
+// the same with it, 474 MiB).
 template <typename Samples>
 class SampledKernels {
  public:
@@ -242,7 +243,10 @@ class SampledKernels {
   void Widen(size_t room) {
     Reserve(rows_ * room, rows_ * room_);
     float* data = Buffer().data.get();
-    for (size_t r = rows_; r-- > 1;) std::copy_backward(data + r * room_, data + r * room_ + columns_.size(), data + r * room + columns_.size());
+    for (size_t r = rows_; r-- > 1;) {
+      const float* from = data + r * room_;
+      std::copy_backward(from, from + columns_.size(), data + r * room + columns_.size());
+    }
     room_ = room;
   }
   const Samples& samples_;
@@ -345,7 +349,8 @@ double SumLogDensity(const Samples& samples, double log_self, float scale, size_
     if (static_cast<size_t>(column_sizes.size()) != kernels.Columns()) {
       column_sizes.resize(static_cast<Eigen::Index>(kernels.Columns()));
       for (size_t h = 0; h < references.at().size(); ++h) {
-        column_sizes(static_cast<Eigen::Index>(kernels.ColumnOf(references.at()[h]))) = static_cast<float>(references.Size(h));
+        const auto column = static_cast<Eigen::Index>(kernels.ColumnOf(references.at()[h]));
+        column_sizes(column) = static_cast<float>(references.Size(h));
       }
       known_rows = 0;
     }

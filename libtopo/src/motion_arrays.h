@@ -1,7 +1,7 @@
 // Rigid motions as arrays, one a component, and the 3-D MI's steps over every frame of them:
 // plain loops that the compiler vectorises, built like kernel_rows.cc for AVX-512, AVX2 and the
-// baseline and picked at run time. As quaternion and isometry objects a frame at a time, these
-// steps took about a third of a sampled 3-D MI's time (issue #14).
+// baseline and picked at run time. As quaternion objects a frame at a time, these steps took a
+// quarter of a sampled 3-D MI's time (issue #14); as arrays, the MI took 27.5 ms against 32.
 #pragma once
 
 #include <cstddef>

@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <iterator>
 #include <limits>
 #include <numbers>
 #include <span>
@@ -40,8 +39,9 @@ class SplitMix64 {
 
 // A kind of motion's samples as the kernel sees them, one feature a column so that the squared
 // distances d² of one sample from a set of others are one vectorised pass over those columns.
-// Each kind provides Subset(indices) and RowSquaredDistances(k, others, d2), d² into others.size()
-// floats, in single precision: the kernel exp(-d² / 2h²) needs d² to a relative 1e-7, not to an absolute one.
+// Each kind provides Subset(indices) and RowSquaredDistances(k, others, d2), d² into
+// others.size() floats, in single precision: the kernel exp(-d² / 2h²) needs d² to a relative
+// 1e-7, not to an absolute one.
 
 // Rotations: each axis as a line (unit direction w, the axis point p nearest the origin, moment
 // m = p x w) and its slide term (slide / s)², s = 2 sin(theta / 2).
@@ -164,7 +164,7 @@ double KindLogDensitySum(const Samples& samples, int dims, double floor, size_t 
                        static_cast<float>(-1.0 / (2.0 * h * h)), n, {options.method, options.sampled});
 }
 
-// RigidMotionEntropy's estimate, of motions whose turns are unit quaternions of either sign
+// RigidMotionEntropy's estimate, of `motions` (used up) whose turns are unit quaternions of either sign
 // (made w >= 0 here).
 double EntropyOf(MotionArrays& motions, const PoseNoise& noise, const RigidMutualInformationOptions& options) {
   const size_t n = motions.size();
@@ -181,7 +181,7 @@ double EntropyOf(MotionArrays& motions, const PoseNoise& noise, const RigidMutua
     if (half_sine[k] > least_half_sine && half_sine[k] > 0.0) {
       turned.push_back(k);
     } else if (shift_length[k] > least_shift && shift_length[k] > 0.0) {
-      shifts.emplace_back(motions.tx[k] / shift_length[k], motions.ty[k] / shift_length[k], motions.tz[k] / shift_length[k]);
+      shifts.push_back(Eigen::Vector3d(motions.tx[k], motions.ty[k], motions.tz[k]) / shift_length[k]);
     } else {
       ++identities;
     }
@@ -273,7 +273,7 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
   for (int s = 0; s < n; ++s) noise[s] = RigidPoseNoise(tracks[s]);
   // Every motion below comes from quaternion products over arrays of frames: isometry products,
   // rotation matrices and an atan2 a frame took about a third of a sampled MI's time (measured
-  // at tolerance 0.2), and quaternion objects a frame at a time a third again.
+  // at tolerance 0.2), and quaternion objects a frame at a time a quarter (motion_arrays.h).
   std::vector<QuaternionTrack> poses;
   for (const auto& track : tracks) poses.emplace_back(track);
   // H(xi_j): each segment's own motion since its first posed frame, in the world (Eq. 15).
@@ -291,27 +291,26 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
   mi.diagonal().setZero();
   ForEachPairInParallel(n, [&](int i, int j) {
     const QuaternionTrack &gi = poses[i], &gj = poses[j];
-    std::vector<size_t> common;
-    std::set_intersection(gi.posed.begin(), gi.posed.end(), gj.posed.begin(), gj.posed.end(), std::back_inserter(common));
-    if (common.size() < options.min_common_frames) return;
+    // Each track's place of each frame both posed, unless both posed the same frames.
+    const bool same_frames = gi.posed == gj.posed;
+    std::vector<size_t> at_i, at_j;
+    for (size_t a = 0, b = 0; !same_frames && a < gi.posed.size() && b < gj.posed.size();) {
+      if (gi.posed[a] < gj.posed[b]) {
+        ++a;
+      } else if (gj.posed[b] < gi.posed[a]) {
+        ++b;
+      } else {
+        at_i.push_back(a++), at_j.push_back(b++);
+      }
+    }
+    if ((same_frames ? gi.posed.size() : at_i.size()) < options.min_common_frames) return;
     // H(xi_j|i) = H(xi_{j|i}) (Eq. 11): j's pose in i's frame, g_i^-1 g_j, as a motion since
     // the first common frame (Eq. 16). It serves i given j too: that motion is this one inverted
     // and conjugated by a fixed transform, which leaves angles and every d unchanged.
     MotionArrays relative, motions;
-    if (common.size() == gi.posed.size() && common.size() == gj.posed.size()) {
+    if (same_frames) {
       RelativePoses(gi.poses, gj.poses, relative);
     } else {
-      // Each track's place of each common frame.
-      std::vector<size_t> at_i, at_j;
-      for (size_t a = 0, b = 0; a < gi.posed.size() && b < gj.posed.size();) {
-        if (gi.posed[a] < gj.posed[b]) {
-          ++a;
-        } else if (gj.posed[b] < gi.posed[a]) {
-          ++b;
-        } else {
-          at_i.push_back(a++), at_j.push_back(b++);
-        }
-      }
       RelativePoses(gi.poses.Gather(at_i), gj.poses.Gather(at_j), relative);
     }
     MotionsSinceFirst(relative, motions);

@@ -116,7 +116,8 @@ TEST(MotionArrays, AxisLineFeaturesAreEachMotionsScrewAxis) {
     // g moves an axis point only along the axis, by the slide w.t.
     const double slide = w.dot(g.translation());
     EXPECT_LT((g * (p + c) - (p + c) - slide * w).norm(), 1e-6) << k;
-    EXPECT_LT((g * Eigen::Vector3d(px[k], py[k], pz[k]) - Eigen::Vector3d(px[k], py[k], pz[k]) - slide * w).norm(), 1e-6);
+    const Eigen::Vector3d nearest_origin(px[k], py[k], pz[k]);
+    EXPECT_LT((g * nearest_origin - nearest_origin - slide * w).norm(), 1e-6);
     EXPECT_NEAR(p.dot(w), 0.0, 1e-9);  // nearest the centre
     EXPECT_LT((m - p.cross(w)).norm(), 1e-9);
     EXPECT_NEAR(features[9][k], p.squaredNorm(), 1e-6);
