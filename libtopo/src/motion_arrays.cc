@@ -11,6 +11,18 @@ void MotionArrays::resize(std::size_t n) {
   for (auto* component : {&w, &x, &y, &z, &tx, &ty, &tz}) component->resize(n);
 }
 
+MotionArrays ArraysOf(const std::vector<Eigen::Isometry3d>& motions) {
+  MotionArrays arrays;
+  arrays.resize(motions.size());
+  for (std::size_t k = 0; k < motions.size(); ++k) {
+    const Eigen::Quaterniond turn(motions[k].linear());
+    arrays.w[k] = turn.w(), arrays.x[k] = turn.x(), arrays.y[k] = turn.y(), arrays.z[k] = turn.z();
+    const Eigen::Vector3d& t = motions[k].translation();
+    arrays.tx[k] = t.x(), arrays.ty[k] = t.y(), arrays.tz[k] = t.z();
+  }
+  return arrays;
+}
+
 MotionArrays MotionArrays::Gather(const std::vector<std::size_t>& indices) const {
   MotionArrays out;
   out.resize(indices.size());

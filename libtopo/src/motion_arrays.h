@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 namespace topo {
 
 // Motions (or poses) x -> R x + t, frame by frame: R's unit quaternion (w, x, y, z) and t.
@@ -17,6 +19,9 @@ struct MotionArrays {
   // The motions at `indices`, in their order.
   MotionArrays Gather(const std::vector<std::size_t>& indices) const;
 };
+
+// Isometries as motion arrays, each turn the unit quaternion Eigen gives its rotation.
+MotionArrays ArraysOf(const std::vector<Eigen::Isometry3d>& motions);
 
 // out[k] = a[k]^-1 b[k]: turn conj(q_a) q_b, shift R_a^T (t_b - t_a).
 void RelativePoses(const MotionArrays& a, const MotionArrays& b, MotionArrays& out);

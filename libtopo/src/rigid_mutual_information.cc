@@ -220,19 +220,6 @@ struct QuaternionTrack {
   MotionArrays poses;
 };
 
-// Isometries as motion arrays.
-MotionArrays ArraysOf(const std::vector<Eigen::Isometry3d>& motions) {
-  MotionArrays arrays;
-  arrays.resize(motions.size());
-  for (size_t k = 0; k < motions.size(); ++k) {
-    const Eigen::Quaterniond turn(motions[k].linear());
-    arrays.w[k] = turn.w(), arrays.x[k] = turn.x(), arrays.y[k] = turn.y(), arrays.z[k] = turn.z();
-    const Eigen::Vector3d& t = motions[k].translation();
-    arrays.tx[k] = t.x(), arrays.ty[k] = t.y(), arrays.tz[k] = t.z();
-  }
-  return arrays;
-}
-
 }  // namespace
 
 PoseNoise RigidPoseNoise(const RigidTrack& track) {

@@ -10,31 +10,14 @@
 #include <gtest/gtest.h>
 
 #include "kernel_rows.h"
+#include "rigid_chain.h"
 
 namespace {
 
+using topo::ArraysOf;
 using topo::MotionArrays;
 
-Eigen::Isometry3d RandomPose(std::mt19937_64& rng) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
-  pose.translation() = Eigen::Vector3d(g(rng), g(rng), g(rng)) * 500.0;
-  return pose;
-}
-
-// Poses as arrays, each quaternion of the sign Eigen gives it.
-MotionArrays ArraysOf(const std::vector<Eigen::Isometry3d>& poses) {
-  MotionArrays arrays;
-  arrays.resize(poses.size());
-  for (size_t k = 0; k < poses.size(); ++k) {
-    const Eigen::Quaterniond q(poses[k].linear());
-    arrays.w[k] = q.w(), arrays.x[k] = q.x(), arrays.y[k] = q.y(), arrays.z[k] = q.z();
-    arrays.tx[k] = poses[k].translation().x(), arrays.ty[k] = poses[k].translation().y();
-    arrays.tz[k] = poses[k].translation().z();
-  }
-  return arrays;
-}
+using topo_test::RandomPose;
 
 Eigen::Isometry3d PoseAt(const MotionArrays& a, size_t k) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();

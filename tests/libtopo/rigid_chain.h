@@ -1,5 +1,5 @@
 // A 3-D chain of rigid segments jointed by ball joints, turning at random: known motion for the
-// joint-centre and 3-D MI tests.
+// joint-centre and 3-D MI tests; and random rigid poses.
 #pragma once
 
 #include <random>
@@ -10,6 +10,16 @@
 #include "libtopo/rigid_fit.h"
 
 namespace topo_test {
+
+// A rotation uniform over SO(3) (a normalised Gaussian quaternion) and a translation of about
+// 500 length units along each axis.
+inline Eigen::Isometry3d RandomPose(std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(g(rng), g(rng), g(rng)) * 500.0;
+  return pose;
+}
 
 // Segment s hangs from segment s-1 at a ball joint `length` along its parent's x axis; segment 0
 // moves freely. Joint angles are smooth random walks; poses get `noise` radians / length units of

@@ -7,15 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include "rigid_chain.h"
+
 namespace {
 
-Eigen::Isometry3d RandomPose(std::mt19937_64& rng) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
-  pose.translation() = Eigen::Vector3d(g(rng), g(rng), g(rng)) * 500.0;
-  return pose;
-}
+using topo_test::RandomPose;
 
 double RotationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
