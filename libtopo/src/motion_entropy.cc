@@ -28,7 +28,7 @@ double ValueAtSortedPosition(std::span<double> values, double pos) {
 // The interquartile range of `values`; reorders them. Selecting the upper quartile's order
 // statistic leaves every value below it before it, and from 3 values on the lower quartile's two
 // order statistics are among those and it: the second selection searches that part alone (the
-// same values in about two thirds of the time).
+// same values, with a quarter of them left out of the search).
 double InterquartileRange(std::vector<double>& values) {
   const double last = static_cast<double>(values.size() - 1);
   const double upper = ValueAtSortedPosition(values, 0.75 * last);
