@@ -39,8 +39,8 @@ class SplitMix64 {
 
 // A kind of motion's samples as the kernel sees them, one feature a column so that the squared
 // distances d² of one sample from a set of others are one vectorised pass over those columns.
-// Each kind provides Subset(indices) and RowSquaredDistances(k, others, d2), d² into
-// others.size() floats, in single precision: the kernel exp(-d² / 2h²) needs d² to a relative
+// Each kind provides Subset(indices) and RowSquaredDistances(k, others, d2, from = 0), d² from
+// others from `from` on into others.size() - from floats, in single precision: the kernel exp(-d² / 2h²) needs d² to a relative
 // 1e-7, not to an absolute one.
 
 // Rotations: each axis as a line (unit direction w, the axis point p nearest the origin, moment
@@ -67,14 +67,14 @@ class AxisLines {
   }
   size_t size() const { return static_cast<size_t>(f_.rows()); }
   AxisLines Subset(const std::vector<size_t>& indices) const { return AxisLines(RowsOf(f_, indices)); }
-  void RowSquaredDistances(size_t k, const AxisLines& o, float* d2) const {
+  void RowSquaredDistances(size_t k, const AxisLines& o, float* d2, size_t from = 0) const {
     std::array<double, kAxisLineFeatures> row;
     std::array<const double*, kAxisLineFeatures> columns;
     for (int c = 0; c < kAxisLineFeatures; ++c) {
       row[c] = f_(static_cast<Eigen::Index>(k), c);
-      columns[c] = o.f_.col(c).data();
+      columns[c] = o.f_.col(c).data() + from;
     }
-    AxisLineSquaredDistances(columns.data(), row.data(), o.size(), kParallelSin2, d2);
+    AxisLineSquaredDistances(columns.data(), row.data(), o.size() - from, kParallelSin2, d2);
   }
   // d² of line a[r] from line b[r], for every r.
   void PairSquaredDistances(const std::vector<size_t>& a, const std::vector<size_t>& b, Eigen::ArrayXf& d2) const {
@@ -99,11 +99,12 @@ class ShiftAxes {
   }
   size_t size() const { return static_cast<size_t>(u_.rows()); }
   ShiftAxes Subset(const std::vector<size_t>& indices) const { return ShiftAxes(RowsOf(u_, indices)); }
-  void RowSquaredDistances(size_t k, const ShiftAxes& o, float* d2) const {
+  void RowSquaredDistances(size_t k, const ShiftAxes& o, float* d2, size_t from = 0) const {
     const std::array<float, 3> u{u_(static_cast<Eigen::Index>(k), 0), u_(static_cast<Eigen::Index>(k), 1),
                                  u_(static_cast<Eigen::Index>(k), 2)};
-    const std::array<const float*, 3> columns{o.u_.col(0).data(), o.u_.col(1).data(), o.u_.col(2).data()};
-    AxisAngleSquared(columns.data(), u.data(), o.size(), d2);
+    const std::array<const float*, 3> columns{o.u_.col(0).data() + from, o.u_.col(1).data() + from,
+                                              o.u_.col(2).data() + from};
+    AxisAngleSquared(columns.data(), u.data(), o.size() - from, d2);
   }
   void PairSquaredDistances(const std::vector<size_t>& a, const std::vector<size_t>& b, Eigen::ArrayXf& d2) const {
     const std::array<const float*, 3> columns{u_.col(0).data(), u_.col(1).data(), u_.col(2).data()};
@@ -127,15 +128,13 @@ double Bandwidth(const Samples& samples, int dims, double floor) {
   constexpr size_t kAllPairsUpTo = 1024, kScalePairs = 4096;
   const size_t m = samples.size();
   if (m < 2) return floor;
-  std::vector<float> pairs;
-  Eigen::ArrayXf d2;
   float median = 0.0F;
   if (m <= kAllPairsUpTo) {
-    pairs.reserve(m * (m - 1) / 2);
+    std::vector<float> pairs(m * (m - 1) / 2);
+    float* next = pairs.data();
     for (size_t t = 0; t + 1 < m; ++t) {
-      d2.resize(static_cast<Eigen::Index>(m));
-      samples.RowSquaredDistances(t, samples, d2.data());
-      pairs.insert(pairs.end(), d2.begin() + static_cast<Eigen::Index>(t) + 1, d2.end());
+      samples.RowSquaredDistances(t, samples, next, t + 1);
+      next += m - t - 1;
     }
     median = UpperMedian(pairs);
   } else {
@@ -146,6 +145,7 @@ double Bandwidth(const Samples& samples, int dims, double floor) {
       const size_t j = random.Below(m - 1);
       b[k] = j >= a[k] ? j + 1 : j;
     }
+    Eigen::ArrayXf d2;
     samples.PairSquaredDistances(a, b, d2);
     median = UpperMedian({d2.data(), static_cast<size_t>(d2.size())});
   }
@@ -186,15 +186,19 @@ double EntropyOf(MotionArrays& motions, const PoseNoise& noise, const RigidMutua
       ++identities;
     }
   }
-  const MotionArrays turns = turned.size() == n ? std::move(motions) : motions.Gather(turned);
-  std::vector<double> half_sines(turned.size());
-  for (size_t k = 0; k < turned.size(); ++k) half_sines[k] = half_sine[turned[k]];
-  // Condition 4: the identities are one atom of unit weight, leave-one-out (n_I - 1) / (n - 1).
-  const double nd = static_cast<double>(n);
-  double log_density_sum = 0.0;
-  for (size_t k = 0; k < identities; ++k) {
-    log_density_sum += std::log(std::max((static_cast<double>(identities) - 1.0) / (nd - 1.0), 1.0 / nd));
+  const bool all_turned = turned.size() == n;
+  const MotionArrays turns = all_turned ? std::move(motions) : motions.Gather(turned);
+  std::vector<double> half_sines;
+  if (all_turned) {
+    half_sines = std::move(half_sine);
+  } else {
+    half_sines.reserve(turned.size());
+    for (const size_t k : turned) half_sines.push_back(half_sine[k]);
   }
+  // Condition 4: the identities are one atom of unit weight, leave-one-out (n_I - 1) / (n - 1).
+  const double nd = static_cast<double>(n), identities_d = static_cast<double>(identities);
+  double log_density_sum =
+      identities > 0 ? identities_d * std::log(std::max((identities_d - 1.0) / (nd - 1.0), 1.0 / nd)) : 0.0;
   log_density_sum += KindLogDensitySum(AxisLines(turns, half_sines), 3, options.min_centre_bandwidth, n, options);
   log_density_sum += KindLogDensitySum(ShiftAxes(shifts), 1, options.min_direction_bandwidth, n, options);
   const double log_theta_sum = SumLogTurnAngles(half_sines.data(), turns.w.data(), half_sines.size());
@@ -209,12 +213,7 @@ struct QuaternionTrack {
       if (track.poses[t]) posed.push_back(t);
     }
     poses.resize(posed.size());
-    for (size_t k = 0; k < posed.size(); ++k) {
-      const Eigen::Isometry3d& pose = *track.poses[posed[k]];
-      const Eigen::Quaterniond turn = Eigen::Quaterniond(pose.linear()).normalized();
-      poses.w[k] = turn.w(), poses.x[k] = turn.x(), poses.y[k] = turn.y(), poses.z[k] = turn.z();
-      poses.tx[k] = pose.translation().x(), poses.ty[k] = pose.translation().y(), poses.tz[k] = pose.translation().z();
-    }
+    for (size_t k = 0; k < posed.size(); ++k) poses.Set(k, *track.poses[posed[k]]);
   }
   std::vector<size_t> posed;
   MotionArrays poses;
@@ -294,13 +293,12 @@ Eigen::MatrixXd RigidMutualInformationMatrix(const std::vector<RigidTrack>& trac
     // H(xi_j|i) = H(xi_{j|i}) (Eq. 11): j's pose in i's frame, g_i^-1 g_j, as a motion since
     // the first common frame (Eq. 16). It serves i given j too: that motion is this one inverted
     // and conjugated by a fixed transform, which leaves angles and every d unchanged.
-    MotionArrays relative, motions;
+    MotionArrays motions;
     if (same_frames) {
-      RelativePoses(gi.poses, gj.poses, relative);
+      RelativeMotionsSinceFirst(gi.poses, gj.poses, motions);
     } else {
-      RelativePoses(gi.poses.Gather(at_i), gj.poses.Gather(at_j), relative);
+      RelativeMotionsSinceFirst(gi.poses.Gather(at_i), gj.poses.Gather(at_j), motions);
     }
-    MotionsSinceFirst(relative, motions);
     // A relative motion since the first frame carries the noise of four poses: two segments in
     // two frames, so its standard deviation is sqrt(2) hypot(sigma_i, sigma_j).
     const PoseNoise pair{2.0 * std::hypot(noise[i].angle, noise[j].angle) / std::sqrt(2.0),

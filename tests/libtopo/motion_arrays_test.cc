@@ -26,24 +26,24 @@ Eigen::Isometry3d PoseAt(const MotionArrays& a, size_t k) {
   return pose;
 }
 
-// Relative poses a^-1 b and motions since the first frame g_k g_0^-1 (Eqs. 15-16), 1 000 frames
-// of random poses (odd counts too, which leave a vector's tail).
-TEST(MotionArrays, RelativePosesAndMotionsSinceTheFirstAreTheIsometryProducts) {
+// Motions since the first frame g_k g_0^-1 (Eq. 15), and relative ones (a_k^-1 b_k) (a_0^-1
+// b_0)^-1 (Eq. 16), 1 000 frames of random poses (odd counts too, which leave a vector's tail).
+TEST(MotionArrays, MotionsSinceTheFirstAreTheIsometryProducts) {
   std::mt19937_64 rng(3);
   for (const size_t n : {1UL, 7UL, 1000UL}) {
     std::vector<Eigen::Isometry3d> a, b;
     for (size_t k = 0; k < n; ++k) a.push_back(RandomPose(rng)), b.push_back(RandomPose(rng));
-    MotionArrays relative, since;
-    topo::RelativePoses(ArraysOf(a), ArraysOf(b), relative);
-    topo::MotionsSinceFirst(relative, since);
-    ASSERT_EQ(relative.size(), n);
+    MotionArrays since, relative;
+    topo::MotionsSinceFirst(ArraysOf(a), since);
+    topo::RelativeMotionsSinceFirst(ArraysOf(a), ArraysOf(b), relative);
     ASSERT_EQ(since.size(), n);
+    ASSERT_EQ(relative.size(), n);
     const Eigen::Isometry3d first = a[0].inverse() * b[0];
     for (size_t k = 0; k < n; ++k) {
-      const Eigen::Isometry3d expected_relative = a[k].inverse() * b[k];
-      const Eigen::Isometry3d expected_since = expected_relative * first.inverse();
-      EXPECT_LT((PoseAt(relative, k).matrix() - expected_relative.matrix()).norm(), 1e-9) << k;
+      const Eigen::Isometry3d expected_since = a[k] * a[0].inverse();
+      const Eigen::Isometry3d expected_relative = a[k].inverse() * b[k] * first.inverse();
       EXPECT_LT((PoseAt(since, k).matrix() - expected_since.matrix()).norm(), 1e-9) << k;
+      EXPECT_LT((PoseAt(relative, k).matrix() - expected_relative.matrix()).norm(), 1e-9) << k;
     }
   }
 }
@@ -83,11 +83,12 @@ TEST(MotionArrays, AxisLineFeaturesAreEachMotionsScrewAxis) {
   topo::CanonicalTurns(arrays, half_sine.data(), shift_length.data());
   const std::array<double, 3> centre{10.0, -20.0, 30.0};
   std::vector<std::vector<double>> features(topo::kAxisLineFeatures, std::vector<double>(arrays.size()));
+  std::vector<double> px(arrays.size()), py(arrays.size()), pz(arrays.size());
+  topo::NearestAxisPoints(arrays, half_sine.data(), px.data(), py.data(), pz.data());
+  features[6] = px, features[7] = py, features[8] = pz;  // where AxisLineFeatures finds them
   std::array<double*, topo::kAxisLineFeatures> columns;
   for (int c = 0; c < topo::kAxisLineFeatures; ++c) columns[c] = features[c].data();
   topo::AxisLineFeatures(arrays, half_sine.data(), centre.data(), columns.data());
-  std::vector<double> px(arrays.size()), py(arrays.size()), pz(arrays.size());
-  topo::NearestAxisPoints(arrays, half_sine.data(), px.data(), py.data(), pz.data());
   const Eigen::Vector3d c(centre[0], centre[1], centre[2]);
   for (size_t k = 0; k < arrays.size(); ++k) {
     const Eigen::Isometry3d& g = motions[k];
