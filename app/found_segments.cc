@@ -42,8 +42,17 @@ std::vector<CLI::Option*> AddSegmentFindingOptions(CLI::App* cmd, pipeline::Segm
 pipeline::FoundSegments FindTrialSegments(const std::vector<pipeline::Trial>& trials,
                                           const pipeline::SegmentFindingOptions& options) {
   std::vector<const mocap::MarkerRecording*> recordings;
-  for (const pipeline::Trial& trial : trials) recordings.push_back(&trial.recording);
-  return pipeline::FindSegments(recordings, options);
+  std::string names;
+  for (const pipeline::Trial& trial : trials) {
+    recordings.push_back(&trial.recording);
+    names += (names.empty() ? "" : ", ") + trial.name;
+  }
+  try {
+    return pipeline::FindSegments(recordings, options);
+  } catch (const pipeline::SolveError& e) {
+    // Named as the solve names a trial's faults, so that a user with many files knows which.
+    throw pipeline::SolveError(e.kind(), names + ": " + e.what());
+  }
 }
 
 nlohmann::ordered_json FoundSegmentsJson(const pipeline::FoundSegments& found,

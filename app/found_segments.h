@@ -18,7 +18,8 @@ namespace app {
 std::vector<CLI::Option*> AddSegmentFindingOptions(CLI::App* cmd, pipeline::SegmentFindingOptions& options,
                                                    const std::string& context = "");
 
-// The segments of a trial or of a session's trials. Throws pipeline::SolveError.
+// The segments of a trial or of a session's trials. Throws pipeline::SolveError, its message
+// led by the trials' names.
 pipeline::FoundSegments FindTrialSegments(const std::vector<pipeline::Trial>& trials,
                                           const pipeline::SegmentFindingOptions& options);
 

@@ -136,6 +136,9 @@ TEST(CliSegments, NothingMovingExitsThreeAndWritesNothing) {
   const CliRun skeleton = Cli("skeleton " + still + " --segments auto -o " + dir.File("still.bvh"));
   EXPECT_EQ(skeleton.exit_code, 3) << skeleton.out;
   EXPECT_NE(skeleton.out.find("--segments auto"), std::string::npos) << skeleton.out;
+  // Both name the recording the motion was missing from.
+  EXPECT_NE(run.out.find(fs::path(still).stem().string() + ": "), std::string::npos) << run.out;
+  EXPECT_NE(skeleton.out.find(fs::path(still).stem().string() + ": "), std::string::npos) << skeleton.out;
   EXPECT_FALSE(fs::exists(dir.File("still.bvh")));
   // Not a recording of markers; a map that cannot be written; no input.
   EXPECT_EQ(Cli("segments " + dir.Write("x.bvh", "HIERARCHY\n") + " -o " + dir.File("m.json")).exit_code, 1);
