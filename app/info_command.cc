@@ -65,6 +65,7 @@ int RunInfo(const InfoArgs& args) {
                       {"units", bvh ? nlohmann::json(nullptr) : nlohmann::json(rec.file_units)},
                       {"missing_fraction", MissingFraction(rec)}};
   if (loaded.processor) info["processor"] = mocap::ToString(*loaded.processor);
+  if (loaded.format == mocap::FileFormat::kC3d) info["computed_labels"] = loaded.computed_labels;
   if (loaded.analog) {
     info["analog"] = {{"channels", loaded.analog->channels},
                       {"rate", loaded.analog->rate},
@@ -99,6 +100,12 @@ int RunInfo(const InfoArgs& args) {
             << "\n  missing     " << 100.0 * MissingFraction(rec) << " % of samples\n  labels     ";
   for (const std::string& label : loaded.stated_labels) std::cout << ' ' << label;
   std::cout << "\n";
+  if (!loaded.computed_labels.empty()) {
+    std::cout << "  computed    " << loaded.computed_labels.size()
+              << " of the points are a model's output (angles, forces, moments, powers), not markers:";
+    for (const std::string& label : loaded.computed_labels) std::cout << ' ' << label;
+    std::cout << "\n";
+  }
   if (loaded.analog && loaded.analog->channels > 0) {
     std::cout << "  analog      " << loaded.analog->channels << " channels at " << loaded.analog->rate << " Hz:";
     for (size_t k = 0; k < loaded.analog->labels.size(); ++k) {
@@ -119,14 +126,17 @@ void AddInfoCommand(CLI::App& cli, int* exit_code) {
   CLI::App* cmd = cli.add_subcommand(
       "info", "Describe a C3D, TRC, BVH or points2d file: format, frames, points, rate, units, labels");
   cmd->footer(
-      "A BVH's points are its joints. For C3D also the processor and the analog channels (force plates, EMG: their "
-      "count, rate, labels and units); a C3D with analog data only shows the frames its header declares.\n\n"
+      "A BVH's points are its joints. For C3D also the processor, the analog channels (force plates, EMG: their "
+      "count, rate, labels and units), and the points that are a model's output rather than markers (the joint "
+      "angles, forces, moments and powers that Plug-in Gait stores as points, which POINT:ANGLES, FORCES, MOMENTS, "
+      "POWERS, SCALARS, REACTIONS or TYPE_GROUPS name; skeleton, segments and batch leave them out); a C3D with "
+      "analog data only shows the frames its header declares.\n\n"
       "Example: mocaptopo info trial.c3d --json");
   cmd->add_option("FILE", args->input, "The file to describe")->required();
   cmd->add_flag("--json", args->json,
                 "Print JSON: frames, points, rate, first_frame (the file's 1-based number of its "
-                "first frame), labels, units (as the file states them; null for BVH); for C3D also processor "
-                "and analog {channels, rate, labels, units}");
+                "first frame), labels, units (as the file states them; null for BVH); for C3D also processor, "
+                "analog {channels, rate, labels, units} and computed_labels (points that are not markers)");
   cmd->add_option("--frame", args->frame,
                   "Also give \"xyz\": one [x, y, z] or null (missing) a point in this 0-based "
                   "frame, in the file's own units (a BVH's joint positions by forward kinematics)");

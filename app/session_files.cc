@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include <spdlog/spdlog.h>
 
@@ -21,6 +22,19 @@ pipeline::Trial ReadTrial(const std::string& path, std::vector<std::string>* war
     throw mocap::IoError(path, "", "a skeleton needs 3-D labelled markers (C3D or TRC); for a BVH use 'topology'");
   }
   if (warnings) *warnings = std::move(loaded.warnings);
+  // A model's computed angles, forces, moments and powers stored as points (Plug-in Gait's) are
+  // not markers: found segments would be made of them.
+  if (!loaded.computed_labels.empty()) {
+    const std::set<std::string> computed(loaded.computed_labels.begin(), loaded.computed_labels.end());
+    std::vector<size_t> markers;
+    for (size_t p = 0; p < loaded.recording.NumPoints(); ++p) {
+      if (!computed.count(loaded.recording.labels[p])) markers.push_back(p);
+    }
+    loaded.recording.KeepPoints(markers);
+    spdlog::info("{}: {} points are a model's computed angles, forces, moments or powers (the file's POINT "
+                 "type parameters), not markers: left out",
+                 path, computed.size());
+  }
   return {std::filesystem::path(path).stem().string(), std::move(loaded.recording)};
 }
 

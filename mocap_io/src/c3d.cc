@@ -294,6 +294,36 @@ std::optional<size_t> Field32(const C3dParameter* p) {
   return word(p->numbers[0]) + 65536 * word(p->numbers[1]);
 }
 
+// The labels (unique, as the recording has them) of the points that the file's point-type
+// parameters name: a model's computed angles, forces, moments, powers, scalars and reactions.
+// POINT:TYPE_GROUPS holds (parameter, type) pairs; a type of MARKER is markers.
+std::vector<std::string> ComputedLabels(const C3dFile& file) {
+  std::set<std::string> types{"ANGLES", "FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS"};
+  if (const C3dParameter* groups = file.Find("POINT", "TYPE_GROUPS")) {
+    for (size_t k = 0; k + 1 < groups->strings.size(); k += 2) {
+      std::string type = groups->strings[k + 1], name = groups->strings[k];
+      for (std::string* text : {&type, &name}) {
+        std::transform(text->begin(), text->end(), text->begin(), [](unsigned char c) { return std::toupper(c); });
+      }
+      if (!type.empty() && type != "MARKER" && type != "MARKERS") types.insert(name);
+    }
+  }
+  std::set<std::string> named;
+  for (const std::string& type : types) {
+    if (type == "LABELS" || type.rfind("DESCRIPTIONS", 0) == 0 || type == "UNITS") continue;
+    const C3dParameter* p = file.Find("POINT", type);
+    if (!p) continue;
+    for (const std::string& label : p->strings) {
+      if (!label.empty()) named.insert(label);
+    }
+  }
+  std::vector<std::string> computed;
+  for (size_t k = 0; k < file.stated_labels.size(); ++k) {
+    if (named.count(file.stated_labels[k])) computed.push_back(file.recording.labels[k]);
+  }
+  return computed;
+}
+
 void MakeLabelsUnique(std::vector<std::string>& labels, std::vector<std::string>& warnings) {
   std::set<std::string> seen(labels.begin(), labels.end());
   std::map<std::string, int> uses;
@@ -505,6 +535,7 @@ C3dFile ParseC3dFrom(std::span<const std::uint8_t> data, const std::string& name
   }
   MakeLabelsUnique(labels, warnings);
   rec.labels = std::move(labels);
+  file.computed_labels = ComputedLabels(file);
 
   const C3dParameter* units = file.Find("POINT", "UNITS");
   rec.file_units = units && !units->strings.empty() ? units->strings[0] : "mm";

@@ -63,4 +63,24 @@ void MarkerRecording::KeepFrames(size_t begin, size_t count) {
   keep(floats_);
 }
 
+void MarkerRecording::KeepPoints(const std::vector<size_t>& points) {
+  const size_t frames = NumFrames(), row = labels.size() * static_cast<size_t>(dims), d = static_cast<size_t>(dims);
+  const auto keep = [&](auto& samples) {
+    if (samples.empty()) return;
+    // In place, frame by frame: each kept sample moves to an index no later than its own.
+    size_t to = 0;
+    for (size_t t = 0; t < frames; ++t) {
+      for (const size_t p : points) {
+        for (size_t a = 0; a < d; ++a) samples[to++] = samples[t * row + p * d + a];
+      }
+    }
+    samples.resize(to);
+  };
+  keep(doubles_);
+  keep(floats_);
+  std::vector<std::string> kept;
+  for (const size_t p : points) kept.push_back(labels[p]);
+  labels = std::move(kept);
+}
+
 }  // namespace mocap

@@ -61,6 +61,7 @@ LoadedRecording LoadRecording(const std::string& path, FileFormat format, FrameW
       loaded.stated_labels = std::move(c3d.stated_labels);
       loaded.processor = c3d.processor;
       loaded.analog = std::move(c3d.analog);
+      loaded.computed_labels = std::move(c3d.computed_labels);
       loaded.frames = c3d.frames;
       loaded.warnings = std::move(c3d.warnings);
       break;

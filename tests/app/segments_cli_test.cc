@@ -1,4 +1,5 @@
 // `mocaptopo segments`, and skeleton / batch with --segments auto, run as a user would run them.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -168,6 +169,30 @@ TEST(CliSegmentsOnSharedData, DanceGivesEightGroupsOrMoreAndASkeleton) {
   EXPECT_EQ(report["edges"].size(), map["segments"].size() - 1);
   EXPECT_EQ(nlohmann::json::parse(Cli("-q info --json " + dir.File("dance.bvh")).out)["points"],
             map["segments"].size());
+}
+
+// Plug-in Gait stores its computed angles, forces, moments and powers as points: `info` names
+// them, and the segments are found from the markers alone.
+TEST(CliSegmentsOnSharedData, APlugInGaitFilesComputedPointsAreNoMarkers) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::string pig = (shared / "samples/c3d/PiG/PiG_Motion3_FF.c3d").string();
+  const nlohmann::json info = nlohmann::json::parse(Cli("-q info --json " + pig).out);
+  const auto computed = info["computed_labels"].get<std::vector<std::string>>();
+  ASSERT_EQ(computed.size(), 36u);
+  ASSERT_EQ(Cli("-q segments " + pig + " -o " + dir.File("map.json")).exit_code, 0);
+  const nlohmann::json map = ReadJson(dir.File("map.json"));
+  size_t placed = 0;
+  for (const auto& [name, labels] : map["segments"].items()) {
+    for (const auto& label : labels) {
+      EXPECT_EQ(std::count(computed.begin(), computed.end(), label.get<std::string>()), 0) << label;
+      ++placed;
+    }
+  }
+  for (const auto& left : map["left_out"]) {
+    EXPECT_EQ(std::count(computed.begin(), computed.end(), left["label"].get<std::string>()), 0) << left;
+  }
+  EXPECT_EQ(placed + map["left_out"].size(), info["points"].get<size_t>() - computed.size());
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // parameter layouts that the reader must understand.
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mocap_io/c3d.h"
@@ -35,6 +37,8 @@ struct C3dSpec {
   bool huge_empty_strings = false;
   // An int16 parameter of dimensions [255] x 8, whose element count overflows 64 bits.
   bool overflowing_dimensions = false;
+  // More POINT string parameters, by name (ANGLES, TYPE_GROUPS...).
+  std::vector<std::pair<std::string, std::vector<std::string>>> point_strings;
   // Sample position; nullopt for a missing sample (negative residual).
   std::function<std::optional<std::array<double, 3>>(int frame, int point)> position =
       [](int t, int k) { return std::array<double, 3>{10.0 * k + t, -5.0 * k, 0.5 * t}; };
@@ -185,6 +189,11 @@ class C3dBuilder {
       const std::vector<std::string> part(labels.begin() + first,
                                           labels.begin() + std::min(labels.size(), first + 255));
       Strings(out, 1, n == 1 ? "LABELS" : "LABELS" + std::to_string(n), part, 8);
+    }
+    for (const auto& [name, strings] : spec_.point_strings) {
+      size_t length = 1;
+      for (const auto& text : strings) length = std::max(length, text.size());
+      Strings(out, 1, name, strings, static_cast<int>(length));
     }
     if (spec_.huge_empty_strings) {
       Record(out, "DESCRIPTIONS", 1, false, {0xFF, 5, 0, 255, 255, 255, 255, 0});

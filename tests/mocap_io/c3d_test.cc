@@ -1,5 +1,6 @@
 #include "mocap_io/c3d.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -215,6 +216,25 @@ TEST(C3d, DuplicateAndBlankLabelsAreMadeUniqueDeterministically) {
   EXPECT_FALSE(c3d.warnings.empty());
 }
 
+// Points that a model computed (Plug-in Gait's angles, forces, moments and powers) are named by
+// the POINT type parameters, and by TYPE_GROUPS for a type of the vendor's own; markers are not.
+TEST(C3d, PointTypeParametersNameTheComputedPoints) {
+  C3dSpec spec;
+  spec.points = 6;
+  spec.labels = {"LASI", "LKneeA", "LKNE", "LHipP", "LKneeA", "CoM"};  // LABELS holds 8 characters
+  spec.point_strings = {{"ANGLES", {"LKneeA", "NotInTheFile"}},
+                        {"POWERS", {"LHipP"}},
+                        {"TYPE_GROUPS", {"ANGLES", "ANGLE", "POWERS", "POWER", "CENTRES", "CENTRE", "MARKERS", "MARKER"}},
+                        {"CENTRES", {"CoM"}},
+                        {"MARKERS", {"LASI", "LKNE"}}};
+  const C3dFile c3d = Parse(spec);
+  // The repeated label is named as the recording names it.
+  EXPECT_EQ(c3d.computed_labels, (std::vector<std::string>{"LKneeA", "LHipP", "LKneeA_2", "CoM"}));
+  C3dSpec markers_only;
+  markers_only.point_strings = {{"TYPE_GROUPS", {"LABELS", "MARKER"}}};
+  EXPECT_TRUE(Parse(markers_only).computed_labels.empty());
+}
+
 TEST(C3d, ZeroLengthStringsWithAnAbsurdCountAreReadAsNone) {
   C3dSpec spec;
   spec.huge_empty_strings = true;
@@ -306,6 +326,21 @@ TEST(C3dSamples, Sample01InEveryProcessorFormatIsOneRecording) {
   ExpectSameRecording(pi, vi, 1e-9);
   ExpectSameRecording(pr, vr, 1e-3);
   ExpectSameRecording(pi, pr, int_step);
+}
+
+// Plug-in Gait's output stored as points: 12 angles, 10 forces, 8 moments and 6 powers.
+TEST(C3dSamples, PlugInGaitsComputedPointsAreNamed) {
+  REQUIRE_SHARED_DATA(shared);
+  const C3dFile c3d = ReadC3d((shared / "samples/c3d/PiG/PiG_Motion3_FF.c3d").string());
+  EXPECT_EQ(c3d.computed_labels.size(), 36u);
+  const auto named = [&](const std::string& label) {
+    return std::find(c3d.computed_labels.begin(), c3d.computed_labels.end(), label) != c3d.computed_labels.end();
+  };
+  EXPECT_TRUE(named("LHipAnglesV"));
+  EXPECT_TRUE(named("RGroundReactionForce"));
+  EXPECT_TRUE(named("LHipPower"));
+  EXPECT_FALSE(named("LASI"));
+  EXPECT_FALSE(named("LKNE"));
 }
 
 TEST(C3dSamples, Sample02PcDecAndSgiAreOneRecording) {

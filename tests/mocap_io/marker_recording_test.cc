@@ -24,5 +24,31 @@ TEST(MarkerRecording, ResizeMissingLeavesEverySampleMissingAtAnySize) {
   }
 }
 
+// Keeping some points keeps their labels and every frame's samples, in either precision.
+TEST(MarkerRecording, KeepPointsKeepsTheirLabelsAndSamples) {
+  for (const auto precision : {MarkerRecording::Precision::kDouble, MarkerRecording::Precision::kSingle}) {
+    MarkerRecording rec;
+    rec.labels = {"A", "B", "C", "D"};
+    rec.ResizeMissing(5, precision);
+    for (size_t t = 0; t < 5; ++t) {
+      for (size_t p = 0; p < 4; ++p) {
+        if (t == 2 && p == 3) continue;  // missing
+        for (int a = 0; a < 3; ++a) rec.Set(t, p, a, 100.0 * static_cast<double>(t) + 10.0 * static_cast<double>(p) + a);
+      }
+    }
+    rec.KeepPoints({1, 3});
+    EXPECT_EQ(rec.labels, (std::vector<std::string>{"B", "D"}));
+    ASSERT_EQ(rec.NumFrames(), 5u);
+    for (size_t t = 0; t < 5; ++t) {
+      EXPECT_EQ(rec.At(t, 0, 2), 100.0 * static_cast<double>(t) + 12.0);
+      if (t == 2) {
+        EXPECT_FALSE(rec.Present(t, 1));
+      } else {
+        EXPECT_EQ(rec.At(t, 1, 0), 100.0 * static_cast<double>(t) + 30.0);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace mocap

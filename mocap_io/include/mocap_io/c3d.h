@@ -42,6 +42,11 @@ struct C3dFile {
   // repeated label gets "_2", "_3"... and a blank one "POINT<n>".
   MarkerRecording recording;
   std::vector<std::string> stated_labels;  // the labels as the file states them, blanks trimmed
+  // The points that are a model's output, not markers: those that the POINT parameters ANGLES,
+  // FORCES, MOMENTS, POWERS, SCALARS and REACTIONS name, and any other that POINT:TYPE_GROUPS
+  // lists as a type (Vicon's convention: Plug-in Gait stores its joint angles, forces, moments and
+  // powers as points). By their labels in `recording`, in its order.
+  std::vector<std::string> computed_labels;
   // Frames the file holds: the recording's, and also where it has no points (analog data only).
   size_t frames = 0;
   C3dAnalog analog;

@@ -59,6 +59,8 @@ struct MarkerRecording {
   void Scale(double factor);
   // Keeps frames [begin, begin + count) alone.
   void KeepFrames(size_t begin, size_t count);
+  // Keeps the points `points` alone (indices, increasing), with their labels.
+  void KeepPoints(const std::vector<size_t>& points);
 
  private:
   size_t Index(size_t frame, size_t point, int axis) const {

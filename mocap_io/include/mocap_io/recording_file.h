@@ -26,6 +26,8 @@ struct LoadedRecording {
   std::vector<std::string> stated_labels;   // as the file names its points
   std::optional<C3dProcessor> processor;    // C3D only
   std::optional<C3dAnalog> analog;          // C3D only: its analog channels
+  // C3D only: the points that are a model's output, not markers (C3dFile::computed_labels).
+  std::vector<std::string> computed_labels;
   // Frames the file holds: the recording's, and also a C3D's with no points (analog data only).
   size_t frames = 0;
   std::optional<Skeleton> skeleton;         // BVH only
