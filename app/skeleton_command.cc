@@ -53,9 +53,7 @@ std::vector<StickFrame> FigureFrames(const pipeline::SkeletonSolution& solution,
 }
 
 void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
-  for (const std::string& name : solution.dropped_segments) {
-    spdlog::warn("segment {} left out: fewer than {} of its markers", name, rigid_only ? 3 : 2);
-  }
+  for (const auto& dropped : solution.dropped_segments) spdlog::warn("segment {} left out: {}", dropped.name, dropped.reason);
   if (!solution.unknown_labels.empty()) {
     spdlog::info("{} labels in no segment ignored", solution.unknown_labels.size());
   }

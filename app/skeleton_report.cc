@@ -90,6 +90,9 @@ nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution) {
     }
   }
   report["segment_fits"] = std::move(segments);
+  nlohmann::json left_out = nlohmann::json::array();
+  for (const auto& dropped : solution.dropped_segments) left_out.push_back({{"segment", dropped.name}, {"reason", dropped.reason}});
+  report["left_out_segments"] = std::move(left_out);
   nlohmann::json trials = nlohmann::json::array();
   for (size_t i = 0; i < solution.trials.size(); ++i) trials.push_back(TrialJson(solution, i));
   report["trials"] = std::move(trials);

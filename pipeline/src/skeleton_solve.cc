@@ -235,7 +235,9 @@ std::vector<SessionSegment> SessionSegments(const std::vector<Trial>& trials, co
     if (segment.labels.size() >= min_markers) {
       segments.push_back(std::move(segment));
     } else {
-      solution.dropped_segments.push_back(entry.name);
+      solution.dropped_segments.push_back(
+          {entry.name, "fewer than " + std::to_string(min_markers) + " of its markers (the trials have " +
+                           std::to_string(segment.labels.size()) + ")"});
     }
   }
   if (segments.size() >= 2) return segments;
@@ -248,6 +250,39 @@ std::vector<SessionSegment> SessionSegments(const std::vector<Trial>& trials, co
                                              std::to_string(segments.size()) +
                                              "; the segment map names markers the file does not have" +
                                              (sample.empty() ? "" : " (its labels: " + sample + ")"));
+}
+
+// Segments posed in fewer than min_frames of the used trials' frames left out, since no joint of
+// theirs can be fitted (a segment whose markers are never seen would otherwise join the tree on
+// no evidence): from `segments`, the solution's tracks and `names`. Throws when fewer than 2 are
+// left.
+void DropUnposedSegments(size_t min_frames, std::vector<SessionSegment>& segments, std::vector<std::string>& names,
+                         SkeletonSolution& solution) {
+  size_t kept = 0;
+  for (size_t s = 0; s < segments.size(); ++s) {
+    const auto& poses = solution.tracks[s].poses;
+    const auto posed = static_cast<size_t>(std::count_if(poses.begin(), poses.end(), [](const auto& p) { return p.has_value(); }));
+    if (posed < min_frames) {
+      solution.dropped_segments.push_back(
+          {names[s], "posed in " + std::to_string(posed) + " of the " + std::to_string(poses.size()) +
+                         " frames (where enough of its markers are seen together), fewer than the " +
+                         std::to_string(min_frames) + " a joint needs"});
+      continue;
+    }
+    if (kept != s) {
+      segments[kept] = std::move(segments[s]);
+      solution.tracks[kept] = std::move(solution.tracks[s]);
+      names[kept] = std::move(names[s]);
+    }
+    ++kept;
+  }
+  segments.resize(kept), solution.tracks.resize(kept), names.resize(kept);
+  if (segments.size() < 2) {
+    throw SolveError(Kind::kTooLittleMotion, "too little motion to tell the topology: " +
+                                                 std::to_string(segments.size()) + " segment" +
+                                                 (segments.size() == 1 ? " is" : "s are") + " posed in " +
+                                                 std::to_string(min_frames) + " frames or more, and 2 are needed");
+  }
 }
 
 // The used trials' frames one after another into the segments' slots; sets each used trial's begin.
@@ -406,12 +441,10 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
   const std::vector<mocap::ResolvedSegments> resolved = MatchTrials(trials, map, min_frames, solution);
   std::vector<SessionSegment> segments = SessionSegments(trials, map, resolved, min_markers, solution);
   std::vector<std::string> names;
-  std::optional<int> root;
-  for (const auto& s : segments) {
-    if (s.name == (options.root.empty() ? "Pelvis" : options.root)) root = static_cast<int>(names.size());
-    names.push_back(s.name);
+  for (const auto& s : segments) names.push_back(s.name);
+  if (!options.root.empty() && std::find(names.begin(), names.end(), options.root) == names.end()) {
+    throw SolveError(Kind::kBadInput, "root " + options.root + ": no such segment");
   }
-  if (!options.root.empty() && !root) throw SolveError(Kind::kBadInput, "root " + options.root + ": no such segment");
   ThrowUnlessSomeTrialIsUsed(trials, solution);
 
   const auto step = [&](const std::string& what) {
@@ -427,6 +460,16 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
     GatherFrames(trials, resolved, segments, solution);
     step("fitting the rigid poses again without the trials left out");
     solution.tracks = FitTracks(segments);
+  }
+  DropUnposedSegments(min_frames, segments, names, solution);
+  std::optional<int> root;
+  const std::string root_name = options.root.empty() ? "Pelvis" : options.root;
+  if (const auto at = std::find(names.begin(), names.end(), root_name); at != names.end()) {
+    root = static_cast<int>(at - names.begin());
+  } else if (!options.root.empty()) {
+    const auto dropped = std::find_if(solution.dropped_segments.begin(), solution.dropped_segments.end(),
+                                      [&](const auto& d) { return d.name == options.root; });
+    throw SolveError(Kind::kBadInput, "root " + options.root + " is left out: " + dropped->reason);
   }
   std::vector<size_t> starts;
   for (const auto& t : solution.trials) {

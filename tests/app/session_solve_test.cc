@@ -149,6 +149,50 @@ TEST(SessionSolve, AStaticTrialIsLeftOutAndTheRestSolved) {
   }
 }
 
+// A segment whose markers are never seen together in enough frames is left out, saying why, and
+// the skeleton is the rest's: it would otherwise join the tree on no evidence. As the root, it is
+// an error that says so.
+TEST(SessionSolve, ASegmentSeldomPosedIsLeftOutAndTheRestSolved) {
+  const SyntheticSession session = MakeSyntheticSession(6);
+  std::vector<pipeline::Trial> trials = Trials(session);
+  // The first segment of the map never seen; the second seen in 5 frames of the first trial.
+  const auto& never = session.map.segments[0];
+  const auto& seldom = session.map.segments[1];
+  for (pipeline::Trial& trial : trials) {
+    mocap::MarkerRecording& rec = trial.recording;
+    for (size_t p = 0; p < rec.NumPoints(); ++p) {
+      const bool on_never = std::count(never.labels.begin(), never.labels.end(), rec.labels[p]) > 0;
+      const bool on_seldom = std::count(seldom.labels.begin(), seldom.labels.end(), rec.labels[p]) > 0;
+      for (size_t t = 0; t < rec.NumFrames(); ++t) {
+        if (on_never || (on_seldom && (&trial != &trials[0] || t >= 5))) {
+          for (int a = 0; a < 3; ++a) rec.Set(t, p, a, std::nan(""));
+        }
+      }
+    }
+  }
+  const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(trials, session.map, TreeOnly());
+  ASSERT_EQ(solution.dropped_segments.size(), 2u);
+  EXPECT_EQ(solution.dropped_segments[0].name, never.name);
+  EXPECT_NE(solution.dropped_segments[0].reason.find("posed in 0 of"), std::string::npos) << solution.dropped_segments[0].reason;
+  EXPECT_EQ(solution.dropped_segments[1].name, seldom.name);
+  EXPECT_NE(solution.dropped_segments[1].reason.find("posed in 5 of"), std::string::npos) << solution.dropped_segments[1].reason;
+  const auto& names = solution.topology.segments;
+  ASSERT_EQ(names.size(), session.map.segments.size() - 2);
+  EXPECT_EQ(std::count(names.begin(), names.end(), never.name), 0);
+  EXPECT_EQ(std::count(names.begin(), names.end(), seldom.name), 0);
+  EXPECT_EQ(solution.topology.edges.size(), names.size() - 1);
+  EXPECT_EQ(solution.skeleton.names.size(), names.size());
+  pipeline::SkeletonSolveOptions rooted = TreeOnly();
+  rooted.root = never.name;
+  try {
+    pipeline::SolveSkeleton(trials, session.map, rooted);
+    FAIL() << "a root never posed was accepted";
+  } catch (const pipeline::SolveError& e) {
+    EXPECT_EQ(e.kind(), pipeline::SolveError::Kind::kBadInput);
+    EXPECT_NE(std::string(e.what()).find("is left out: posed in 0 of"), std::string::npos) << e.what();
+  }
+}
+
 // Each trial's fit figures: the rigid fit's residual near the marker noise, and the markers
 // within a few centimetres of where the session's skeleton puts them.
 TEST(SessionSolve, TrialsReportHowTheSkeletonFitsTheirMarkers) {

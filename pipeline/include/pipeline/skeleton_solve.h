@@ -142,7 +142,12 @@ struct SkeletonSolution {
   std::vector<bool> rigid;
   topo::RecoveredSkeleton skeleton;         // joints fitted over every used trial
   std::vector<TrialResult> trials;          // every trial given, in order
-  std::vector<std::string> dropped_segments;  // in the map, with too few markers in every trial
+  // Segments of the map left out of the skeleton, and why: too few of their markers in every
+  // trial, or posed (3 markers seen together) in too few frames for a joint to be fitted.
+  struct DroppedSegment {
+    std::string name, reason;
+  };
+  std::vector<DroppedSegment> dropped_segments;
   std::vector<std::string> unknown_labels;    // labels of the trials that no segment names
   std::pair<int, int> view_axes{0, 1};        // the projection plane's coordinate axes
 
