@@ -59,6 +59,40 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
           joint[i] = p < 0 ? root : joint[p] + rotation[p] * skeleton.offset[i];
         }
       };
+      // A root not posed this frame holds its pose from another frame, which can be far from
+      // where the subject has walked to since; from there the steps need not reach the markers
+      // (PlugInC3D.c3d: a thigh's markers 1.7 m off in the frames before its pelvis is seen).
+      // The posed segment nearest below it puts its own joint where its pose says, and the root
+      // follows.
+      const auto posed = [&](size_t i) { return tracks[skeleton.track[i]].poses[t].has_value(); };
+      if (!posed(0)) {
+        size_t nearest = 0;  // none
+        for (size_t i = 1; i < n; ++i) {
+          if (posed(i) && (nearest == 0 || chain[i].size() < chain[nearest].size())) nearest = i;
+        }
+        if (nearest > 0) {
+          place_joints();
+          root += skeleton.poses[nearest][t] * skeleton.origin[nearest] - joint[nearest];
+        }
+      }
+      // Likewise a segment not posed holds an old rotation: it is turned (the least turn) so that
+      // its bone to a posed child ends at that child's joint.
+      for (size_t i = 0; i < n; ++i) {
+        if (posed(i) || locked(i)) continue;
+        for (size_t c = i + 1; c < n; ++c) {
+          if (skeleton.parent[c] != static_cast<int>(i) || !posed(c)) continue;
+          place_joints();
+          const Eigen::Vector3d bone = rotation[i] * skeleton.offset[c];
+          const Eigen::Vector3d aim = skeleton.poses[c][t] * skeleton.origin[c] - joint[i];
+          if (bone.norm() > 0.0 && aim.norm() > 0.0) {
+            rotation[i] = Eigen::Quaterniond::FromTwoVectors(bone, aim).toRotationMatrix() * rotation[i];
+          }
+          break;
+        }
+      }
+      for (size_t i = 0; i < n; ++i) {
+        if (locked(i)) rotation[i] = rotation[skeleton.parent[i]] * held[i];  // turned with its parent
+      }
       for (int iteration = 0; iteration < options.iterations; ++iteration) {
         place_joints();
         normal.setZero();

@@ -24,8 +24,11 @@ struct SkeletonMotionOptions {
 // rotations minimise sum_k rho(|x_k - y_k|) over all markers at once, x_k the marker's model
 // point carried by the skeleton (its segment's rotation about its joint, the joints chained from
 // the root with the constant bones), y_k where it was seen; a rotation about joint a moves every
-// point x below a by w x (x - p_a), which gives the Jacobian. Replaces skeleton.poses in every
-// frame; a frame's segments without any marker below them keep their rotation. A locked
+// point x below a by w x (x - p_a), which gives the Jacobian. Each frame starts from the
+// segments' own poses; where a segment was not posed (skeleton.poses holds one from another
+// frame), the root is first put where the posed segment nearest below it places its joint, and
+// the segment turned so that its bone reaches a posed child's joint. Replaces skeleton.poses in
+// every frame; a frame's segments without any marker below them keep their rotation. A locked
 // segment has no rotation of its own to fit: it turns with its parent. `markers[s]` are
 // track s's markers over the same frames as the tracks (the skeleton's `track` indexes both).
 void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack>& tracks,
