@@ -404,6 +404,9 @@ class SessionRunner {
       const double seconds = Since(started);
       outcome.row.tree = NamedTree(solution.topology);
       Log("tree from " + std::to_string(solution.UsedTrials()) + " trials: " + TreeText(outcome.row.tree));
+      for (const auto& trial : solution.trials) {
+        if (!trial.misfit.empty()) Log("warning: trial " + trial.name + ": " + trial.misfit);
+      }
       Record(solution, trial_plan, seconds, outcome, outputs, true);
     } catch (const pipeline::SolveError& e) {
       outcome.row.status = "failed";

@@ -54,6 +54,9 @@ std::vector<StickFrame> FigureFrames(const pipeline::SkeletonSolution& solution,
 
 void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
   for (const auto& dropped : solution.dropped_segments) spdlog::warn("segment {} left out: {}", dropped.name, dropped.reason);
+  for (const auto& trial : solution.trials) {
+    if (!trial.misfit.empty()) spdlog::warn("trial {}: {}", trial.name, trial.misfit);
+  }
   if (!solution.unknown_labels.empty()) {
     spdlog::info("{} labels in no segment ignored", solution.unknown_labels.size());
   }

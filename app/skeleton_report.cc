@@ -1,6 +1,7 @@
 #include "skeleton_report.h"
 
 #include <cmath>
+#include <optional>
 
 #include "topology_json.h"
 
@@ -23,22 +24,18 @@ nlohmann::json TrialJson(const pipeline::SkeletonSolution& solution, size_t tria
   }
   json["status"] = "used";
   nlohmann::json segments = nlohmann::json::object();
-  double sum_sq = 0.0, worst = 0.0;
-  size_t counted = 0;
+  std::optional<double> worst;
   for (size_t s = 0; s < solution.tracks.size(); ++s) {
     segments[solution.tracks[s].name] = {{"fit_rms_mm", Number(t.fit_rms_mm[s])},
                                          {"marker_rms_mm", Number(t.marker_rms_mm[s])},
                                          {"marker_max_mm", Number(t.marker_max_mm[s])}};
-    if (std::isfinite(t.marker_rms_mm[s])) {
-      sum_sq += t.marker_rms_mm[s] * t.marker_rms_mm[s];
-      worst = std::max(worst, t.marker_max_mm[s]);
-      ++counted;
-    }
+    if (std::isfinite(t.marker_rms_mm[s])) worst = std::max(worst.value_or(0.0), t.marker_max_mm[s]);
   }
   json["segments"] = std::move(segments);
   // The whole trial's figure: the segments' rms combined, and the largest distance of any.
-  json["marker_rms_mm"] = counted ? Number(std::sqrt(sum_sq / static_cast<double>(counted))) : nullptr;
-  json["marker_max_mm"] = counted ? Number(worst) : nullptr;
+  json["marker_rms_mm"] = Number(t.MarkerRmsMm());
+  json["marker_max_mm"] = worst ? nlohmann::json(*worst) : nlohmann::json(nullptr);
+  if (!t.misfit.empty()) json["misfit"] = t.misfit;
   return json;
 }
 

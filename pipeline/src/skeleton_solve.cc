@@ -94,6 +94,44 @@ std::vector<topo::RigidTrack> FitTracks(const std::vector<SessionSegment>& segme
   return tracks;
 }
 
+// A used trial whose figures are this many times the session's best trial's, and past the
+// floor, is said not to belong. On the shared samples, trials of other subjects filed in one
+// folder came to 7.5-10 times the best trial's median segment fit (PiG/; others/: Gait.c3d beside
+// two trials of another subject, whose skeleton then carries its markers 180 times farther).
+// The virtual-marker sessions (scripts/session-eval.sh, seeds 101-110, 1 and 3 mm, one
+// placement each) had none flagged; with their segments found from the motion (a wrong map, at
+// 3 mm) one trial's marker figure came to 5.8 times the best's, hence the larger ratio there.
+// Held out (seeds 201-220, 1 and 3 mm, found segments): none of the 390 trials flagged.
+constexpr double kMisfitFitRatio = 4.0, kMisfitFitFloorMm = 5.0;
+constexpr double kMisfitMarkerRatio = 10.0, kMisfitMarkerFloorMm = 20.0;
+
+// Sets each used trial's misfit, in a session of two used trials or more.
+void FlagMisfitTrials(SkeletonSolution& solution) {
+  const TrialResult* best_fit = nullptr;
+  const TrialResult* best_marker = nullptr;
+  for (const TrialResult& t : solution.trials) {
+    if (!t.rejected.empty()) continue;
+    if (std::isfinite(t.MedianFitRmsMm()) && (!best_fit || t.MedianFitRmsMm() < best_fit->MedianFitRmsMm())) best_fit = &t;
+    if (std::isfinite(t.MarkerRmsMm()) && (!best_marker || t.MarkerRmsMm() < best_marker->MarkerRmsMm())) best_marker = &t;
+  }
+  if (solution.UsedTrials() < 2 || !best_fit || !best_marker) return;
+  const auto mm = [](double v) { return std::to_string(static_cast<long>(std::lround(v))) + " mm"; };
+  for (TrialResult& t : solution.trials) {
+    if (!t.rejected.empty()) continue;
+    const double fit = t.MedianFitRmsMm(), marker = t.MarkerRmsMm();
+    if (fit > kMisfitFitFloorMm && fit > kMisfitFitRatio * best_fit->MedianFitRmsMm()) {
+      t.misfit = "its markers do not sit on its segments as in the session's other trials (the session's marker "
+                 "models fit them " + mm(fit) + " rms, median over its segments, against " +
+                 mm(best_fit->MedianFitRmsMm()) + " in " + best_fit->name +
+                 "): is it the same subject, with the same marker placement?";
+    } else if (marker > kMisfitMarkerFloorMm && marker > kMisfitMarkerRatio * best_marker->MarkerRmsMm()) {
+      t.misfit = "the session's skeleton carries its markers " + mm(marker) + " rms from where they were seen, "
+                 "against " + mm(best_marker->MarkerRmsMm()) + " in " + best_marker->name +
+                 ": is it the same subject, with the same marker placement?";
+    }
+  }
+}
+
 // Each segment's rigid-fit residual, and its markers' distance from where the skeleton puts
 // them, over frames [begin, end).
 void MeasureTrial(const SkeletonSolution& solution, const std::vector<SessionSegment>& segments,
@@ -171,6 +209,28 @@ std::string SkeletonSolveOptions::Validate() const {
   if (!(undetermined_sigmas >= 0.0)) return "undetermined_sigmas must be 0 or more";
   if (bootstrap.replicas < 0 || bootstrap.block < 1) return "bootstrap needs replicas >= 0 and blocks of a frame or more";
   return {};
+}
+
+double TrialResult::MarkerRmsMm() const {
+  double sum_sq = 0.0;
+  size_t counted = 0;
+  for (const double rms : marker_rms_mm) {
+    if (!std::isfinite(rms)) continue;
+    sum_sq += rms * rms;
+    ++counted;
+  }
+  return counted ? std::sqrt(sum_sq / static_cast<double>(counted)) : kNaN;
+}
+
+double TrialResult::MedianFitRmsMm() const {
+  std::vector<double> finite;
+  for (const double rms : fit_rms_mm) {
+    if (std::isfinite(rms)) finite.push_back(rms);
+  }
+  if (finite.empty()) return kNaN;
+  const auto middle = finite.begin() + static_cast<std::ptrdiff_t>(finite.size() / 2);
+  std::nth_element(finite.begin(), middle, finite.end());
+  return *middle;
 }
 
 size_t SkeletonSolution::UsedTrials() const {
@@ -513,6 +573,7 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
   for (TrialResult& t : solution.trials) {
     if (t.rejected.empty()) MeasureTrial(solution, segments, t);
   }
+  FlagMisfitTrials(solution);
   return solution;
 }
 

@@ -193,6 +193,27 @@ TEST(SessionSolve, ASegmentSeldomPosedIsLeftOutAndTheRestSolved) {
   }
 }
 
+// A trial of another marker placement filed with a session is said not to belong, and the
+// session's own trials never are (seeds 1-10).
+TEST(SessionSolve, ATrialOfAnotherPlacementIsSaidNotToBelong) {
+  int flagged_own = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const SyntheticSession session = MakeSyntheticSession(seed);
+    const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(Trials(session), session.map, TreeOnly());
+    for (const auto& t : solution.trials) flagged_own += !t.misfit.empty();
+  }
+  EXPECT_EQ(flagged_own, 0);
+  const SyntheticSession session = MakeSyntheticSession(11), other = MakeSyntheticSession(12);
+  std::vector<pipeline::Trial> trials = Trials(session);
+  pipeline::Trial stranger = Trials(other)[0];
+  stranger.name = "stranger";
+  trials.push_back(stranger);
+  const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton(trials, session.map, TreeOnly());
+  ASSERT_EQ(solution.trials.size(), trials.size());
+  for (size_t k = 0; k + 1 < trials.size(); ++k) EXPECT_TRUE(solution.trials[k].misfit.empty()) << solution.trials[k].misfit;
+  EXPECT_NE(solution.trials.back().misfit.find("same marker placement"), std::string::npos) << solution.trials.back().misfit;
+}
+
 // Each trial's fit figures: the rigid fit's residual near the marker noise, and the markers
 // within a few centimetres of where the session's skeleton puts them.
 TEST(SessionSolve, TrialsReportHowTheSkeletonFitsTheirMarkers) {

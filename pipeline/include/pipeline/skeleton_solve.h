@@ -117,6 +117,14 @@ struct TrialResult {
   // markers and where the session's skeleton (shared bones, this trial's motion) puts them. NaN
   // where the segment has no marker in this trial.
   std::vector<double> fit_rms_mm, marker_rms_mm, marker_max_mm;
+  // The whole trial's figures: the segments' marker_rms_mm combined (rms), and the median of
+  // their fit_rms_mm; NaN with no segment measured.
+  double MarkerRmsMm() const;
+  double MedianFitRmsMm() const;
+  // Empty, or why this trial seems not to belong with the session's others: its markers sit on
+  // its segments, or the session's skeleton carries them, far worse than in the session's best
+  // trial (another subject, or another marker placement, in the session's folder).
+  std::string misfit;
 };
 
 // The solve's outcome. Tracks and the skeleton hold the used trials' frames one after another.
