@@ -4,7 +4,6 @@
 #include <cctype>
 #include <filesystem>
 #include <map>
-#include <set>
 
 #include <spdlog/spdlog.h>
 
@@ -24,16 +23,10 @@ pipeline::Trial ReadTrial(const std::string& path, std::vector<std::string>* war
   if (warnings) *warnings = std::move(loaded.warnings);
   // A model's computed angles, forces, moments and powers stored as points (Plug-in Gait's) are
   // not markers: found segments would be made of them.
-  if (!loaded.computed_labels.empty()) {
-    const std::set<std::string> computed(loaded.computed_labels.begin(), loaded.computed_labels.end());
-    std::vector<size_t> markers;
-    for (size_t p = 0; p < loaded.recording.NumPoints(); ++p) {
-      if (!computed.count(loaded.recording.labels[p])) markers.push_back(p);
-    }
-    loaded.recording.KeepPoints(markers);
+  if (const size_t computed = loaded.recording.LeaveOutPoints(loaded.computed_labels); computed > 0) {
     spdlog::info("{}: {} points are a model's computed angles, forces, moments or powers (the file's POINT "
                  "type parameters), not markers: left out",
-                 path, computed.size());
+                 path, computed);
   }
   return {std::filesystem::path(path).stem().string(), std::move(loaded.recording)};
 }

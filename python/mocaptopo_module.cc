@@ -50,6 +50,8 @@ struct Recording {
   std::string name;    // the file's name without its extension: a session's trial name
   std::string format;  // "C3D", "TRC", "BVH", "points2d", or "" for one made in Python
   std::vector<std::string> stated_labels;  // as the file states them (labels are made unique)
+  // A C3D's points that are a model's output, not markers: solve and segments leave them out.
+  std::vector<std::string> computed_labels;
   std::vector<std::string> warnings;
 };
 
@@ -84,6 +86,7 @@ std::shared_ptr<Recording> Read(const std::string& path) {
   r->name = std::filesystem::path(path).stem().string();
   r->format = mocap::ToString(loaded.format);
   r->stated_labels = std::move(loaded.stated_labels);
+  r->computed_labels = std::move(loaded.computed_labels);
   r->warnings = std::move(loaded.warnings);
   return r;
 }
@@ -197,7 +200,10 @@ std::vector<std::shared_ptr<Recording>> RecordingList(const py::object& recordin
 
 std::vector<pipeline::Trial> Trials(const std::vector<std::shared_ptr<Recording>>& list) {
   std::vector<pipeline::Trial> trials;
-  for (const auto& r : list) trials.push_back({r->name.empty() ? "trial" + std::to_string(trials.size() + 1) : r->name, r->markers});
+  for (const auto& r : list) {
+    trials.push_back({r->name.empty() ? "trial" + std::to_string(trials.size() + 1) : r->name, r->markers});
+    trials.back().recording.LeaveOutPoints(r->computed_labels);  // as the command line does
+  }
   return trials;
 }
 
@@ -292,6 +298,9 @@ PYBIND11_MODULE(mocaptopo, m) {
                              "One a point, unique (a repeated label gets _2, _3...): what segment maps match")
       .def_property_readonly("stated_labels", [](const Recording& r) { return Texts(r.stated_labels); },
                              "The labels as the file states them")
+      .def_property_readonly("computed_labels", [](const Recording& r) { return Texts(r.computed_labels); },
+                             "A C3D's points that are a model's output (Plug-in Gait's angles, forces, moments, "
+                             "powers), not markers: solve and segments leave them out")
       .def_property_readonly("file_units", [](const Recording& r) { return Text(r.markers.file_units); },
                              "The units the file states; .points are in .units")
       .def_property_readonly("file_unit_scale", [](const Recording& r) { return r.markers.file_unit_scale; },

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <set>
 
 namespace mocap {
 namespace {
@@ -81,6 +82,17 @@ void MarkerRecording::KeepPoints(const std::vector<size_t>& points) {
   std::vector<std::string> kept;
   for (const size_t p : points) kept.push_back(labels[p]);
   labels = std::move(kept);
+}
+
+size_t MarkerRecording::LeaveOutPoints(const std::vector<std::string>& points) {
+  const std::set<std::string> out(points.begin(), points.end());
+  std::vector<size_t> kept;
+  for (size_t p = 0; p < labels.size(); ++p) {
+    if (!out.count(labels[p])) kept.push_back(p);
+  }
+  const size_t left_out = labels.size() - kept.size();
+  if (left_out > 0) KeepPoints(kept);
+  return left_out;
 }
 
 }  // namespace mocap

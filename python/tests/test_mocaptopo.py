@@ -60,6 +60,7 @@ def test_shared_samples_read_as_info_reports_them():
         assert recording.rate == info["rate"], path
         assert recording.first_frame == info["first_frame"], path
         assert recording.stated_labels == info["labels"], path
+        assert recording.computed_labels == info.get("computed_labels", []), path
         # info gives frame 0 in the file's units; .points are in millimetres (a BVH's as stated).
         scale = recording.file_unit_scale
         for point, xyz in enumerate(info.get("xyz", [])):
@@ -157,6 +158,21 @@ def test_segments_found_in_python_equal_the_command_lines(tmp_path):
     assert sorted(by_map.tree) == sorted(by_auto.tree) and len(by_auto.tree) == 14
     assert by_auto.report()["segments_found"]["segments"] == found["segments"]
     assert len(mocaptopo.segments(recordings[0], segments_count=5)["segments"]) <= 5
+
+
+@needs_shared
+def test_computed_points_are_left_out_as_the_command_line_does(tmp_path):
+    pig = SHARED / "samples/c3d/PiG/PiG_Motion3_FF.c3d"
+    recording = mocaptopo.read(str(pig))
+    assert len(recording.computed_labels) == 36
+    assert recording.points.shape[1] == 97  # read whole: .points keep them
+    found = mocaptopo.segments([recording])
+    cli("segments", pig, "-o", tmp_path / "found.json")
+    written = json.loads((tmp_path / "found.json").read_text())
+    assert found["segments"] == written["segments"]
+    assert found["left_out"] == written["left_out"]
+    placed = {label for labels in found["segments"].values() for label in labels}
+    assert not placed & set(recording.computed_labels)
 
 
 def test_errors_are_typed(tmp_path):

@@ -61,6 +61,8 @@ struct MarkerRecording {
   void KeepFrames(size_t begin, size_t count);
   // Keeps the points `points` alone (indices, increasing), with their labels.
   void KeepPoints(const std::vector<size_t>& points);
+  // Leaves out the points of these labels (those it has); returns how many it had.
+  size_t LeaveOutPoints(const std::vector<std::string>& points);
 
  private:
   size_t Index(size_t frame, size_t point, int axis) const {
