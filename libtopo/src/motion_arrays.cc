@@ -120,13 +120,19 @@ void CanonicalTurnsOf(double* __restrict w, double* __restrict x, double* __rest
 struct Axis {
   double a0, a1, a2, slide, p0, p1, p2;
 };
+// The unit axis and the slide along it, the axis point left at 0.
+inline Axis AxisAndSlideOf(double x, double y, double z, double s, double t0, double t1, double t2) {
+  const double a0 = x / s, a1 = y / s, a2 = z / s;
+  return {a0, a1, a2, a0 * t0 + a1 * t1 + a2 * t2, 0.0, 0.0, 0.0};
+}
 inline Axis AxisOf(double w, double x, double y, double z, double s, double t0, double t1, double t2) {
-  const double a0 = x / s, a1 = y / s, a2 = z / s, cot = w / s;
-  const double slide = a0 * t0 + a1 * t1 + a2 * t2;
-  const double q0 = t0 - slide * a0, q1 = t1 - slide * a1, q2 = t2 - slide * a2;
-  return {a0, a1, a2, slide,
-          0.5 * (q0 + cot * (a1 * q2 - a2 * q1)), 0.5 * (q1 + cot * (a2 * q0 - a0 * q2)),
-          0.5 * (q2 + cot * (a0 * q1 - a1 * q0))};
+  Axis axis = AxisAndSlideOf(x, y, z, s, t0, t1, t2);
+  const double a0 = axis.a0, a1 = axis.a1, a2 = axis.a2, cot = w / s;
+  const double q0 = t0 - axis.slide * a0, q1 = t1 - axis.slide * a1, q2 = t2 - axis.slide * a2;
+  axis.p0 = 0.5 * (q0 + cot * (a1 * q2 - a2 * q1));
+  axis.p1 = 0.5 * (q1 + cot * (a2 * q0 - a0 * q2));
+  axis.p2 = 0.5 * (q2 + cot * (a0 * q1 - a1 * q0));
+  return axis;
 }
 
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
@@ -149,8 +155,8 @@ void AxisLineFeaturesOf(const double* __restrict x, const double* __restrict y, 
                         double* __restrict p2, double* __restrict p_squared, double* __restrict slide_term) {
   for (std::size_t k = 0; k < n; ++k) {
     const double s = half_sine[k];
-    const double a0 = x[k] / s, a1 = y[k] / s, a2 = z[k] / s;
-    const double slide = a0 * tx[k] + a1 * ty[k] + a2 * tz[k];
+    const Axis axis = AxisAndSlideOf(x[k], y[k], z[k], s, tx[k], ty[k], tz[k]);
+    const double a0 = axis.a0, a1 = axis.a1, a2 = axis.a2, slide = axis.slide;
     // The axis point nearest the centre, from the one nearest the origin, and its moment p x a.
     const double q0 = p0[k] - c0, q1 = p1[k] - c1, q2 = p2[k] - c2;
     const double along = a0 * q0 + a1 * q1 + a2 * q2;
