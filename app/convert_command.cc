@@ -1,4 +1,7 @@
 // `mocaptopo convert IN OUT`: a marker recording from one file format to another (C3D, TRC).
+#include <filesystem>
+#include <system_error>
+
 #include <spdlog/spdlog.h>
 
 #include "commands.h"
@@ -14,6 +17,14 @@ struct ConvertArgs {
 };
 
 int RunConvert(const ConvertArgs& args) {
+  // The output holds the points only: written over its own input it would lose the rest (a C3D's
+  // analog channels and other parameters).
+  std::error_code same_error;
+  if (std::filesystem::equivalent(args.input, args.output, same_error)) {
+    spdlog::error("{}: the output is the input itself; convert writes the points only, so write to another file",
+                  args.output);
+    return kExitBadInput;
+  }
   try {
     mocap::CheckWritable(args.output);
   } catch (const mocap::IoError& e) {
@@ -32,6 +43,10 @@ int RunConvert(const ConvertArgs& args) {
     spdlog::error("{}: convert takes marker recordings (C3D, TRC); this is {}", args.input,
                   mocap::ToString(loaded.format));
     return kExitBadInput;
+  }
+  if (loaded.analog && loaded.analog->channels > 0) {
+    spdlog::warn("{}: its {} analog channels ({} Hz: force plates, EMG...) are not carried over; {} holds the points only",
+                 args.input, loaded.analog->channels, loaded.analog->rate, args.output);
   }
   try {
     mocap::WriteMarkerFile(args.output, loaded.recording);
@@ -53,7 +68,9 @@ void AddConvertCommand(CLI::App& cli, int* exit_code) {
       "The output's format follows its extension: .c3d (C3D to the c3d.org specification: Intel byte order, float "
       "data, a complete POINT group, LABELS2... past 255 points, TRIAL's frame range past 65535 frames) or .trc "
       "(tab-separated, OpenSim's layout). Labels, rate, first frame and missing samples carry over; coordinates are "
-      "written in millimetres. Written atomically: a failed conversion leaves no file.\n\n"
+      "written in millimetres. Only the points carry over: a C3D's analog channels (force plates, EMG; a warning "
+      "says so), events and other parameters do not, so OUT may not be IN. Written atomically: a failed conversion "
+      "leaves no file.\n\n"
       "Example: mocaptopo convert trial.trc trial.c3d");
   cmd->add_option("IN", args->input, "The recording: C3D or TRC")->required();
   cmd->add_option("OUT", args->output, "The file to write: .c3d or .trc")->required();

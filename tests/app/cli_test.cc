@@ -372,6 +372,32 @@ TEST(CliConvert, BadInputOrOutputFailsAndWritesNothing) {
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
+// convert writes the points only: a C3D's force-plate channels are said to be left behind, and a
+// file is never written over itself, which would lose them.
+TEST(CliConvert, WhatIsNotCarriedOverIsSaidAndNeverWrittenOverItsInput) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::filesystem::path fp1 = shared / "samples/c3d/c3d.org/sample15/FP1.C3D";
+  const CliRun converted = Cli("convert " + fp1.string() + " " + dir.File("fp1.c3d"));
+  EXPECT_EQ(converted.exit_code, 0) << converted.out;
+  EXPECT_NE(converted.out.find("12 analog channels (600 Hz"), std::string::npos) << converted.out;
+  EXPECT_NE(converted.out.find("not carried over"), std::string::npos) << converted.out;
+  const CliRun markers_only = Cli("convert " + (shared / "samples/trc/MOTEK/T.trc").string() + " " + dir.File("t.c3d"));
+  EXPECT_EQ(markers_only.exit_code, 0) << markers_only.out;
+  EXPECT_EQ(markers_only.out.find("analog"), std::string::npos) << markers_only.out;
+
+  const std::string copy = dir.File("copy.c3d");
+  std::filesystem::copy_file(fp1, copy);
+  const auto size = std::filesystem::file_size(copy);
+  for (const std::string& out : {copy, dir.path().string() + "/./copy.c3d"}) {
+    const CliRun over = Cli("convert " + copy + " " + out);
+    EXPECT_EQ(over.exit_code, 1) << over.out;
+    EXPECT_NE(over.out.find("the output is the input itself"), std::string::npos) << over.out;
+    EXPECT_EQ(std::filesystem::file_size(copy), size);
+  }
+  EXPECT_EQ(std::filesystem::file_size(copy), std::filesystem::file_size(fp1));
+}
+
 }  // namespace
 
 namespace {
