@@ -134,8 +134,6 @@ struct SessionOutcome {
   std::vector<TrialRow> trials;
 };
 
-nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 nlohmann::json TreeJson(const std::vector<std::pair<std::string, std::string>>& tree) {
   nlohmann::json edges = nlohmann::json::array();
   for (const auto& [parent, child] : tree) edges.push_back({parent, child});
@@ -145,7 +143,7 @@ nlohmann::json TreeJson(const std::vector<std::pair<std::string, std::string>>& 
 nlohmann::json TrialRowJson(const TrialRow& t) {
   return {{"session", t.session}, {"trial", t.trial},   {"status", t.status},
           {"error", t.error},     {"frames", t.frames}, {"seconds", t.seconds},
-          {"marker_rms_mm", Number(t.marker_rms_mm)}};
+          {"marker_rms_mm", JsonNumber(t.marker_rms_mm)}};
 }
 
 nlohmann::json SessionRowJson(const SessionRow& s) {

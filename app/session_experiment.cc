@@ -202,15 +202,8 @@ mocap::SegmentMap FoundMap(std::vector<pipeline::Trial>& trials, const mocap::Se
 std::pair<std::string, double> WeakestJointByFits(const std::vector<VirtualMarkerSet>& sets) {
   const std::vector<std::string>& labels = sets.front().recording.labels;
   std::vector<const mocap::MarkerRecording*> recordings;
-  std::vector<std::vector<size_t>> point_of;
-  for (const VirtualMarkerSet& set : sets) {
-    recordings.push_back(&set.recording);
-    point_of.emplace_back(labels.size(), std::numeric_limits<size_t>::max());
-    for (size_t p = 0; p < set.recording.labels.size(); ++p) {
-      const auto at = std::find(labels.begin(), labels.end(), set.recording.labels[p]);
-      if (at != labels.end()) point_of.back()[static_cast<size_t>(at - labels.begin())] = p;
-    }
-  }
+  for (const VirtualMarkerSet& set : sets) recordings.push_back(&set.recording);
+  const std::vector<std::vector<size_t>> point_of = pipeline::PointsOfMarkers(recordings, labels);
   std::map<std::string, std::vector<size_t>> markers_of;
   for (const auto& segment : sets.front().map.segments) {
     for (const auto& label : segment.labels) {

@@ -8,11 +8,13 @@
 namespace app {
 namespace {
 
-nlohmann::json Number(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
-
 nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
+
+nlohmann::json JsonNumber(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
 
 nlohmann::json TrialJson(const pipeline::SkeletonSolution& solution, size_t trial) {
   const pipeline::TrialResult& t = solution.trials.at(trial);
@@ -26,14 +28,14 @@ nlohmann::json TrialJson(const pipeline::SkeletonSolution& solution, size_t tria
   nlohmann::json segments = nlohmann::json::object();
   std::optional<double> worst;
   for (size_t s = 0; s < solution.tracks.size(); ++s) {
-    segments[solution.tracks[s].name] = {{"fit_rms_mm", Number(t.fit_rms_mm[s])},
-                                         {"marker_rms_mm", Number(t.marker_rms_mm[s])},
-                                         {"marker_max_mm", Number(t.marker_max_mm[s])}};
+    segments[solution.tracks[s].name] = {{"fit_rms_mm", JsonNumber(t.fit_rms_mm[s])},
+                                         {"marker_rms_mm", JsonNumber(t.marker_rms_mm[s])},
+                                         {"marker_max_mm", JsonNumber(t.marker_max_mm[s])}};
     if (std::isfinite(t.marker_rms_mm[s])) worst = std::max(worst.value_or(0.0), t.marker_max_mm[s]);
   }
   json["segments"] = std::move(segments);
   // The whole trial's figure: the segments' rms combined, and the largest distance of any.
-  json["marker_rms_mm"] = Number(t.MarkerRmsMm());
+  json["marker_rms_mm"] = JsonNumber(t.MarkerRmsMm());
   json["marker_max_mm"] = worst ? nlohmann::json(*worst) : nlohmann::json(nullptr);
   if (!t.misfit.empty()) json["misfit"] = t.misfit;
   return json;
@@ -62,7 +64,7 @@ nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution) {
     edge["joint_centre_in_parent_mm"] = Vector(skeleton.joint[s].in_a);
     edge["joint_fit_rms_mm"] = skeleton.joint[s].rms;
     edge["bone_deviation_rms_mm"] = chain.deviation_rms[s];
-    edge["confidence"] = Number(solution.margins[e]);
+    edge["confidence"] = JsonNumber(solution.margins[e]);
     edge["alternatives"] = AlternativesJson(solution.topology, e, solution.alternatives[e]);
     edge["undetermined"] = static_cast<bool>(solution.undetermined[e]);
     edge["rigid"] = static_cast<bool>(solution.rigid[e]);

@@ -15,6 +15,9 @@ namespace app {
 // of each).
 nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution);
 
+// A figure as JSON: null where it is not finite (JSON has no NaN or infinity).
+nlohmann::json JsonNumber(double value);
+
 // Tree edge e's alternatives: [{"parent", "child", "weight", "share"}], each replacement
 // directed as it would hang in the tree; "share" is the bootstrap replicas it outweighs e in.
 nlohmann::json AlternativesJson(const pipeline::SkeletonSolution& solution, size_t e);

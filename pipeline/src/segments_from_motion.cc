@@ -234,19 +234,14 @@ size_t EigengapCount(const PairSpreads& spreads, const Group& markers, double th
 // order) from its nearest, the one whose union with it is most nearly rigid by the spreads: by
 // rigid fits, which pool every marker's evidence. The least clear of those pairs.
 FoundSegments::Parting WeakestParting(const std::vector<const mocap::MarkerRecording*>& recordings,
-                                      const std::vector<std::vector<size_t>>& index, size_t markers,
-                                      const PairSpreads& spreads, const std::vector<Group>& groups,
-                                      const mocap::SegmentMap& map, size_t min_markers) {
+                                      const std::vector<std::string>& labels, const PairSpreads& spreads,
+                                      const std::vector<Group>& groups, const mocap::SegmentMap& map,
+                                      size_t min_markers) {
   std::vector<Group> kept;
   for (const Group& g : groups) {
     if (g.size() >= min_markers) kept.push_back(g);
   }
-  std::vector<std::vector<size_t>> point_of(recordings.size(), std::vector<size_t>(markers, kUnused));
-  for (size_t r = 0; r < recordings.size(); ++r) {
-    for (size_t p = 0; p < index[r].size(); ++p) {
-      if (index[r][p] != kUnused) point_of[r][index[r][p]] = p;
-    }
-  }
+  const std::vector<std::vector<size_t>> point_of = PointsOfMarkers(recordings, labels);
   FoundSegments::Parting weakest;
   std::set<std::pair<size_t, size_t>> tested;
   for (size_t a = 0; a < kept.size(); ++a) {
@@ -394,7 +389,7 @@ FoundSegments FindSegments(const std::vector<const mocap::MarkerRecording*>& rec
       found.spread.push_back(spreads.Percentile90(g));
     }
   }
-  found.weakest_parting = WeakestParting(recordings, index, labels.size(), spreads, groups, found.map, options.min_markers);
+  found.weakest_parting = WeakestParting(recordings, labels, spreads, groups, found.map, options.min_markers);
   for (const Group& g : groups) {
     if (g.size() >= options.min_markers) continue;
     for (size_t i : g) {

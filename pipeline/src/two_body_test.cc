@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "libtopo/rigid_fit.h"
 
@@ -76,6 +77,20 @@ std::optional<std::pair<double, double>> FitOneBody(const std::vector<const moca
 }
 
 }  // namespace
+
+std::vector<std::vector<size_t>> PointsOfMarkers(const std::vector<const mocap::MarkerRecording*>& recordings,
+                                                 const std::vector<std::string>& labels) {
+  std::map<std::string, size_t> marker_of;
+  for (size_t i = 0; i < labels.size(); ++i) marker_of.emplace(labels[i], i);
+  std::vector<std::vector<size_t>> point_of(recordings.size(), std::vector<size_t>(labels.size(), kNone));
+  for (size_t r = 0; r < recordings.size(); ++r) {
+    // Backwards, so that a label's first point is the one kept.
+    for (size_t p = recordings[r]->labels.size(); p-- > 0;) {
+      if (const auto it = marker_of.find(recordings[r]->labels[p]); it != marker_of.end()) point_of[r][it->second] = p;
+    }
+  }
+  return point_of;
+}
 
 std::optional<TwoBodyTest> TestTwoBodies(const std::vector<const mocap::MarkerRecording*>& recordings,
                                          const std::vector<std::vector<size_t>>& point_of,

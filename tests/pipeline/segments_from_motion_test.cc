@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <random>
@@ -154,6 +155,19 @@ TEST(TestTwoBodies, ItsZIsCalibratedOnOneBodyAndLargeForTwoThatTurn) {
   // distribution's skew at these degrees of freedom.
   EXPECT_LE(false_parts, 2);
   EXPECT_LT(std::abs(sum_z / seeds), 0.5);
+}
+
+// Each recording's point of each marker, whatever its order; the first point of a repeated label;
+// none where a recording lacks the label.
+TEST(TestTwoBodies, PointsOfMarkersFindEachLabelInEachRecording) {
+  mocap::MarkerRecording first, second;
+  first.labels = {"A", "B", "C", "B"};
+  second.labels = {"C", "A", "X"};
+  constexpr size_t kNone = std::numeric_limits<size_t>::max();
+  const auto point_of = PointsOfMarkers({&first, &second}, {"A", "B", "C"});
+  ASSERT_EQ(point_of.size(), 2u);
+  EXPECT_EQ(point_of[0], (std::vector<size_t>{0, 1, 2}));
+  EXPECT_EQ(point_of[1], (std::vector<size_t>{1, kNone, 0}));
 }
 
 TEST(TestTwoBodies, NeedsThreeMarkersOnEachSide) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "mocap_io/marker_recording.h"
@@ -20,6 +21,11 @@ struct TwoBodyTest {
   double z = 0.0;
   size_t frames = 0;  // frames in which both groups had 3 markers, all recordings together
 };
+
+// Each recording's point holding each of `labels` (its first point of that label), SIZE_MAX where
+// it has none: the `point_of` TestTwoBodies takes, marker i being labels[i].
+std::vector<std::vector<size_t>> PointsOfMarkers(const std::vector<const mocap::MarkerRecording*>& recordings,
+                                                 const std::vector<std::string>& labels);
 
 // `point_of[r][i]`: recording r's point holding marker i, or SIZE_MAX where it has none. Each group
 // is fitted as one rigid body (a shape shared by all recordings, a pose a frame, by generalised
