@@ -21,6 +21,7 @@ add_library(mocaptopo_app STATIC
   figures.cc
   found_segments.cc
   graphviz_dot.cc
+  progress_log.cc
   skeleton_command.cc
   session_experiment.cc
   segments_command.cc

@@ -16,6 +16,7 @@
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
 #include "pipeline/skeleton_solve.h"
+#include "progress_log.h"
 #include "session_files.h"
 #include "skeleton_report.h"
 #include "solve_options.h"
@@ -142,9 +143,9 @@ int RunSkeleton(const SkeletonArgs& args) {
   }
   pipeline::SkeletonSolveOptions options = ToSolveOptions(args.solve);
   options.progress = [](const std::string& step) { spdlog::info("{}", step); };
-  options.bootstrap.progress = [](int done, int total) {
-    spdlog::info("bootstrap replica {} of {} weighed (for each edge's alternatives)", done, total);
-  };
+  options.bootstrap.progress = CountedProgressLog([](int done, int total) {
+    return fmt::format("bootstrap replica {} of {} weighed (for each edge's alternatives)", done, total);
+  });
   if (const std::string fault = options.Validate(); !fault.empty()) {
     spdlog::error("{}", fault);
     return kExitBadInput;

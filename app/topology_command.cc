@@ -20,6 +20,7 @@
 #include "figures.h"
 #include "pipeline/rigid_bodies.h"
 #include "pipeline/segment_points.h"
+#include "progress_log.h"
 #include "solve_options.h"
 #include "topology_json.h"
 
@@ -79,7 +80,8 @@ std::vector<bool> AddAlternatives(const topo::Topology& topology, const std::vec
 topo::BootstrapOptions Resamples(const TopologyArgs& args, const std::string& what = "half-sample") {
   topo::BootstrapOptions options;
   options.replicas = args.replicas;
-  options.progress = [what](int done, int total) { spdlog::info("{} {} of {} weighed", what, done, total); };
+  options.progress =
+      CountedProgressLog([what](int done, int total) { return fmt::format("{} {} of {} weighed", what, done, total); });
   return options;
 }
 

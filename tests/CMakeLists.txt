@@ -58,7 +58,7 @@ target_include_directories(mocap_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/mocap_io
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FIGURE_CHECKS REQUIRED IMPORTED_TARGET tinyxml2 cairo)
-mocaptopo_test(app_tests app/batch_shards_test.cc app/figures_test.cc app/session_solve_test.cc app/skeleton_recovery_test.cc
+mocaptopo_test(app_tests app/batch_shards_test.cc app/figures_test.cc app/progress_log_test.cc app/session_solve_test.cc app/skeleton_recovery_test.cc
   pipeline/segments_from_motion_test.cc
   app/module_symbol_test.cc app/synthetic_humanoid_test.cc)
 target_link_libraries(app_tests PRIVATE mocaptopo_app mocaptopo_modules PkgConfig::FIGURE_CHECKS)

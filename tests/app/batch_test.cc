@@ -344,12 +344,13 @@ TEST(CliSkeletonSession, SeveralInputsAreOneSession) {
   }
   // A standing trial alone: its still legs are one rigid body and their edges flagged, in the log
   // and the report.
-  const CliRun standing = Cli("skeleton " + (session / "reach.trc").string() + " --segments " +
+  const CliRun standing = Cli("-v skeleton " + (session / "reach.trc").string() + " --segments " +
                               (session / "segments.json").string() + " -o " + (dir.path() / "reach.bvh").string() +
                               " --json " + (dir.path() / "reach.json").string());
   ASSERT_EQ(standing.exit_code, 0) << standing.out;
   EXPECT_NE(standing.out.find("bootstrap replica 20 of 20 weighed"), std::string::npos) << standing.out;
   // Each step of the solve says when it begins, in order: over a long recording each takes seconds.
+  // (Each replica has a line at -v; at info only when the replicas take seconds.)
   size_t at = 0;
   for (const std::string step : {"fitting 15 segments' rigid poses over", "weighing 105 pairs of segments (joint weights)",
                                  "bootstrap replica 1 of 20", "locating the tree's 14 joints",

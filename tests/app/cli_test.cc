@@ -669,7 +669,7 @@ std::optional<std::set<std::set<std::string>>> AlternativesOf(const nlohmann::js
 TEST(CliTopology, BvhWrongEdgeListsTheTrueEdgeAmongItsAlternatives) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;
-  const CliRun run = Cli("topology " + (shared / "samples/cmu/01_01.bvh").string() + " --replicas 10 --json " +
+  const CliRun run = Cli("-v topology " + (shared / "samples/cmu/01_01.bvh").string() + " --replicas 10 --json " +
                          dir.File("t.json"));
   ASSERT_EQ(run.exit_code, 0) << run.out;
   const nlohmann::json report = ReadJson(dir.File("t.json"));
@@ -702,7 +702,7 @@ TEST(CliTopology, BvhWrongEdgeListsTheTrueEdgeAmongItsAlternatives) {
   if (thumb) {
     EXPECT_TRUE(thumb->count({"RightHand", "RThumb"})) << run.out;
   }
-  // The half-samples take most of the run: the log follows them.
+  // The half-samples take most of the run: the log follows them (each at -v).
   EXPECT_NE(run.out.find("half-sample 1 of 10 weighed"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("half-sample 10 of 10 weighed"), std::string::npos) << run.out;
 }
