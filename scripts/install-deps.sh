@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs mocaptopo's build and test dependencies from Debian's archive.
+# Installs mocaptopo's build, test and benchmark dependencies from Debian's archive.
 # Idempotent: packages already installed are skipped, and apt-get runs only when one is missing.
 set -euo pipefail
 
@@ -10,6 +10,7 @@ packages=(
   clang libclang-rt-14-dev
   librsvg2-dev libcairo2-dev libtinyxml2-dev libxxhash-dev
   slurm-wlm munge
+  assimp-utils
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 
