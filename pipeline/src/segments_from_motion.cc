@@ -422,12 +422,24 @@ FoundSegments FindSegments(const std::vector<const mocap::MarkerRecording*>& rec
         if (a < b && !std::isnan(spreads(a, b))) largest = std::max(largest, spreads(a, b));
       }
     }
+    // The groups too small to pose: with noise alone a still recording's markers split into
+    // such groups too, so they are named, not taken as motion.
+    std::string small;
+    for (const Group& g : groups) {
+      if (g.size() >= options.min_markers) continue;
+      small += small.empty() ? "" : "; ";
+      for (size_t k = 0; k < g.size(); ++k) small += (k ? ", " : "") + labels[g[k]];
+    }
+    const std::string min_markers = std::to_string(options.min_markers);
     throw SolveError(Kind::kTooLittleMotion,
                      "the markers make " + std::to_string(found.map.segments.size()) + " rigid group" +
-                         (found.map.segments.size() == 1 ? "" : "s") + " of " + std::to_string(options.min_markers) +
+                         (found.map.segments.size() == 1 ? "" : "s") + " of " + min_markers +
                          " or more markers: no two segments move against each other (the largest spread of a "
                          "pair's distance is " + Spread(largest) + ", the rigidity threshold " + Spread(threshold) +
-                         "), so there is no motion to tell segments apart");
+                         "), so there is no motion to tell segments apart" +
+                         (small.empty() ? ""
+                                        : "; the other markers are in groups of fewer than " + min_markers +
+                                              " (--min-markers), too few to pose: " + small));
   }
   return found;
 }

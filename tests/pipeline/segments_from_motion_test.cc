@@ -279,6 +279,21 @@ TEST(FindSegments, NothingMovingIsAnErrorThatSaysSo) {
     EXPECT_EQ(e.kind(), SolveError::Kind::kTooLittleMotion);
     EXPECT_THAT(e.what(), HasSubstr("no two segments move against each other"));
   }
+  // Bodies that move, but only one with 3 markers: the error names the groups too small to pose.
+  const Bodies small = MakeBodies({4, 2, 2}, 600, 0.5, 0.0, 7);
+  try {
+    FindSegments({&small.recording});
+    FAIL() << "no error";
+  } catch (const SolveError& e) {
+    EXPECT_EQ(e.kind(), SolveError::Kind::kTooLittleMotion);
+    EXPECT_THAT(e.what(), HasSubstr("make 1 rigid group of 3 or more markers"));
+    EXPECT_THAT(e.what(), HasSubstr("the other markers are in groups of fewer than 3"));
+    for (const auto& [label, body] : small.truth) {
+      if (body > 0) {
+        EXPECT_THAT(e.what(), HasSubstr(label));
+      }
+    }
+  }
   mocap::MarkerRecording flat = bodies.recording;
   flat.dims = 2;
   flat.ResizeMissing(bodies.recording.NumFrames());
