@@ -1,12 +1,15 @@
 #include "mocap_io/trc.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "decimal.h"
 #include "file_bytes.h"
@@ -16,33 +19,44 @@
 namespace mocap {
 namespace {
 
-// A line's cells: split on tabs, keeping empty cells, where it has tabs; on runs of blanks
-// otherwise.
-std::vector<std::string> Cells(const std::string& line) {
-  std::vector<std::string> cells;
-  if (line.find('\t') != std::string::npos) {
+// A line's cells, as views into it: split on tabs, keeping empty cells (blanks trimmed), where it
+// has tabs; on runs of blanks otherwise. `cells` is reused: a file's rows are split without an
+// allocation a cell (their strings were most of the time and memory of reading a long file).
+void SplitCells(std::string_view line, std::vector<std::string_view>& cells) {
+  cells.clear();
+  if (line.find('\t') != std::string_view::npos) {
     size_t start = 0;
     while (true) {
       const size_t tab = line.find('\t', start);
-      std::string cell = line.substr(start, tab - start);
-      while (!cell.empty() && cell.back() == ' ') cell.pop_back();
-      while (!cell.empty() && cell.front() == ' ') cell.erase(0, 1);
-      cells.push_back(std::move(cell));
-      if (tab == std::string::npos) break;
+      std::string_view cell = line.substr(start, tab == std::string_view::npos ? std::string_view::npos : tab - start);
+      while (!cell.empty() && cell.back() == ' ') cell.remove_suffix(1);
+      while (!cell.empty() && cell.front() == ' ') cell.remove_prefix(1);
+      cells.push_back(cell);
+      if (tab == std::string_view::npos) break;
       start = tab + 1;
     }
   } else {
-    std::istringstream in(line);
-    std::string cell;
-    while (in >> cell) cells.push_back(cell);
+    // The blanks of the C locale's isspace, as a stream's >> splits.
+    const auto blank = [](char c) { return c == ' ' || c == '\n' || c == '\v' || c == '\f' || c == '\r'; };
+    for (size_t i = 0; i < line.size();) {
+      while (i < line.size() && blank(line[i])) ++i;
+      const size_t start = i;
+      while (i < line.size() && !blank(line[i])) ++i;
+      if (i > start) cells.push_back(line.substr(start, i - start));
+    }
   }
-  return cells;
 }
 
-std::optional<double> Number(const std::string& cell) { return ReadNumber(cell); }
+std::vector<std::string> Cells(std::string_view line) {
+  std::vector<std::string_view> views;
+  SplitCells(line, views);
+  return {views.begin(), views.end()};
+}
+
+std::optional<double> Number(std::string_view cell) { return ReadNumber(cell); }
 
 // Lines 2 and 3 of the header: its keys and their values.
-std::map<std::string, std::string> HeaderFields(const std::string& keys_line, const std::string& values_line) {
+std::map<std::string, std::string> HeaderFields(std::string_view keys_line, std::string_view values_line) {
   const std::vector<std::string> keys = Cells(keys_line), values = Cells(values_line);
   std::map<std::string, std::string> header;
   for (size_t k = 0; k < keys.size() && k < values.size(); ++k) {
@@ -78,12 +92,12 @@ size_t TrcDeclaredFrames(const std::string& path) {
 }
 
 TrcFile ParseTrc(std::string_view text, const std::string& name) {
-  std::vector<std::string> lines;
+  std::vector<std::string_view> lines;
   for (size_t start = 0; start < text.size();) {
     const size_t end = std::min(text.find('\n', start), text.size());
     std::string_view line = text.substr(start, end - start);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.emplace_back(line);
+    lines.push_back(line);
     start = end + 1;
   }
   const auto fail = [&](size_t line, const std::string& reason) -> IoError {
@@ -121,7 +135,7 @@ TrcFile ParseTrc(std::string_view text, const std::string& name) {
     throw fail(4, "expected the label line 'Frame#  Time  LABEL ...'");
   }
   std::vector<std::string> labels;
-  const bool tabbed = lines[3].find('\t') != std::string::npos;
+  const bool tabbed = lines[3].find('\t') != std::string_view::npos;
   for (size_t c = 2; c < label_cells.size(); c += tabbed ? 3 : 1) labels.push_back(label_cells[c]);
   while (!labels.empty() && labels.back().empty()) labels.pop_back();
   // Some writers name fewer markers than they store: NumMarkers counts the columns.
@@ -132,22 +146,26 @@ TrcFile ParseTrc(std::string_view text, const std::string& name) {
     labels.resize(std::max(labels.size(), static_cast<size_t>(*declared)));
   }
   // ...and some rows hold more trajectories than either: keep them all, under made-up names.
-  std::vector<std::vector<std::string>> rows;
-  std::vector<size_t> row_lines;
+  // The rows are split twice, to size the samples first and then to read them; the cells are views.
+  std::vector<std::string_view> cells;
+  const auto RowCells = [&](size_t l) {
+    SplitCells(lines[l], cells);
+    while (!cells.empty() && cells.back().empty()) cells.pop_back();
+  };
+  std::vector<size_t> row_lines;  // each row's index in `lines`
   size_t widest = 0;
   for (size_t l = 5; l < lines.size(); ++l) {
-    std::vector<std::string> cells = Cells(lines[l]);
-    while (!cells.empty() && cells.back().empty()) cells.pop_back();
+    RowCells(l);
     if (cells.empty()) continue;
     widest = std::max(widest, cells.size());
-    rows.push_back(std::move(cells));
-    row_lines.push_back(l + 1);
+    row_lines.push_back(l);
   }
+  const size_t num_rows = row_lines.size();
   const size_t data_markers = widest > 2 ? (widest - 2 + 2) / 3 : 0;
   // One very wide row among narrow ones would make every row that wide: bound the samples by
   // the text that could hold them.
-  if (rows.size() * std::max(labels.size(), data_markers) * 3 > 16 * text.size() + 4096) {
-    throw fail(6, "rows of wildly unequal width: " + std::to_string(rows.size()) + " rows, the widest " +
+  if (num_rows * std::max(labels.size(), data_markers) * 3 > 16 * text.size() + 4096) {
+    throw fail(6, "rows of wildly unequal width: " + std::to_string(num_rows) + " rows, the widest " +
                       std::to_string(widest) + " cells");
   }
   if (data_markers > labels.size()) {
@@ -164,12 +182,13 @@ TrcFile ParseTrc(std::string_view text, const std::string& name) {
   // Data rows: after the coordinate line (line 5) and any blank lines.
   std::vector<double> samples;
   const size_t num_points = labels.size();
-  samples.reserve(rows.size() * num_points * 3);
-  for (size_t r = 0; r < rows.size(); ++r) {
-    const std::vector<std::string>& cells = rows[r];
+  samples.reserve(num_rows * num_points * 3);
+  for (size_t r = 0; r < num_rows; ++r) {
+    RowCells(row_lines[r]);
+    const size_t line_number = row_lines[r] + 1;
     const auto frame_number = Number(cells[0]);
     if (!frame_number || std::abs(*frame_number) > 1e9) {
-      throw fail(row_lines[r], "the frame number '" + cells[0] + "' is not a number of a frame");
+      throw fail(line_number, "the frame number '" + std::string(cells[0]) + "' is not a number of a frame");
     }
     if (r == 0) rec.first_frame = static_cast<int>(*frame_number);
     for (size_t k = 0; k < num_points; ++k) {
@@ -179,7 +198,7 @@ TrcFile ParseTrc(std::string_view text, const std::string& name) {
         const size_t c = 2 + 3 * k + axis;
         const std::optional<double> v = c < cells.size() ? Number(cells[c]) : std::nullopt;
         if (c < cells.size() && !cells[c].empty() && !v) {
-          throw fail(row_lines[r], "cell " + std::to_string(c + 1) + " ('" + cells[c] + "') is not a number");
+          throw fail(line_number, "cell " + std::to_string(c + 1) + " ('" + std::string(cells[c]) + "') is not a number");
         }
         present &= v.has_value() && std::isfinite(*v);
         xyz[axis] = v.value_or(0.0);
@@ -189,13 +208,13 @@ TrcFile ParseTrc(std::string_view text, const std::string& name) {
       }
     }
   }
-  const size_t frames = rows.size();
+  const size_t frames = num_rows;
   const auto declared_frames = header_number("NumFrames");
   // Fewer rows than the header declares: the file was cut short (a copy or a write that did not
   // finish), and a recording read from what is left would pass for a shorter one.
   // (A count past any file's, like the fuzzer's 1e300, is a damaged header instead: it warns.)
   if (declared_frames && *declared_frames > static_cast<double>(frames) && *declared_frames < 1e9) {
-    throw fail(row_lines.empty() ? 6 : row_lines.back() + 1,
+    throw fail(row_lines.empty() ? 6 : row_lines.back() + 2,
                "the file ends after " + std::to_string(frames) + " of the " +
                    std::to_string(static_cast<long long>(*declared_frames)) +
                    " frames NumFrames declares: it is truncated");
