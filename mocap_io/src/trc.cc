@@ -1,12 +1,14 @@
 #include "mocap_io/trc.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <system_error>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -239,16 +241,28 @@ void WriteTrc(std::ostream& out, const MarkerRecording& rec, const std::string& 
   for (const std::string& label : rec.labels) out << '\t' << label << "\t\t";
   out << "\n\t";
   for (size_t k = 1; k <= rec.NumPoints(); ++k) out << "\tX" << k << "\tY" << k << "\tZ" << k;
-  out << "\n\n" << std::fixed << std::setprecision(5);
+  out << "\n\n";
+  // Each row formatted into one buffer by std::to_chars, which writes what printf's "%.5f" does
+  // (a stream's fixed precision 5 is that too) at several times a stream's speed.
+  std::string row;
+  const auto Append = [&row](auto value, auto... format) {
+    char text[64];
+    const auto [end, error] = std::to_chars(text, text + sizeof text, value, format...);
+    row.append(text, error == std::errc() ? end : text);
+  };
   for (size_t t = 0; t < frames; ++t) {
-    out << rec.first_frame + static_cast<long long>(t) << '\t' << (rec.rate > 0 ? static_cast<double>(t) / rec.rate : 0.0);
+    row.clear();
+    Append(rec.first_frame + static_cast<long long>(t));
+    row += '\t';
+    Append(rec.rate > 0 ? static_cast<double>(t) / rec.rate : 0.0, std::chars_format::fixed, 5);
     for (size_t p = 0; p < rec.NumPoints(); ++p) {
       for (int axis = 0; axis < 3; ++axis) {
-        out << '\t';
-        if (rec.Present(t, p)) out << rec.At(t, p, axis);
+        row += '\t';
+        if (rec.Present(t, p)) Append(rec.At(t, p, axis), std::chars_format::fixed, 5);
       }
     }
-    out << '\n';
+    row += '\n';
+    out.write(row.data(), static_cast<std::streamsize>(row.size()));
   }
 }
 
