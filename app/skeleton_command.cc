@@ -144,7 +144,7 @@ int RunSkeleton(const SkeletonArgs& args) {
   pipeline::SkeletonSolveOptions options = ToSolveOptions(args.solve);
   options.progress = [](const std::string& step) { spdlog::info("{}", step); };
   options.bootstrap.progress = CountedProgressLog([](int done, int total) {
-    return fmt::format("bootstrap replica {} of {} weighed (for each edge's alternatives)", done, total);
+    return fmt::format("bootstrap replicas: {} of {} pairs resampled (for each edge's alternatives)", done, total);
   });
   if (const std::string fault = options.Validate(); !fault.empty()) {
     spdlog::error("{}", fault);

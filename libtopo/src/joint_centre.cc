@@ -1,6 +1,9 @@
 #include "libtopo/joint_centre.h"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -350,7 +353,12 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
   for (const auto& track : tracks) frames = std::max(frames, track.poses.size());
   // Each pair's sums over each replica's frames.
   std::vector<std::vector<ResampleSums>> sums(replicas.size(), std::vector<ResampleSums>(static_cast<size_t>(n) * n));
-  ForEachPairInParallel(n, [&](int i, int j) {
+  // The pairs take all the time (each is refitted, then resampled by every replica), so progress
+  // counts them, told on the calling thread (OpenMP's thread 0).
+  const int pairs = n * (n - 1) / 2;
+  std::atomic<int> pairs_done{0};
+  int told = 0;
+  const auto Resample = [&](int i, int j) {
     const std::optional<RobustJointFit> fit = FitRobustly(tracks[i], tracks[j], options);
     if (!fit) return;
     const std::vector<double> angle_sq = SquaredTurning(fit->eq.q);
@@ -402,7 +410,13 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
         }
       }
     }
+  };
+  ForEachPairInParallel(n, [&](int i, int j) {
+    Resample(i, j);
+    const int done = ++pairs_done;
+    if (progress && omp_get_thread_num() == 0) progress(told = done, pairs);
   });
+  if (progress && told < pairs) progress(pairs, pairs);
   std::vector<Eigen::MatrixXd> weights;
   for (size_t r = 0; r < replicas.size(); ++r) {
     Eigen::MatrixXd& w = weights.emplace_back(Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN()));
@@ -411,7 +425,6 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
       for (int j = i + 1; j < n; ++j) w(i, j) = w(j, i) = JointWeightOfSums(sums[r][static_cast<size_t>(i) * n + j], options);
     }
     RankUnweighedPairsLowest(w);
-    if (progress) progress(static_cast<int>(r) + 1, static_cast<int>(replicas.size()));
   }
   return weights;
 }

@@ -348,12 +348,12 @@ TEST(CliSkeletonSession, SeveralInputsAreOneSession) {
                               (session / "segments.json").string() + " -o " + (dir.path() / "reach.bvh").string() +
                               " --json " + (dir.path() / "reach.json").string());
   ASSERT_EQ(standing.exit_code, 0) << standing.out;
-  EXPECT_NE(standing.out.find("bootstrap replica 20 of 20 weighed"), std::string::npos) << standing.out;
+  EXPECT_NE(standing.out.find("bootstrap replicas: 105 of 105 pairs resampled"), std::string::npos) << standing.out;
   // Each step of the solve says when it begins, in order: over a long recording each takes seconds.
-  // (Each replica has a line at -v; at info only when the replicas take seconds.)
+  // (The resampled pairs have a line each at -v; at info only when they take seconds.)
   size_t at = 0;
   for (const std::string step : {"fitting 15 segments' rigid poses over", "weighing 105 pairs of segments (joint weights)",
-                                 "bootstrap replica 1 of 20", "locating the tree's 14 joints",
+                                 "bootstrap replicas: ", "locating the tree's 14 joints",
                                  "fitting the skeleton's motion to the markers"}) {
     const size_t found = standing.out.find(step, at);
     ASSERT_NE(found, std::string::npos) << step << " after " << at << ":\n" << standing.out;

@@ -1,9 +1,11 @@
 // Joint centres from 3-D rigid motion, and the joint-centre edge weight.
 #include "libtopo/joint_centre.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -234,13 +236,20 @@ TEST(ResampledJointWeights, AreTheJointWeightsOfTheFramesDrawn) {
   for (size_t t = 40; t < 50; ++t) tracks[2].poses[t].reset();  // a gap: ranges count posed frames only
   const Eigen::MatrixXd whole = topo::JointWeights(tracks).weight;
   const std::vector<std::vector<topo::FrameRange>> replicas = {{{0, 120}}, {{0, 60}, {60, 120}, {0, 120}}, {{0, 60}}};
-  int told = 0;
+  // Progress counts the 10 pairs, told on the calling thread, rising, and last all of them.
+  std::vector<int> told;
+  const std::thread::id caller = std::this_thread::get_id();
   const auto weights = topo::ResampledJointWeights(tracks, replicas, {}, [&](int done, int total) {
-    EXPECT_EQ(done, ++told);
-    EXPECT_EQ(total, 3);
+    EXPECT_EQ(std::this_thread::get_id(), caller);
+    EXPECT_EQ(total, 10);
+    told.push_back(done);
   });
   ASSERT_EQ(weights.size(), 3u);
-  EXPECT_EQ(told, 3);
+  ASSERT_FALSE(told.empty());
+  EXPECT_TRUE(std::is_sorted(told.begin(), told.end()));
+  EXPECT_EQ(std::adjacent_find(told.begin(), told.end()), told.end());  // each count once
+  EXPECT_GE(told.front(), 1);
+  EXPECT_EQ(told.back(), 10);
   std::vector<topo::RigidTrack> half = tracks;
   for (auto& track : half) track.poses.resize(60);
   const Eigen::MatrixXd refit = topo::JointWeights(half).weight;

@@ -21,8 +21,9 @@ struct BootstrapOptions {
   // block never crosses the start of a trial.
   size_t block = 15;
   std::uint64_t seed = 1;
-  // Called after each replica with how many are done and of how many, on the calling thread: a
-  // long recording's replicas take tens of seconds, and the log says how far they are.
+  // Called as the resampling goes with how much is done and of how much, on the calling thread:
+  // the MI's half-samples weighed, the joint weights' pairs resampled (each pair is resampled by
+  // every replica at once). Over a long recording they take seconds, and the log says how far.
   std::function<void(int done, int total)> progress;
 };
 

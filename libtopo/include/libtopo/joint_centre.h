@@ -104,8 +104,8 @@ using FrameRange = std::pair<size_t, size_t>;
 // its centre under that fit's robust weights, reweighs its frames once at that centre (the Huber
 // loss, its own median), and solves again: two passes over sums of per-frame terms computed once,
 // where a refit would take the equations anew and iterate the loss to convergence (issue #14).
-// The turning is measured from the whole recording's first common frame. `progress` is told after
-// each replica.
+// The turning is measured from the whole recording's first common frame. `progress` is told, on
+// the calling thread, how many of the pairs are done.
 std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>& tracks,
                                                    const std::vector<std::vector<FrameRange>>& replicas,
                                                    const JointFitOptions& options = {},
