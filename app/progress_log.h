@@ -1,4 +1,4 @@
-// Progress of a counted step (bootstrap replicas, half-samples) in the log. A quick step's
+// Progress of a counted step (the bootstrap's pairs, the MI's half-samples) in the log. A quick step's
 // twenty lines within a second say nothing a user needs; a long one's should keep coming.
 #pragma once
 

@@ -414,7 +414,10 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
   ForEachPairInParallel(n, [&](int i, int j) {
     Resample(i, j);
     const int done = ++pairs_done;
-    if (progress && omp_get_thread_num() == 0) progress(told = done, pairs);
+    if (progress && omp_get_thread_num() == 0) {
+      told = done;
+      progress(done, pairs);
+    }
   });
   if (progress && told < pairs) progress(pairs, pairs);
   std::vector<Eigen::MatrixXd> weights;

@@ -8,9 +8,9 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
-#include <system_error>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <vector>
 
 #include "decimal.h"
@@ -243,12 +243,14 @@ void WriteTrc(std::ostream& out, const MarkerRecording& rec, const std::string& 
   for (size_t k = 1; k <= rec.NumPoints(); ++k) out << "\tX" << k << "\tY" << k << "\tZ" << k;
   out << "\n\n";
   // Each row formatted into one buffer by std::to_chars, which writes what printf's "%.5f" does
-  // (a stream's fixed precision 5 is that too) at several times a stream's speed.
+  // (a stream's fixed precision 5 is that too) at several times a stream's speed. The buffer
+  // holds the longest: the largest double's 309 digits, its sign, the point and 5 decimals.
   std::string row;
   const auto Append = [&row](auto value, auto... format) {
-    char text[64];
+    char text[320];
     const auto [end, error] = std::to_chars(text, text + sizeof text, value, format...);
-    row.append(text, error == std::errc() ? end : text);
+    if (error != std::errc()) throw std::logic_error("a TRC value did not fit its buffer");
+    row.append(text, end);
   };
   for (size_t t = 0; t < frames; ++t) {
     row.clear();

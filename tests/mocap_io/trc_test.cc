@@ -1,6 +1,7 @@
 #include "mocap_io/trc.h"
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -68,6 +69,17 @@ TEST(Trc, WrittenFileReadsBackTheSameSamples) {
       for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR(back.recording.At(t, p, axis), rec.At(t, p, axis), 1e-5);
     }
   }
+  // The widest values a double holds are written whole (fixed notation: 309 digits).
+  MarkerRecording wide = rec;
+  wide.Set(0, 0, 0, -std::numeric_limits<double>::max());
+  wide.Set(0, 0, 1, 1e300);
+  wide.Set(0, 0, 2, 5e-324);
+  std::ostringstream wide_out;
+  WriteTrc(wide_out, wide, "wide.trc");
+  const TrcFile wide_back = ParseTrc(wide_out.str(), "wide.trc");
+  EXPECT_EQ(wide_back.recording.At(0, 0, 0), -std::numeric_limits<double>::max());
+  EXPECT_EQ(wide_back.recording.At(0, 0, 1), 1e300);
+  EXPECT_EQ(wide_back.recording.At(0, 0, 2), 0.0);  // five decimals
   MarkerRecording flat = rec;
   flat.dims = 2;
   EXPECT_THROW(WriteTrc(out, flat, "flat.trc"), std::invalid_argument);
