@@ -1,7 +1,4 @@
 // `mocaptopo convert IN OUT`: a marker recording from one file format to another (C3D, TRC).
-#include <filesystem>
-#include <system_error>
-
 #include <spdlog/spdlog.h>
 
 #include "commands.h"
@@ -17,15 +14,10 @@ struct ConvertArgs {
 };
 
 int RunConvert(const ConvertArgs& args) {
-  // The output holds the points only: written over its own input it would lose the rest (a C3D's
-  // analog channels and other parameters).
-  std::error_code same_error;
-  if (std::filesystem::equivalent(args.input, args.output, same_error)) {
-    spdlog::error("{}: the output is the input itself; convert writes the points only, so write to another file",
-                  args.output);
-    return kExitBadInput;
-  }
   try {
+    // The output holds the points only: written over its own input it would lose the rest (a
+    // C3D's analog channels and other parameters).
+    mocap::CheckNotAnInput(args.output, {args.input});
     mocap::CheckWritable(args.output);
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());

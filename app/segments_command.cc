@@ -21,6 +21,7 @@ int RunSegments(const SegmentsArgs& args) {
   std::vector<pipeline::Trial> trials;
   try {
     mocap::CheckWritable(args.output);
+    mocap::CheckNotAnInput(args.output, args.inputs);
     trials = ReadTrials(args.inputs);
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());

@@ -122,6 +122,9 @@ int RunSkeleton(const SkeletonArgs& args) {
       if (!path.empty()) mocap::CheckWritable(path);
     }
     if (!args.exported.empty()) mocap::CheckExportable(args.exported);
+    std::vector<std::string> read = args.inputs;
+    if (!args.solve.segments.empty()) read.push_back(args.solve.segments);
+    for (const std::string& path : {args.output, args.json, args.dot, args.exported}) mocap::CheckNotAnInput(path, read);
     if (!args.figures.empty()) CheckFiguresDirectory(args.figures);
     if (!args.solve.AutoSegments()) map = ReadSegmentMapArgs(args.solve);
     trials = ReadTrials(args.inputs);

@@ -172,6 +172,7 @@ int RunTopology(const TopologyArgs& args) {
     // Every output checked before the work, so that a run that cannot write them all fails whole.
     for (const std::string& path : {args.json, args.dot}) {
       if (!path.empty()) mocap::CheckWritable(path);
+      mocap::CheckNotAnInput(path, {args.input});
     }
     if (!args.figures.empty()) CheckFiguresDirectory(args.figures);
     if (mocap::DetectFormat(args.input) == mocap::FileFormat::kBvh) return RunBvhTopology(args);

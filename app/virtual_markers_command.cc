@@ -345,7 +345,9 @@ int RunVirtualMarkers(const VirtualArgs& args) {
     if (!args.markers_out.empty()) {
       mocap::CheckWritable(args.markers_out);
       mocap::CheckWritable(MarkersMapPath(args.markers_out));
+      mocap::CheckNotAnInput(MarkersMapPath(args.markers_out), {args.clip});
     }
+    for (const std::string& path : {args.json, args.markers_out}) mocap::CheckNotAnInput(path, {args.clip});
     clip = mocap::ReadBvh(args.clip);
   } catch (const mocap::IoError& e) {
     spdlog::error("{}", e.what());

@@ -31,6 +31,16 @@ void CheckWritable(const std::string& path) {
   if (!created) throw IoError(path, "", "cannot create a file in that directory");
 }
 
+void CheckNotAnInput(const std::string& output, const std::vector<std::string>& inputs) {
+  for (const std::string& input : inputs) {
+    std::error_code ec;
+    if (!output.empty() && std::filesystem::equivalent(output, input, ec)) {
+      throw IoError(output, "", "is also an input of this run (" + input +
+                                    "): writing it would destroy it; give the output another name");
+    }
+  }
+}
+
 void WriteFileAtomically(const std::string& path,
                          const std::function<void(std::ostream&)>& write) {
   namespace fs = std::filesystem;

@@ -392,10 +392,34 @@ TEST(CliConvert, WhatIsNotCarriedOverIsSaidAndNeverWrittenOverItsInput) {
   for (const std::string& out : {copy, dir.path().string() + "/./copy.c3d"}) {
     const CliRun over = Cli("convert " + copy + " " + out);
     EXPECT_EQ(over.exit_code, 1) << over.out;
-    EXPECT_NE(over.out.find("the output is the input itself"), std::string::npos) << over.out;
+    EXPECT_NE(over.out.find("is also an input of this run"), std::string::npos) << over.out;
     EXPECT_EQ(std::filesystem::file_size(copy), size);
   }
   EXPECT_EQ(std::filesystem::file_size(copy), std::filesystem::file_size(fp1));
+}
+
+// An output named like one of the run's inputs (a slip: `--json trial.trc`) fails before any
+// work and leaves the input as it was, in every command that reads and writes files.
+TEST(CliOutputs, AnOutputThatIsAnInputFailsAndLeavesItWhole) {
+  testing_files::ScratchDir dir;
+  const std::string trc = dir.File("h.trc"), map = dir.File("h.json");
+  ASSERT_EQ(Cli("-q synth humanoid --frames 200 -o " + trc + " --map " + map).exit_code, 0);
+  const std::string bvh = dir.File("h.bvh");
+  ASSERT_EQ(Cli("-q skeleton " + trc + " --segments " + map + " -o " + bvh).exit_code, 0);
+  const std::string trc_text = testing_files::ReadAll(trc), map_text = testing_files::ReadAll(map),
+                    bvh_text = testing_files::ReadAll(bvh);
+  for (const std::string& args :
+       {"skeleton " + trc + " --segments " + map + " -o " + bvh + " --json " + trc,
+        "skeleton " + trc + " --segments " + map + " -o " + bvh + " --json " + dir.path().string() + "/./h.json",
+        "skeleton " + trc + " --segments " + map + " -o " + trc, "segments " + trc + " -o " + trc,
+        "topology " + bvh + " --json " + bvh, "convert " + trc + " " + trc}) {
+    const CliRun run = Cli(args);
+    EXPECT_EQ(run.exit_code, 1) << args << "\n" << run.out;
+    EXPECT_NE(run.out.find("is also an input of this run"), std::string::npos) << args << "\n" << run.out;
+    EXPECT_EQ(testing_files::ReadAll(trc), trc_text) << args;
+    EXPECT_EQ(testing_files::ReadAll(map), map_text) << args;
+    EXPECT_EQ(testing_files::ReadAll(bvh), bvh_text) << args;
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace mocap {
 
@@ -16,5 +17,10 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
 // (missing, not a directory, read-only) or that names a directory; leaves nothing behind. For a
 // run to check all its outputs before it writes the first, so that it fails whole.
 void CheckWritable(const std::string& path);
+
+// Throws IoError naming `output` when it is one of `inputs` (the same file by any path): a run
+// would write over what it reads, and a slip in an output's name (`--json trial.trc`) would
+// destroy a recording. Inputs that do not exist, and an output not yet there, never match.
+void CheckNotAnInput(const std::string& output, const std::vector<std::string>& inputs);
 
 }  // namespace mocap
