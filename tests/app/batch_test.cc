@@ -321,11 +321,20 @@ TEST(CliSkeletonSession, SeveralInputsAreOneSession) {
   ASSERT_EQ(Cli("-q synth session --seed 6 --frames 200 -o " + session.string()).exit_code, 0);
   const fs::path out = dir.path() / "out";
   std::string inputs;
-  for (const char* t : {"rom", "reach", "wave", "steps"}) inputs += " " + (session / (std::string(t) + ".trc")).string();
+  std::vector<std::string> files;
+  for (const char* t : {"rom", "reach", "wave", "steps"}) files.push_back((session / (std::string(t) + ".trc")).string());
+  // A second trial of one name, from another folder: its outputs get a name of their own, and
+  // the report says which file each trial is.
+  fs::create_directories(dir.path() / "again");
+  fs::copy_file(session / "wave.trc", dir.path() / "again" / "wave.trc");
+  files.push_back((dir.path() / "again" / "wave.trc").string());
+  for (const std::string& f : files) inputs += " " + f;
   const CliRun run = Cli("-q skeleton" + inputs + " --segments " + (session / "segments.json").string() + " -o " + out.string());
   ASSERT_EQ(run.exit_code, 0) << run.out;
   const nlohmann::json report = ReadJson(out / "skeleton.json");
-  ASSERT_EQ(report["trials"].size(), 4u);
+  ASSERT_EQ(report["trials"].size(), 5u);
+  EXPECT_EQ(report["trials"][4]["name"], "wave_2");
+  for (size_t i = 0; i < files.size(); ++i) EXPECT_EQ(report["trials"][i]["file"], files[i]);
   for (const auto& t : report["trials"]) {
     EXPECT_EQ(t["status"], "used");
     EXPECT_TRUE(fs::is_regular_file(out / (t["name"].get<std::string>() + ".bvh")));
