@@ -218,7 +218,7 @@ void AddSkeletonCommand(CLI::App& cli, int* exit_code) {
   auto args = std::make_shared<SkeletonArgs>();
   CLI::App* cmd = cli.add_subcommand("skeleton", "Labelled markers (C3D, TRC) of one trial or a session -> the skeleton, as BVH");
   cmd->footer("Labelled markers (C3D or TRC) -> skeleton -> BVH. Fits each segment's pose in each frame "
-      "(by default 3-D rigid: Kabsch, then Ceres under a Cauchy loss; segments of 2 markers get "
+      "(by default 3-D rigid: Kabsch, then reweighted Kabsch fits to a Cauchy loss's minimum; segments of 2 markers get "
       "an axis without spin; see --model), weighs every pair of segments, takes the maximum "
       "spanning tree (root Pelvis when present, else the tree's centre), fits each joint's centre as the point fixed "
       "in both segments' frames (robust least squares over all frames, then each frame weighed by "

@@ -32,9 +32,10 @@ void AddSolveOptions(CLI::App* cmd, SolveArgs& args) {
       ->check(CLI::IsMember({"auto", "rigid", "spm"}))
       ->capture_default_str();
   cmd->add_option("--weights", args.weights,
-                  "Edge weights: joint (default with 3-D poses: the joint-centre residual of "
-                  "O'Brien et al. 2000, credited only once a pair turns 0.02 rad against each "
-                  "other) or mi (the paper's mutual information: of 3-D relative motion, its "
+                  "Edge weights: joint (default with 3-D poses: log(min(turning, 0.02 rad) x 100 mm / "
+                  "residual): the joint-centre residual of O'Brien et al. 2000 against how far the pair "
+                  "turns, higher the more it turns (up to 0.02 rad) and the less its residual; the "
+                  "tree's printed weights are these) or mi (the paper's mutual information: of 3-D relative motion, its "
                   "kernel comparing how far two motions are from sharing a fixed point, or of "
                   "2-D SPM poses with --model spm)")
       ->check(CLI::IsMember({"joint", "mi"}));
