@@ -214,13 +214,14 @@ int RunVirtualSession(const VirtualArgs& args) {
     edges_total += score.session.total;
     for (const auto& e : score.session.missed) ++missed_count[e];
     nlohmann::json alone = nlohmann::json::array(), evidence = nlohmann::json::array();
-    const auto add_evidence = [&](const TreeScore& t, bool alone_trial) {
+    const auto add_evidence = [&](const TreeScore& t, int trial) {
       for (const auto& e : t.evidence) {
-        evidence.push_back({alone_trial, e.right, e.turning_over_noise, e.best_share, e.undetermined, e.rigid, e.inside,
-                            std::isnan(e.true_turning_over_noise) ? nlohmann::json() : nlohmann::json(e.true_turning_over_noise)});
+        evidence.push_back({trial >= 0, e.right, e.turning_over_noise, e.best_share, e.undetermined, e.rigid, e.inside,
+                            std::isnan(e.true_turning_over_noise) ? nlohmann::json() : nlohmann::json(e.true_turning_over_noise),
+                            trial});
       }
     };
-    add_evidence(score.session, false);
+    add_evidence(score.session, -1);
     silent += score.session.silent;
     flagged_right += score.session.flagged_right;
     for (const TreeScore& t : score.alone) {
@@ -228,9 +229,9 @@ int RunVirtualSession(const VirtualArgs& args) {
       alone.push_back(t.right);
     }
     // The trials' evidence as issue #12 counts them (their locked joints folded).
-    for (const TreeScore& t : score.alone_folded) {
-      add_evidence(t, true);
-      folded_tally.Add(t);
+    for (size_t k = 0; k < score.alone_folded.size(); ++k) {
+      add_evidence(score.alone_folded[k], static_cast<int>(k));
+      folded_tally.Add(score.alone_folded[k]);
     }
     for (const auto& [joint, errors] : score.joint_error_mm) {
       joint_errors[joint].insert(joint_errors[joint].end(), errors.begin(), errors.end());
@@ -244,8 +245,9 @@ int RunVirtualSession(const VirtualArgs& args) {
     per_seed.push_back({{"seed", args.first_seed + seed - 1}, {"segments", segments_json}, {"edges_right", score.session.right},
                         {"missed", score.session.missed}, {"took", score.session.took}, {"alone_edges_right", alone},
                         // [alone, right, turning / noise, best alternative's share, undetermined, rigid,
-                        // inside a body of locked joints, a right edge's true turning / noise] a tree
-                        // edge; a trial's, its locked joints folded
+                        // inside a body of locked joints, a right edge's true turning / noise, the
+                        // trial's index in "trials" or -1 for the session's tree] a tree edge; a
+                        // trial's, its locked joints folded
                         {"edge_evidence", evidence}});
   }
   std::vector<double> all_errors;
