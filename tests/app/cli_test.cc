@@ -477,6 +477,34 @@ TEST(CliSkeleton, SynthHumanoidGivesItsOwnTree) {
   EXPECT_NE(Cli("synth --help").out.find("humanoid"), std::string::npos);
 }
 
+// Sessions of clips with their trials alone: each edge's evidence names the trial it is from
+// (-1 for the session's tree), so rates can be told apart by kind of trial.
+TEST(CliVirtualMarkers, ASessionsEdgeEvidenceNamesItsTrial) {
+  testing_files::ScratchDir dir;
+  ASSERT_EQ(Cli("-q synth session --seed 2 --frames 150 -o " + dir.File("s")).exit_code, 0);
+  const std::string report = dir.File("vm.json");
+  const CliRun run = Cli("-q virtual-markers " + dir.File("s/rom.clip.bvh") + " " + dir.File("s/reach.clip.bvh") +
+                         " --seeds 2 --alone --json " + report);
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const nlohmann::json json = ReadJson(report);
+  ASSERT_EQ(json["trials"].size(), 2u);
+  ASSERT_EQ(json["per_seed"].size(), 2u);
+  for (const auto& seed : json["per_seed"]) {
+    std::set<int> trials;
+    size_t session_edges = 0;
+    for (const auto& e : seed["edge_evidence"]) {
+      ASSERT_EQ(e.size(), 9u) << e;
+      const int trial = e[8].get<int>();
+      EXPECT_EQ(e[0].get<bool>(), trial >= 0) << e;
+      EXPECT_LT(trial, 2) << e;
+      if (trial >= 0) trials.insert(trial);
+      session_edges += trial < 0 && !e[6].get<bool>();
+    }
+    EXPECT_EQ(trials, (std::set<int>{0, 1}));
+    EXPECT_EQ(session_edges, 14u);  // the humanoid's tree
+  }
+}
+
 TEST(CliVirtualMarkers, CountsTreesAndSaysWhichEdgesWereMissed) {
   testing_files::ScratchDir dir;
   const std::string clip = dir.File("clip.bvh"), report = dir.File("vm.json");
