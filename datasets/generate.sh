@@ -3,11 +3,11 @@
 # the paper's Section 6 bodies as points2d CSV files with their true trees, and a made-up
 # humanoid's markers as TRC with its segment map, true tree and the BVH clip they were put on,
 # and an archive of two made-up subjects' capture sessions for `batch`.
-#   datasets/generate.sh [path/to/mocaptopo]   -> datasets/synthetic/
+#   datasets/generate.sh [path/to/mocaptopo]   -> datasets/synthetic/ (or $MOCAPTOPO_DATASETS)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 cli=${1:-$here/../build/bin/mocaptopo}
-out=$here/synthetic
+out=${MOCAPTOPO_DATASETS:-$here/synthetic}
 mkdir -p "$out"
 for preset in chain3 torso5; do
   "$cli" -q synth "$preset" --seed 1 -o "$out/$preset-seed1.csv" --truth "$out/$preset-seed1.truth.json"

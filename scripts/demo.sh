@@ -4,11 +4,13 @@
 # made-up subjects' capture sessions -> batch -> one skeleton a session, each session's tree
 # scored against the truth and against its standing trial solved alone; then the paper's own
 # experiment, the topology of a synthetic 2-D torso (its Figure 6.2), scored the same way.
+# The data go to datasets/synthetic/ (or $MOCAPTOPO_DATASETS); the program is build/bin's (or
+# $MOCAPTOPO): the test that runs this script sets both.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-cli=$root/build/bin/mocaptopo
-bash "$root/datasets/generate.sh" "$cli"
-data=$root/datasets/synthetic
+cli=${MOCAPTOPO:-$root/build/bin/mocaptopo}
+data=${MOCAPTOPO_DATASETS:-$root/datasets/synthetic}
+MOCAPTOPO_DATASETS=$data bash "$root/datasets/generate.sh" "$cli"
 "$cli" skeleton "$data/humanoid-seed1.trc" --segments "$data/humanoid-seed1.map.json" \
   -o "$data/humanoid-seed1.skeleton.bvh" --json "$data/humanoid-seed1.skeleton.json"
 "$cli" eval "$data/humanoid-seed1.skeleton.json" "$data/humanoid-seed1.truth.json"

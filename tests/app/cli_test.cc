@@ -21,6 +21,7 @@ namespace {
 
 using testing_cli::Cli;
 using testing_cli::CliRun;
+using testing_cli::Shell;
 
 nlohmann::json ReadJson(const std::string& path) {
   return nlohmann::json::parse(testing_files::ReadAll(path));
@@ -479,6 +480,25 @@ TEST(CliSkeleton, SynthHumanoidGivesItsOwnTree) {
 
 // Sessions of clips with their trials alone: each edge's evidence names the trial it is from
 // (-1 for the session's tree), so rates can be told apart by kind of trial.
+// The README's first command ends in scripts/demo.sh: the main job on generated data. It runs
+// whole and scores every tree it prints.
+TEST(Demo, TheReadmesMainJobRunsAndScoresItsTrees) {
+  testing_files::ScratchDir dir;
+  const CliRun run = Shell("MOCAPTOPO=" + std::string(MOCAPTOPO_CLI) + " MOCAPTOPO_DATASETS=" + dir.File("data") +
+                           " bash " + std::string(MOCAPTOPO_SOURCE_DIR) + "/scripts/demo.sh");
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  // The humanoid alone and both sessions' skeletons exact; the torso of the paper's experiment.
+  size_t exact = 0;
+  for (size_t at = run.out.find("14 / 14 edges correct"); at != std::string::npos;
+       at = run.out.find("14 / 14 edges correct", at + 1)) {
+    ++exact;
+  }
+  EXPECT_GE(exact, 3u) << run.out;
+  EXPECT_NE(run.out.find("2 sessions, 8 trials: 8 solved, 0 reused, 0 failed"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("4 / 4 edges correct"), std::string::npos) << run.out;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir.path() / "data" / "archive-out" / "summary.json"));
+}
+
 TEST(CliVirtualMarkers, ASessionsEdgeEvidenceNamesItsTrial) {
   testing_files::ScratchDir dir;
   ASSERT_EQ(Cli("-q synth session --seed 2 --frames 150 -o " + dir.File("s")).exit_code, 0);
