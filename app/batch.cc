@@ -200,6 +200,28 @@ std::vector<std::pair<std::string, std::string>> NamedTree(const topo::Topology&
   return tree;
 }
 
+// A session's resume key: the program and options, the map, and every trial's name and content.
+// A trial that cannot be read enters as unreadable, with its error in (*read_errors)[i]; a map
+// that cannot be read throws mocap::IoError.
+std::string SessionKey(const BatchOptions& options, const SessionPlan& plan, const std::vector<std::string>& names,
+                       std::vector<std::string>* read_errors) {
+  std::string key_text = OptionsText(options);
+  key_text += "; map " + (!plan.map_file.empty()        ? HashFile(plan.map_file)
+                          : options.segments == "auto" ? FindingText(options.finding)
+                          : !options.segments.empty()  ? HashFile(options.segments)
+                                                       : "preset " + options.markerset);
+  read_errors->assign(plan.trials.size(), "");
+  for (size_t i = 0; i < plan.trials.size(); ++i) {
+    try {
+      key_text += "; " + names[i] + " " + HashFile(plan.trials[i]);
+    } catch (const mocap::IoError& e) {
+      (*read_errors)[i] = e.what();
+      key_text += "; " + names[i] + " unreadable";
+    }
+  }
+  return HashText(key_text);
+}
+
 class SessionRunner {
  public:
   SessionRunner(const BatchOptions& options, const SessionPlan& plan, int threads)
@@ -212,26 +234,13 @@ class SessionRunner {
     outcome.row.session = plan_.folder;
     outcome.row.trials = plan_.trials.size();
     const std::vector<std::string> names = TrialNames(plan_.trials, kSessionFiles);
-    // The key: the program and options, the map, and every trial's name and content.
-    std::string key_text = OptionsText(options_);
-    std::vector<std::string> read_errors(plan_.trials.size());
+    std::vector<std::string> read_errors;
+    std::string key;
     try {
-      key_text += "; map " + (!plan_.map_file.empty()   ? HashFile(plan_.map_file)
-                              : AutoSegments()            ? FindingText(options_.finding)
-                              : !options_.segments.empty() ? HashFile(options_.segments)
-                                                           : "preset " + options_.markerset);
+      key = SessionKey(options_, plan_, names, &read_errors);
     } catch (const mocap::IoError& e) {
       return Failed(std::move(outcome), names, e.what(), started);
     }
-    for (size_t i = 0; i < plan_.trials.size(); ++i) {
-      try {
-        key_text += "; " + names[i] + " " + HashFile(plan_.trials[i]);
-      } catch (const mocap::IoError& e) {
-        read_errors[i] = e.what();
-        key_text += "; " + names[i] + " unreadable";
-      }
-    }
-    const std::string key = HashText(key_text);
     if (!options_.force) {
       if (auto reused = Reusable(out_, key)) return std::move(*reused);
     }
@@ -564,6 +573,53 @@ void WriteSummary(const std::string& output, const BatchResult& result) {
 }
 
 }  // namespace
+
+std::vector<PlannedSession> PlanBatch(const BatchOptions& options) {
+  std::vector<SessionPlan> plans = FindSessions(options.root, options.output);
+  if (options.shard) {
+    CountFrames(plans);
+    std::vector<SessionPlan> mine;
+    for (const size_t i : DealShards(plans, options.shard->count).at(options.shard->index)) mine.push_back(plans[i]);
+    plans = std::move(mine);
+  }
+  std::vector<PlannedSession> planned;
+  for (const SessionPlan& plan : plans) {
+    PlannedSession& p = planned.emplace_back();
+    p.session = plan.folder;
+    p.trials = plan.trials.size();
+    p.map = !plan.map_file.empty()      ? plan.map_file
+            : !options.segments.empty() ? (options.segments == "auto" ? "found from the motion (--segments auto)"
+                                                                      : options.segments)
+            : !options.markerset.empty() ? "the " + options.markerset + " marker set"
+                                         : "";
+    if (p.map.empty()) {
+      p.action = "fail";
+      p.reason = "no segments.json in its folder or above it, and no --segments or --markerset";
+      continue;
+    }
+    std::vector<std::string> read_errors;
+    std::string key;
+    try {
+      key = SessionKey(options, plan, TrialNames(plan.trials, kSessionFiles), &read_errors);
+    } catch (const mocap::IoError& e) {
+      p.action = "fail";
+      p.reason = e.what();
+      continue;
+    }
+    const fs::path out = fs::path(options.output) / plan.folder;
+    p.action = !options.force && Reusable(out, key) ? "reuse" : "solve";
+    if (p.action == "solve") {
+      p.reason = options.force                         ? "--force"
+                 : fs::is_regular_file(out / kStateFile) ? "changed since it was solved: its trials, map, options, "
+                                                           "the program's version or an output"
+                                                         : "not solved before";
+    }
+    const size_t unreadable = static_cast<size_t>(
+        std::count_if(read_errors.begin(), read_errors.end(), [](const std::string& e) { return !e.empty(); }));
+    if (unreadable > 0) p.reason += (p.reason.empty() ? "" : "; ") + std::to_string(unreadable) + " trial(s) unreadable";
+  }
+  return planned;
+}
 
 BatchResult RunBatch(const BatchOptions& options, const std::function<void(const BatchProgress&)>& progress) {
   // The output must be a folder we can write before anything runs.

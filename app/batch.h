@@ -127,6 +127,17 @@ std::string ShardFile(const std::string& output, const Shard& shard);
 // mocap::IoError when ROOT cannot be read or OUT holds no shard results.
 BatchResult MergeShards(const BatchOptions& options, std::vector<Shard>* missing = nullptr);
 
+// What a run with these options would do with each session, without doing it (`batch
+// --dry-run`): its folder, trials, the map it would take, and "solve" (why: never solved, changed
+// since, --force), "reuse" or "fail" (why: no map, a map that cannot be read). Reads the trials'
+// bytes for their resume keys, as a run does, and writes nothing. Throws mocap::IoError when
+// ROOT cannot be read.
+struct PlannedSession {
+  std::string session, map, action, reason;
+  size_t trials = 0;
+};
+std::vector<PlannedSession> PlanBatch(const BatchOptions& options);
+
 // The trial rows as CSV: session,trial,status,error,frames,seconds,marker_rms_mm.
 std::string TrialRowsCsv(const std::vector<TrialRow>& rows);
 

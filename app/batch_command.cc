@@ -26,7 +26,32 @@ struct BatchArgs {
   SolveArgs solve;
   std::string shard;  // "I/N"
   bool merge = false;
+  bool dry_run = false;
 };
+
+// `--dry-run`: each session and what a run would do with it, on stdout; nothing is written.
+int RunDryRun(const BatchOptions& options) {
+  std::vector<PlannedSession> planned;
+  try {
+    planned = PlanBatch(options);
+  } catch (const mocap::IoError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  size_t trials = 0, solve = 0, reuse = 0, fail = 0;
+  for (const PlannedSession& p : planned) {
+    std::cout << p.session << ": " << p.trials << " trial" << (p.trials == 1 ? "" : "s") << ", map "
+              << (p.map.empty() ? "none" : p.map) << ": would " << p.action << (p.reason.empty() ? "" : " (" + p.reason + ")")
+              << "\n";
+    trials += p.trials;
+    solve += p.action == "solve";
+    reuse += p.action == "reuse";
+    fail += p.action == "fail";
+  }
+  std::cout << planned.size() << " sessions, " << trials << " trials: " << solve << " to solve, " << reuse
+            << " to reuse, " << fail << " to fail; nothing was written\n";
+  return kExitOk;
+}
 
 // "I/N" with 0 <= I < N; empty: not a shard.
 std::optional<Shard> ParseShard(const std::string& text) {
@@ -105,9 +130,6 @@ int RunBatchCommand(BatchArgs& args) {
       return kExitUsage;
     }
   }
-  static BatchStop stop;
-  options.stop = &stop;
-  StopOnSignals(stop);
   options.segments = args.solve.segments;
   options.markerset = args.solve.markerset;
   options.finding = args.solve.finding;
@@ -116,6 +138,10 @@ int RunBatchCommand(BatchArgs& args) {
     spdlog::error("{}", fault);
     return kExitUsage;
   }
+  if (args.dry_run) return RunDryRun(options);
+  static BatchStop stop;
+  options.stop = &stop;
+  StopOnSignals(stop);
   const auto started = std::chrono::steady_clock::now();
   // A live line on a terminal; a log line a session otherwise; nothing with -q.
   const bool live = isatty(STDERR_FILENO) && spdlog::should_log(spdlog::level::info);
@@ -208,9 +234,13 @@ void AddBatchCommand(CLI::App& cli, int* exit_code) {
                   "frames) to the shard with the fewest frames, the same on every machine; the shard writes its "
                   "sessions' outputs and OUT/shards/I-of-N.json instead of the summary")
       ->type_name("I/N");
-  cmd->add_flag("--merge", args->merge,
+  CLI::Option* merge = cmd->add_flag("--merge", args->merge,
                 "Write OUT/summary.json and summary.csv from the shards' results in OUT/shards, as one run would; "
                 "the sessions of a shard with no results are failed, naming it (exit 4)");
+  cmd->add_flag("--dry-run", args->dry_run,
+                "List each session (with --shard, the shard's), its trials and map, and whether a run would solve "
+                "it (and why), reuse it or fail it, without solving or writing anything; exit 0")
+      ->excludes(merge);
   AddSolveOptions(cmd, args->solve);
   cmd->callback([args, exit_code] { *exit_code = RunBatchCommand(*args); });
 }

@@ -146,6 +146,52 @@ TEST(Batch, ASecondRunReusesAndAChangedTrialRedoesOnlyItsSession) {
   for (const auto& [trial, status] : Statuses(ReadJson(out / "summary.json"))) EXPECT_EQ(status, "ok") << trial;
 }
 
+// --dry-run says what a run would do with each session, as the run then does it, and writes
+// nothing.
+TEST(Batch, ADryRunSaysWhatARunWouldDoAndWritesNothing) {
+  testing_files::ScratchDir dir;
+  const fs::path archive = dir.path() / "archive", out = dir.path() / "out";
+  MakeArchive(archive, 2);
+  fs::create_directories(archive / "nomap");
+  fs::copy_file(archive / "subject1/session1/rom.trc", archive / "nomap/rom.trc");
+  const std::string batch = "batch " + archive.string() + " -o " + out.string();
+  CliRun plan = Cli(batch + " --dry-run");
+  ASSERT_EQ(plan.exit_code, 0) << plan.out;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_NE(plan.out.find("nomap: 1 trial, map none: would fail (no segments.json"), std::string::npos) << plan.out;
+  EXPECT_NE(plan.out.find("subject1/session1: 4 trials, map " + (archive / "subject1/session1/segments.json").string() +
+                          ": would solve (not solved before)"),
+            std::string::npos)
+      << plan.out;
+  EXPECT_NE(plan.out.find("3 sessions, 9 trials: 2 to solve, 0 to reuse, 1 to fail; nothing was written"),
+            std::string::npos)
+      << plan.out;
+  // After a run: reuse; a changed trial: its session again; --force: everything.
+  ASSERT_EQ(Cli("-q " + batch).exit_code, 4);  // nomap fails
+  const auto solved = Files(out);
+  plan = Cli(batch + " --dry-run");
+  EXPECT_NE(plan.out.find("3 sessions, 9 trials: 0 to solve, 2 to reuse, 1 to fail"), std::string::npos) << plan.out;
+  std::ofstream(archive / "subject2/session1/rom.trc", std::ios::app) << "\n";
+  plan = Cli(batch + " --dry-run");
+  EXPECT_NE(plan.out.find("subject1/session1: 4 trials, map " + (archive / "subject1/session1/segments.json").string() +
+                          ": would reuse"),
+            std::string::npos)
+      << plan.out;
+  EXPECT_NE(plan.out.find("subject2/session1: 4 trials, map " + (archive / "subject2/session1/segments.json").string() +
+                          ": would solve (changed since it was solved"),
+            std::string::npos)
+      << plan.out;
+  EXPECT_NE(Cli(batch + " --dry-run --force").out.find("2 to solve, 0 to reuse, 1 to fail"), std::string::npos);
+  EXPECT_EQ(Files(out), solved);
+  // And the run does what the plan said.
+  ASSERT_EQ(Cli("-q " + batch).exit_code, 4);
+  for (const auto& [trial, status] : Statuses(ReadJson(out / "summary.json"))) {
+    if (trial.rfind("nomap/", 0) == 0) continue;
+    EXPECT_EQ(status, trial.rfind("subject2/", 0) == 0 ? "ok" : "reused") << trial;
+  }
+  EXPECT_EQ(Cli(batch + " --dry-run --merge").exit_code, 2);
+}
+
 // SIGKILL in the middle of a run: the rerun ends with the files an uninterrupted run writes, the
 // sessions finished before the kill reused, and no temporary file left anywhere.
 TEST(Batch, AKilledRunResumesToTheSameOutputs) {
