@@ -146,6 +146,7 @@ int RunVirtualSession(const VirtualArgs& args) {
     if (!args.json.empty()) mocap::CheckWritable(args.json);
     for (const std::string& text : args.clips) {
       specs.push_back(ParseTrialSpec(text));
+      mocap::CheckNotAnInput(args.json, {specs.back().path});
       clips.push_back(TrialClip(specs.back()));
     }
   } catch (const mocap::IoError& e) {
