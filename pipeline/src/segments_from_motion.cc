@@ -28,6 +28,13 @@ constexpr double kMinFloorMm = 0.01;
 constexpr size_t kFloorRank = 3;
 
 using Group = std::vector<size_t>;
+
+// A group's labels, "A, B, C", for messages.
+std::string GroupLabels(const Group& g, const std::vector<std::string>& labels) {
+  std::string text;
+  for (size_t k = 0; k < g.size(); ++k) text += (k ? ", " : "") + labels[g[k]];
+  return text;
+}
 // A recording's point that is not used: a second point of a label it already has.
 constexpr size_t kUnused = std::numeric_limits<size_t>::max();
 
@@ -401,9 +408,8 @@ FoundSegments FindSegments(const std::vector<const mocap::MarkerRecording*>& rec
         }
         reason = "keeps its distance to no other marker (its smallest spread is " + Spread(nearest) + ")";
       } else {
-        reason = "on a rigid group of " + std::to_string(g.size()) + " markers (";
-        for (size_t k = 0; k < g.size(); ++k) reason += (k ? ", " : "") + labels[g[k]];
-        reason += "), fewer than " + std::to_string(options.min_markers);
+        reason = "on a rigid group of " + std::to_string(g.size()) + " markers (" + GroupLabels(g, labels) +
+                 "), fewer than " + std::to_string(options.min_markers);
       }
       found.left_out.push_back({labels[i], reason});
     }
@@ -427,8 +433,7 @@ FoundSegments FindSegments(const std::vector<const mocap::MarkerRecording*>& rec
     std::string small;
     for (const Group& g : groups) {
       if (g.size() >= options.min_markers) continue;
-      small += small.empty() ? "" : "; ";
-      for (size_t k = 0; k < g.size(); ++k) small += (k ? ", " : "") + labels[g[k]];
+      small += (small.empty() ? "" : "; ") + GroupLabels(g, labels);
     }
     const std::string min_markers = std::to_string(options.min_markers);
     throw SolveError(Kind::kTooLittleMotion,
