@@ -200,16 +200,37 @@ std::vector<std::pair<std::string, std::string>> NamedTree(const topo::Topology&
   return tree;
 }
 
+// Where a session's segment map comes from: the nearest segments.json, else --segments (a file, or
+// "auto": found from the motion once the trials are read), else --markerset; else none.
+struct MapSource {
+  enum class Kind { kFile, kFound, kPreset, kNone };
+  Kind kind;
+  std::string name;  // the file or the preset
+};
+
+MapSource SessionMapSource(const BatchOptions& options, const SessionPlan& plan) {
+  if (!plan.map_file.empty()) return {MapSource::Kind::kFile, plan.map_file};
+  if (options.segments == "auto") return {MapSource::Kind::kFound, ""};
+  if (!options.segments.empty()) return {MapSource::Kind::kFile, options.segments};
+  if (!options.markerset.empty()) return {MapSource::Kind::kPreset, options.markerset};
+  return {MapSource::Kind::kNone, ""};
+}
+
+constexpr const char* kNoMapReason = "no segments.json in its folder or above it, and no --segments or --markerset";
+
 // A session's resume key: the program and options, the map, and every trial's name and content.
 // A trial that cannot be read enters as unreadable, with its error in (*read_errors)[i]; a map
 // that cannot be read throws mocap::IoError.
 std::string SessionKey(const BatchOptions& options, const SessionPlan& plan, const std::vector<std::string>& names,
                        std::vector<std::string>* read_errors) {
   std::string key_text = OptionsText(options);
-  key_text += "; map " + (!plan.map_file.empty()        ? HashFile(plan.map_file)
-                          : options.segments == "auto" ? FindingText(options.finding)
-                          : !options.segments.empty()  ? HashFile(options.segments)
-                                                       : "preset " + options.markerset);
+  const MapSource source = SessionMapSource(options, plan);
+  switch (source.kind) {
+    case MapSource::Kind::kFile: key_text += "; map " + HashFile(source.name); break;
+    case MapSource::Kind::kFound: key_text += "; map " + FindingText(options.finding); break;
+    case MapSource::Kind::kPreset: key_text += "; map preset " + source.name; break;
+    case MapSource::Kind::kNone: key_text += "; no map"; break;
+  }
   read_errors->assign(plan.trials.size(), "");
   for (size_t i = 0; i < plan.trials.size(); ++i) {
     try {
@@ -245,22 +266,18 @@ class SessionRunner {
       if (auto reused = Reusable(out_, key)) return std::move(*reused);
     }
     Log("session " + plan_.folder + ": " + std::to_string(plan_.trials.size()) + " trials");
+    const MapSource source = SessionMapSource(options_, plan_);
     mocap::SegmentMap map;
     try {
-      if (!plan_.map_file.empty()) {
-        map = mocap::ReadSegmentMap(plan_.map_file);
-        Log("segment map " + plan_.map_file);
-      } else if (AutoSegments()) {
-        // Found once the trials are read.
-      } else if (!options_.segments.empty()) {
-        map = mocap::ReadSegmentMap(options_.segments);
-      } else if (!options_.markerset.empty()) {
-        map = mocap::SegmentMapPreset(options_.markerset);
-      } else {
-        return Failed(std::move(outcome), names,
-                      "no segment map: no segments.json in the session's folder or above it, and no --segments "
-                      "or --markerset",
-                      started);
+      switch (source.kind) {
+        case MapSource::Kind::kFile:
+          map = mocap::ReadSegmentMap(source.name);
+          Log("segment map " + source.name);
+          break;
+        case MapSource::Kind::kFound: break;  // found once the trials are read
+        case MapSource::Kind::kPreset: map = mocap::SegmentMapPreset(source.name); break;
+        case MapSource::Kind::kNone:
+          return Failed(std::move(outcome), names, std::string("no segment map: ") + kNoMapReason, started);
       }
     } catch (const std::exception& e) {
       return Failed(std::move(outcome), names, e.what(), started);
@@ -292,7 +309,7 @@ class SessionRunner {
       if (!row.error.empty()) Log("trial " + row.trial + " failed: " + row.error);
     }
     if (trials.empty()) return Failed(std::move(outcome), names, "no trial of the session could be read", started);
-    if (plan_.map_file.empty() && AutoSegments()) {
+    if (source.kind == MapSource::Kind::kFound) {
       try {
         const pipeline::FoundSegments found = FindTrialSegments(trials, options_.finding);
         map = found.map;
@@ -438,8 +455,6 @@ class SessionRunner {
       }
     }
   }
-
-  bool AutoSegments() const { return options_.segments == "auto"; }
 
   // The solution's report, with the segments found from the motion where they were.
   nlohmann::json Report(const pipeline::SkeletonSolution& solution) const {
@@ -587,15 +602,15 @@ std::vector<PlannedSession> PlanBatch(const BatchOptions& options) {
     PlannedSession& p = planned.emplace_back();
     p.session = plan.folder;
     p.trials = plan.trials.size();
-    p.map = !plan.map_file.empty()      ? plan.map_file
-            : !options.segments.empty() ? (options.segments == "auto" ? "found from the motion (--segments auto)"
-                                                                      : options.segments)
-            : !options.markerset.empty() ? "the " + options.markerset + " marker set"
-                                         : "";
-    if (p.map.empty()) {
-      p.action = "fail";
-      p.reason = "no segments.json in its folder or above it, and no --segments or --markerset";
-      continue;
+    const MapSource source = SessionMapSource(options, plan);
+    switch (source.kind) {
+      case MapSource::Kind::kFile: p.map = source.name; break;
+      case MapSource::Kind::kFound: p.map = "found from the motion (--segments auto)"; break;
+      case MapSource::Kind::kPreset: p.map = "the " + source.name + " marker set"; break;
+      case MapSource::Kind::kNone:
+        p.action = "fail";
+        p.reason = kNoMapReason;
+        continue;
     }
     std::vector<std::string> read_errors;
     std::string key;
