@@ -228,7 +228,7 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
                           const pipeline::SkeletonSolveOptions& options, bool alone,
                           const pipeline::SegmentFindingOptions* find_segments, std::uint64_t shuffle_seed) {
   std::vector<pipeline::Trial> trials;
-  for (size_t k = 0; k < sets.size(); ++k) trials.push_back({names[k], sets[k].recording});
+  for (size_t k = 0; k < sets.size(); ++k) trials.push_back({names[k], sets[k].recording, {}});
   SessionScore score;
   mocap::SegmentMap map = sets.front().map;
   if (find_segments) {
@@ -243,7 +243,7 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
       if (named.count(s.name)) continue;
       if (!truth) {
         std::vector<pipeline::Trial> labelled;  // the sets still hold the true labels
-        for (size_t k = 0; k < sets.size(); ++k) labelled.push_back({names[k], sets[k].recording});
+        for (size_t k = 0; k < sets.size(); ++k) labelled.push_back({names[k], sets[k].recording, {}});
         truth = pipeline::SolveSkeleton(labelled, sets.front().map, options);
       }
       double turning = NAN;

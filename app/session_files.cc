@@ -28,7 +28,7 @@ pipeline::Trial ReadTrial(const std::string& path, std::vector<std::string>* war
                  "type parameters), not markers: left out",
                  path, computed);
   }
-  return {std::filesystem::path(path).stem().string(), std::move(loaded.recording)};
+  return {std::filesystem::path(path).stem().string(), std::move(loaded.recording), path};
 }
 
 std::vector<pipeline::Trial> ReadTrials(const std::vector<std::string>& paths) {

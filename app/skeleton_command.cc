@@ -169,8 +169,6 @@ int RunSkeleton(const SkeletonArgs& args) {
   LogSolution(solution, options.model == pipeline::PoseModel::kRigid);
   const topo::Topology& topology = solution.topology;
   nlohmann::json report = SkeletonReport(solution);
-  // Each trial's file, since a name may have been made unique (two inputs rom.trc: rom, rom_2).
-  for (size_t i = 0; i < args.inputs.size() && i < report["trials"].size(); ++i) report["trials"][i]["file"] = args.inputs[i];
   // The map found, in the report: what the segments S1, S2, ... hold, and what was left out.
   if (found_json) report["segments_found"] = nlohmann::json::parse(found_json->dump());
   size_t first_used = 0;

@@ -19,6 +19,7 @@ nlohmann::json JsonNumber(double value) {
 nlohmann::json TrialJson(const pipeline::SkeletonSolution& solution, size_t trial) {
   const pipeline::TrialResult& t = solution.trials.at(trial);
   nlohmann::json json = {{"name", t.name}, {"frames", t.frames}, {"rate", t.rate}};
+  if (!t.source.empty()) json["file"] = t.source;
   if (!t.rejected.empty()) {
     json["status"] = "rejected";
     json["error"] = t.rejected;

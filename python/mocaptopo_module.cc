@@ -201,7 +201,7 @@ std::vector<std::shared_ptr<Recording>> RecordingList(const py::object& recordin
 std::vector<pipeline::Trial> Trials(const std::vector<std::shared_ptr<Recording>>& list) {
   std::vector<pipeline::Trial> trials;
   for (const auto& r : list) {
-    trials.push_back({r->name.empty() ? "trial" + std::to_string(trials.size() + 1) : r->name, r->markers});
+    trials.push_back({r->name.empty() ? "trial" + std::to_string(trials.size() + 1) : r->name, r->markers, {}});
     trials.back().recording.LeaveOutPoints(r->computed_labels);  // as the command line does
   }
   return trials;

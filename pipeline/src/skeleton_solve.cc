@@ -259,6 +259,7 @@ std::vector<mocap::ResolvedSegments> MatchTrials(const std::vector<Trial>& trial
     }
     TrialResult result;
     result.name = trial.name;
+    result.source = trial.source;
     result.frames = trial.recording.NumFrames();
     result.rate = trial.recording.rate;
     resolved.push_back(mocap::ResolveSegments(map, trial.recording, 1));

@@ -64,6 +64,12 @@ TEST(Batch, SolvesEverySessionAndWritesTheSummary) {
     EXPECT_EQ(s["tree"].size(), 14u);
     const nlohmann::json report = ReadJson(out / s["session"].get<std::string>() / "skeleton.json");
     EXPECT_EQ(report["trials"].size(), 4u);
+    // Each trial says which recording it is: one of the session's own.
+    for (const auto& t : report["trials"]) {
+      const fs::path file = t.value("file", "");
+      EXPECT_EQ(file.parent_path(), dir.path() / "archive" / s["session"].get<std::string>()) << t;
+      EXPECT_EQ(file.stem(), t["name"].get<std::string>());
+    }
     EXPECT_TRUE(fs::is_regular_file(out / s["session"].get<std::string>() / "batch.log"));
   }
   // The CSV has the same rows.

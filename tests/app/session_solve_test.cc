@@ -21,7 +21,7 @@ namespace {
 
 std::vector<pipeline::Trial> Trials(const SyntheticSession& session) {
   std::vector<pipeline::Trial> trials;
-  for (const auto& t : session.trials) trials.push_back({t.name, t.markers.recording});
+  for (const auto& t : session.trials) trials.push_back({t.name, t.markers.recording, {}});
   return trials;
 }
 

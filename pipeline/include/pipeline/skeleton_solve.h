@@ -97,15 +97,18 @@ struct SkeletonSolveOptions {
   std::string Validate() const;
 };
 
-// One trial: a name for its outputs and its markers (millimetres, 3-D).
+// One trial: a name for its outputs, its markers (millimetres, 3-D), and where they were read
+// from (a file's path, for the report: two files of one stem get names made unique; may be empty).
 struct Trial {
   std::string name;
   mocap::MarkerRecording recording;
+  std::string source;
 };
 
 // What became of one trial given to SolveSkeleton.
 struct TrialResult {
   std::string name;
+  std::string source;  // the Trial's
   size_t frames = 0;   // the trial's own
   double rate = 0.0;   // frames a second, as the recording states (0: unstated)
   // Empty when the trial was used; else why it was left out (too short, static, no markers of
