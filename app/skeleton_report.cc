@@ -88,6 +88,8 @@ nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution) {
       segments[t.name] = {{"model", "spm"}, {"fit_rms_mm", solution.spm_tracks[s].rms},
                           {"skeleton_model", topo::ToString(t.model)}, {"skeleton_fit_rms_mm", t.rms}};
     }
+    segments[t.name]["outlying_samples"] = t.outlying_samples;
+    segments[t.name]["outlying_frames"] = t.outlying_frames;
   }
   report["segment_fits"] = std::move(segments);
   nlohmann::json left_out = nlohmann::json::array();

@@ -204,15 +204,59 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
       if (count[k] > 0) track.model_points[k] = sum[k] / static_cast<double>(count[k]);
     }
   }
-  double sum_sq = 0.0;
-  size_t count = 0;
-  for (size_t t = 0; t < segment.frames.size(); ++t) {
+  // The noise estimate: the rms residual of the marker samples the fits kept. A sample far off
+  // (a spike, a ghost, a marker of another segment) has lost its pull on its pose through the
+  // Cauchy loss, but one 1 km spike among 2 400 samples made the rms 17 m, and with it every
+  // pose's covariance, the rigid groups' test and each edge's noise. A residual larger than the
+  // segment itself (its markers' farthest distance from their centroid, and at least the loss
+  // scale) is no skin moving over bone: it is counted as outlying instead. (Five times the
+  // median residual, as a Gaussian would have it, left out 98 of the 500 samples of the ballet's
+  // thorax, whose skin does move, and changed its tree.) A frame left with fewer markers within
+  // that than its model needs (3, or 2 for the axis) has a pose its markers do not hold (three
+  // markers of which one is a kilometre off fit no triangle): it is unposed.
+  std::vector<double> residuals;
+  std::vector<size_t> frame_begin(frames + 1, 0);
+  for (size_t t = 0; t < frames; ++t) {
+    frame_begin[t] = residuals.size();
     if (!track.poses[t]) continue;
     for (size_t k = 0; k < ref.size(); ++k) {
       const auto& seen = in_model[k] && k < segment.frames[t].size() ? segment.frames[t][k] : std::nullopt;
-      if (!seen) continue;
-      sum_sq += (*track.poses[t] * track.model_points[k] - *seen).squaredNorm();
-      ++count;
+      if (seen) residuals.push_back((*track.poses[t] * track.model_points[k] - *seen).norm());
+    }
+  }
+  frame_begin[frames] = residuals.size();
+  double sum_sq = 0.0;
+  size_t count = 0;
+  if (!residuals.empty()) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    size_t in = 0;
+    for (size_t k = 0; k < ref.size(); ++k) {
+      if (in_model[k]) {
+        centroid += track.model_points[k];
+        ++in;
+      }
+    }
+    centroid /= static_cast<double>(in);
+    double cut = options.loss_scale;
+    for (size_t k = 0; k < ref.size(); ++k) {
+      if (in_model[k]) cut = std::max(cut, (track.model_points[k] - centroid).norm());
+    }
+    const size_t needed = track.model == RigidModel::kRigid ? 3 : 2;
+    for (size_t t = 0; t < frames; ++t) {
+      const auto begin = residuals.begin() + static_cast<std::ptrdiff_t>(frame_begin[t]);
+      const auto end = residuals.begin() + static_cast<std::ptrdiff_t>(frame_begin[t + 1]);
+      const auto held = static_cast<size_t>(std::count_if(begin, end, [&](double r) { return r <= cut; }));
+      track.outlying_samples += static_cast<size_t>(end - begin) - held;
+      if (held < needed && begin != end) {
+        track.poses[t].reset();
+        ++track.outlying_frames;
+        continue;
+      }
+      for (auto r = begin; r != end; ++r) {
+        if (*r > cut) continue;
+        sum_sq += *r * *r;
+        ++count;
+      }
     }
   }
   track.rms = count > 0 ? std::sqrt(sum_sq / static_cast<double>(count)) : 0.0;

@@ -324,10 +324,13 @@ void DropUnposedSegments(size_t min_frames, std::vector<SessionSegment>& segment
     const auto& poses = solution.tracks[s].poses;
     const auto posed = static_cast<size_t>(std::count_if(poses.begin(), poses.end(), [](const auto& p) { return p.has_value(); }));
     if (posed < min_frames) {
+      const size_t outlying = solution.tracks[s].outlying_frames;
       solution.dropped_segments.push_back(
           {names[s], "posed in " + std::to_string(posed) + " of the " + std::to_string(poses.size()) +
-                         " frames (where enough of its markers are seen together), fewer than the " +
-                         std::to_string(min_frames) + " a joint needs"});
+                         " frames (where 3 of its markers are seen together, not all on one line, or 2 for its "
+                         "axis alone" +
+                         (outlying > 0 ? "; in " + std::to_string(outlying) + " more its markers fit no one pose" : "") +
+                         "), fewer than the " + std::to_string(min_frames) + " a joint needs"});
       continue;
     }
     if (kept != s) {

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <random>
 #include <set>
 #include <string>
 
@@ -79,6 +81,47 @@ TEST(SyntheticHumanoid, MarkersGiveItsTree) {
     // Measured (20 seeds, 300 or 600 frames): 20 exact at 1 mm, 19 at 3 mm.
     EXPECT_GE(exact, noise < 2 ? 9 : 8) << noise << " mm";
   }
+}
+
+// A capture's spikes: samples a kilometre off (a few a recording, some in frames where their
+// segment has only three markers, where no pose can tell the spike from the others). The tree
+// is what the clean markers give; before the poses' noise left such samples out, one spike put
+// its segment 13 m from its joints and into a rigid group with a leg.
+TEST(SyntheticHumanoid, MarkersGiveItsTreeThroughSpikes) {
+  int exact = 0, exact_clean = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    HumanoidOptions half;
+    half.frames = 300;
+    const mocap::Skeleton clip = SyntheticHumanoid(seed, half);
+    VirtualMarkerSet set = MakeVirtualMarkers(clip, {}, seed);
+    const auto TreeIsExact = [&](const mocap::MarkerRecording& recording) {
+      const pipeline::MarkerTopology recovered =
+          pipeline::RecoverMarkerTopology(recording, mocap::ResolveSegments(set.map, recording));
+      std::set<std::set<std::string>> found;
+      const topo::Topology& t = recovered.topology;
+      for (const auto& e : t.edges) found.insert({t.segments[e.parent], t.segments[e.child]});
+      return found == set.truth;
+    };
+    exact_clean += TreeIsExact(set.recording);
+    mocap::MarkerRecording spiked = set.recording;
+    std::mt19937_64 rng(seed);
+    const auto index = [&](const std::string& label) {
+      return static_cast<size_t>(std::find(spiked.labels.begin(), spiked.labels.end(), label) - spiked.labels.begin());
+    };
+    for (int spike = 0; spike < 6; ++spike) {
+      const auto& segment = set.map.segments[rng() % set.map.segments.size()];
+      const size_t frame = rng() % spiked.NumFrames();
+      const size_t hit = index(segment.labels[0]), gone = index(segment.labels[1]);
+      if (!spiked.Present(frame, hit)) continue;
+      spiked.Set(frame, hit, static_cast<int>(rng() % 3), spiked.At(frame, hit, 0) + 1e6);
+      if (spike % 2 == 1) {  // the segment keeps three markers there
+        for (int axis = 0; axis < 3; ++axis) spiked.Set(frame, gone, axis, std::numeric_limits<double>::quiet_NaN());
+      }
+    }
+    exact += TreeIsExact(spiked);
+  }
+  EXPECT_GE(exact_clean, 9);
+  EXPECT_EQ(exact, exact_clean);
 }
 
 }  // namespace

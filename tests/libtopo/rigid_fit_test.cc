@@ -187,6 +187,37 @@ TEST(FitRigidTrack, AModelFromASpreadOfFramesIsAsGood) {
   EXPECT_GE(as_good, 9);
 }
 
+// One marker's coordinate off by a kilometre in one frame (a spike of the capture): that frame's
+// pose still follows the other markers, and the fit rms, which every pose's noise comes from,
+// stays the noise's, the spike counted as outlying. It made the rms 17 m on a 600-frame
+// humanoid, and the tree wrong. Where the frame has only three markers, no pose fits them
+// all and none can be told the spike: the frame is unposed.
+TEST(FitRigidTrack, ASpikeNeitherMovesItsPoseNorTheNoise) {
+  int good = 0, three_unposed = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    NoisySegment noisy(seed, 300);
+    const size_t spiked = 100 + seed;
+    (*noisy.segment.frames[spiked][seed % 4]).x() += 1e6;
+    NoisySegment three = noisy;
+    three.segment.frames[spiked][(seed + 1) % 4].reset();
+    const double clean_rms = topo::FitRigidTrack(NoisySegment(seed, 300).segment).rms;
+    const topo::RigidTrack with_three = topo::FitRigidTrack(three.segment);
+    three_unposed += !with_three.poses[spiked] && with_three.outlying_frames == 1 &&
+                     std::abs(with_three.rms - clean_rms) < 0.02 * clean_rms;
+    const topo::RigidTrack track = topo::FitRigidTrack(noisy.segment);
+    ASSERT_TRUE(track.poses[spiked]);
+    // Where the spiked frame's pose puts the markers, against their true places.
+    double misplaced = 0.0;
+    for (size_t k = 0; k < kModel.size(); ++k) {
+      misplaced = std::max(misplaced, (*track.poses[spiked] * track.model_points[k] - noisy.truth[spiked] * kModel[k]).norm());
+    }
+    good += misplaced < 8.0 && std::abs(track.rms - clean_rms) < 0.02 * clean_rms && track.outlying_samples == 1 &&
+            track.outlying_frames == 0;
+  }
+  EXPECT_EQ(good, 20);
+  EXPECT_EQ(three_unposed, 20);
+}
+
 TEST(FitRigidTrack, TwoMarkersGetTheAxisModel) {
   topo::SegmentPoints3d segment{"Hand", {}};
   std::mt19937_64 rng(3);
