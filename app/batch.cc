@@ -431,6 +431,9 @@ class SessionRunner {
       for (const auto& trial : solution.trials) {
         if (!trial.misfit.empty()) Log("warning: trial " + trial.name + ": " + trial.misfit);
       }
+      for (const auto& track : solution.tracks) {
+        if (const std::string note = OutlierNote(track); !note.empty()) Log("warning: " + note);
+      }
       Record(solution, trial_plan, seconds, outcome, outputs, true);
     } catch (const pipeline::SolveError& e) {
       outcome.row.status = "failed";

@@ -68,15 +68,7 @@ void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
     const auto posed = std::count_if(t.poses.begin(), t.poses.end(), [](const auto& p) { return p.has_value(); });
     spdlog::info("segment {:<11} model {:<5} fit rms {:.2f} mm, {} of {} frames posed", t.name,
                  topo::ToString(t.model), t.rms, posed, t.poses.size());
-    if (t.outlying_samples > 0) {
-      spdlog::warn("segment {}: {} marker samples lie far from where its poses put them (ghosts, swaps or spikes: "
-                   "farther than the segment's markers lie from their centre), left out of its fit rms and noise{}",
-                   t.name, t.outlying_samples,
-                   t.outlying_frames > 0
-                       ? fmt::format("; unposed in {} frames where fewer of its markers fit than a pose needs",
-                                     t.outlying_frames)
-                       : "");
-    }
+    if (const std::string note = OutlierNote(t); !note.empty()) spdlog::warn("{}", note);
   }
   for (const auto& t : solution.trials) {
     if (!t.rejected.empty()) spdlog::warn("trial {} left out: {}", t.name, t.rejected);

@@ -12,6 +12,18 @@ nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; 
 
 }  // namespace
 
+std::string OutlierNote(const topo::RigidTrack& t) {
+  if (t.outlying_samples == 0) return {};
+  std::string note = "segment " + t.name + ": " + std::to_string(t.outlying_samples) +
+                     " marker samples lie far from where its poses put them (spikes, ghosts or swaps: farther than "
+                     "the segment's markers lie from their centre), left out of its fit rms and noise";
+  if (t.outlying_frames > 0) {
+    note += "; unposed in " + std::to_string(t.outlying_frames) +
+            " frames where fewer of its markers fit than a pose needs";
+  }
+  return note;
+}
+
 nlohmann::json JsonNumber(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }

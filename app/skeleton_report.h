@@ -2,6 +2,8 @@
 // fit and each trial's fit to the session's skeleton.
 #pragma once
 
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "pipeline/skeleton_solve.h"
@@ -14,6 +16,10 @@ namespace app {
 // "model", "segment_fits" (model and fit RMS per segment, over all trials) and "trials" (TrialJson
 // of each).
 nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution);
+
+// Empty, or what a segment's fit left out: its outlying marker samples and the frames they
+// unposed (topo::RigidTrack::outlying_samples, outlying_frames), for the logs.
+std::string OutlierNote(const topo::RigidTrack& track);
 
 // A figure as JSON: null where it is not finite (JSON has no NaN or infinity).
 nlohmann::json JsonNumber(double value);

@@ -101,7 +101,9 @@ std::vector<topo::RigidTrack> FitTracks(const std::vector<SessionSegment>& segme
 // The virtual-marker sessions (scripts/session-eval.sh, seeds 101-110, 1 and 3 mm, one
 // placement each) had none flagged; with their segments found from the motion (a wrong map, at
 // 3 mm) one trial's marker figure came to 5.8 times the best's, hence the larger ratio there.
-// Held out (seeds 201-220, 1 and 3 mm, found segments): none of the 390 trials flagged.
+// Held out (seeds 201-220, 1 and 3 mm, found segments): none of the 390 trials flagged. Both
+// figures are medians over the trial's segments: one sample a kilometre off carried a trial's
+// markers 10 m rms from the skeleton, and called it another subject's.
 constexpr double kMisfitFitRatio = 4.0, kMisfitFitFloorMm = 5.0;
 constexpr double kMisfitMarkerRatio = 10.0, kMisfitMarkerFloorMm = 20.0;
 
@@ -111,22 +113,23 @@ void FlagMisfitTrials(SkeletonSolution& solution) {
   const TrialResult* best_marker = nullptr;
   for (const TrialResult& t : solution.trials) {
     if (!t.rejected.empty()) continue;
-    if (std::isfinite(t.MedianFitRmsMm()) && (!best_fit || t.MedianFitRmsMm() < best_fit->MedianFitRmsMm())) best_fit = &t;
-    if (std::isfinite(t.MarkerRmsMm()) && (!best_marker || t.MarkerRmsMm() < best_marker->MarkerRmsMm())) best_marker = &t;
+    const double fit = t.MedianFitRmsMm(), marker = t.MedianMarkerRmsMm();
+    if (std::isfinite(fit) && (!best_fit || fit < best_fit->MedianFitRmsMm())) best_fit = &t;
+    if (std::isfinite(marker) && (!best_marker || marker < best_marker->MedianMarkerRmsMm())) best_marker = &t;
   }
   if (solution.UsedTrials() < 2 || !best_fit || !best_marker) return;
   const auto mm = [](double v) { return std::to_string(static_cast<long>(std::lround(v))) + " mm"; };
   for (TrialResult& t : solution.trials) {
     if (!t.rejected.empty()) continue;
-    const double fit = t.MedianFitRmsMm(), marker = t.MarkerRmsMm();
+    const double fit = t.MedianFitRmsMm(), marker = t.MedianMarkerRmsMm();
     if (fit > kMisfitFitFloorMm && fit > kMisfitFitRatio * best_fit->MedianFitRmsMm()) {
       t.misfit = "its markers do not sit on its segments as in the session's other trials (the session's marker "
                  "models fit them " + mm(fit) + " rms, median over its segments, against " +
                  mm(best_fit->MedianFitRmsMm()) + " in " + best_fit->name +
                  "): is it the same subject, with the same marker placement?";
-    } else if (marker > kMisfitMarkerFloorMm && marker > kMisfitMarkerRatio * best_marker->MarkerRmsMm()) {
-      t.misfit = "the session's skeleton carries its markers " + mm(marker) + " rms from where they were seen, "
-                 "against " + mm(best_marker->MarkerRmsMm()) + " in " + best_marker->name +
+    } else if (marker > kMisfitMarkerFloorMm && marker > kMisfitMarkerRatio * best_marker->MedianMarkerRmsMm()) {
+      t.misfit = "the session's skeleton carries its markers " + mm(marker) + " rms from where they were seen "
+                 "(median over its segments), against " + mm(best_marker->MedianMarkerRmsMm()) + " in " + best_marker->name +
                  ": is it the same subject, with the same marker placement?";
     }
   }
@@ -222,16 +225,23 @@ double TrialResult::MarkerRmsMm() const {
   return counted ? std::sqrt(sum_sq / static_cast<double>(counted)) : kNaN;
 }
 
-double TrialResult::MedianFitRmsMm() const {
+namespace {
+
+double MedianOfFinite(const std::vector<double>& values) {
   std::vector<double> finite;
-  for (const double rms : fit_rms_mm) {
-    if (std::isfinite(rms)) finite.push_back(rms);
+  for (const double v : values) {
+    if (std::isfinite(v)) finite.push_back(v);
   }
   if (finite.empty()) return kNaN;
   const auto middle = finite.begin() + static_cast<std::ptrdiff_t>(finite.size() / 2);
   std::nth_element(finite.begin(), middle, finite.end());
   return *middle;
 }
+
+}  // namespace
+
+double TrialResult::MedianFitRmsMm() const { return MedianOfFinite(fit_rms_mm); }
+double TrialResult::MedianMarkerRmsMm() const { return MedianOfFinite(marker_rms_mm); }
 
 size_t SkeletonSolution::UsedTrials() const {
   return static_cast<size_t>(std::count_if(trials.begin(), trials.end(), [](const auto& t) { return t.rejected.empty(); }));

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -120,6 +121,44 @@ TEST(Batch, BadTrialsFailAloneAndTheSessionIsSolvedWithoutThem) {
   EXPECT_TRUE(fs::is_regular_file(out / "subject1/session1/wave.bvh"));
   EXPECT_FALSE(fs::exists(out / "subject1/session1/truncated.bvh"));
   EXPECT_FALSE(fs::exists(out / "subject1/session1/notes.bvh"));
+}
+
+// A trial with a spike (one sample a kilometre off): the session's tree is the clean one's, and
+// the session's log and report say which segment's samples were left out.
+TEST(Batch, ASpikedSampleIsLeftOutAndSaidSo) {
+  testing_files::ScratchDir dir;
+  MakeArchive(dir.path() / "archive", 1);
+  const fs::path out = dir.path() / "out";
+  const std::string command = "batch " + (dir.path() / "archive").string() + " -o " + out.string() + " --force";
+  ASSERT_EQ(Cli(command).exit_code, 0);
+  const nlohmann::json clean = ReadJson(out / "summary.json");
+  // Frame 50 of the wave: its first marker's x, a kilometre on.
+  const fs::path trial = dir.path() / "archive/subject1/session1/wave.trc";
+  std::istringstream in(testing_files::ReadAll(trial.string()));
+  std::string text, line;
+  for (int row = 0; std::getline(in, line); ++row) {
+    if (row == 5 + 50) {
+      std::vector<std::string> cells;
+      std::istringstream split(line);
+      for (std::string cell; std::getline(split, cell, '\t');) cells.push_back(cell);
+      cells.at(2) = std::to_string(std::stod(cells.at(2)) + 1e6);
+      line.clear();
+      for (size_t c = 0; c < cells.size(); ++c) line += (c ? "\t" : "") + cells[c];
+    }
+    text += line + "\n";
+  }
+  std::ofstream(trial) << text;
+  ASSERT_EQ(Cli(command).exit_code, 0);
+  const nlohmann::json spiked = ReadJson(out / "summary.json");
+  EXPECT_EQ(spiked["sessions"][0]["tree"], clean["sessions"][0]["tree"]);
+  size_t outlying = 0;
+  const nlohmann::json report = ReadJson(out / "subject1/session1/skeleton.json");
+  for (const auto& fit : report["segment_fits"]) outlying += fit["outlying_samples"].get<size_t>();
+  EXPECT_EQ(outlying, 1u);
+  const std::string log = testing_files::ReadAll((out / "subject1/session1/batch.log").string());
+  EXPECT_NE(log.find("1 marker samples lie far"), std::string::npos) << log;
+  // One sample of 9 000 does not make the trial another subject's.
+  EXPECT_EQ(log.find("same subject"), std::string::npos) << log;
 }
 
 TEST(Batch, ASecondRunReusesAndAChangedTrialRedoesOnlyItsSession) {

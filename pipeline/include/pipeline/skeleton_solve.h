@@ -124,6 +124,7 @@ struct TrialResult {
   // their fit_rms_mm; NaN with no segment measured.
   double MarkerRmsMm() const;
   double MedianFitRmsMm() const;
+  double MedianMarkerRmsMm() const;  // the median of marker_rms_mm
   // Empty, or why this trial seems not to belong with the session's others: its markers sit on
   // its segments, or the session's skeleton carries them, far worse than in the session's best
   // trial (another subject, or another marker placement, in the session's folder).
