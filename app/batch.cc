@@ -428,8 +428,10 @@ class SessionRunner {
       const double seconds = Since(started);
       outcome.row.tree = NamedTree(solution.topology);
       Log("tree from " + std::to_string(solution.UsedTrials()) + " trials: " + TreeText(outcome.row.tree));
-      for (const auto& trial : solution.trials) {
+      for (size_t k = 0; k < solution.trials.size(); ++k) {
+        const auto& trial = solution.trials[k];
         if (!trial.misfit.empty()) Log("warning: trial " + trial.name + ": " + trial.misfit);
+        if (const std::string note = MissingSegmentsNote(solution, k); !note.empty()) Log("warning: " + note);
       }
       for (const auto& track : solution.tracks) {
         if (const std::string note = OutlierNote(track); !note.empty()) Log("warning: " + note);

@@ -70,8 +70,10 @@ void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
                  topo::ToString(t.model), t.rms, posed, t.poses.size());
     if (const std::string note = OutlierNote(t); !note.empty()) spdlog::warn("{}", note);
   }
-  for (const auto& t : solution.trials) {
+  for (size_t k = 0; k < solution.trials.size(); ++k) {
+    const auto& t = solution.trials[k];
     if (!t.rejected.empty()) spdlog::warn("trial {} left out: {}", t.name, t.rejected);
+    if (const std::string note = MissingSegmentsNote(solution, k); !note.empty()) spdlog::warn("{}", note);
   }
   for (const auto& group : solution.rigid_groups) {
     std::string names;

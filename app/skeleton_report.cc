@@ -1,5 +1,6 @@
 #include "skeleton_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -22,6 +23,27 @@ std::string OutlierNote(const topo::RigidTrack& t) {
             " frames where fewer of its markers fit than a pose needs";
   }
   return note;
+}
+
+std::string MissingSegmentsNote(const pipeline::SkeletonSolution& solution, size_t trial) {
+  const pipeline::TrialResult& t = solution.trials.at(trial);
+  if (!t.rejected.empty()) return {};
+  std::string missing;
+  for (size_t s = 0; s < solution.tracks.size() && s < t.fit_rms_mm.size(); ++s) {
+    if (std::isfinite(t.fit_rms_mm[s])) continue;
+    const bool elsewhere = std::any_of(solution.trials.begin(), solution.trials.end(), [&](const auto& other) {
+      return other.rejected.empty() && s < other.fit_rms_mm.size() && std::isfinite(other.fit_rms_mm[s]);
+    });
+    if (elsewhere) missing += (missing.empty() ? "" : ", ") + solution.tracks[s].name;
+  }
+  if (missing.empty()) return {};
+  std::string note = "trial " + t.name + " has no marker of " + missing + ", which the session's other trials have";
+  if (!t.unknown_labels.empty()) {
+    note += "; its labels in no segment: ";
+    for (size_t i = 0; i < t.unknown_labels.size() && i < 8; ++i) note += (i ? ", " : "") + t.unknown_labels[i];
+    if (t.unknown_labels.size() > 8) note += ", ...";
+  }
+  return note + " (labelled otherwise?)";
 }
 
 nlohmann::json JsonNumber(double value) {
@@ -51,6 +73,7 @@ nlohmann::json TrialJson(const pipeline::SkeletonSolution& solution, size_t tria
   json["marker_rms_mm"] = JsonNumber(t.MarkerRmsMm());
   json["marker_max_mm"] = worst ? nlohmann::json(*worst) : nlohmann::json(nullptr);
   if (!t.misfit.empty()) json["misfit"] = t.misfit;
+  if (!t.unknown_labels.empty()) json["labels_in_no_segment"] = t.unknown_labels;
   return json;
 }
 

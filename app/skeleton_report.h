@@ -21,6 +21,11 @@ nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution);
 // unposed (topo::RigidTrack::outlying_samples, outlying_frames), for the logs.
 std::string OutlierNote(const topo::RigidTrack& track);
 
+// Empty, or which segments a used trial of a session has no marker of while another trial has
+// (a trial labelled otherwise, or a marker set changed mid-session), with the trial's labels in
+// no segment; for the logs.
+std::string MissingSegmentsNote(const pipeline::SkeletonSolution& solution, size_t trial);
+
 // A figure as JSON: null where it is not finite (JSON has no NaN or infinity).
 nlohmann::json JsonNumber(double value);
 

@@ -273,6 +273,7 @@ std::vector<mocap::ResolvedSegments> MatchTrials(const std::vector<Trial>& trial
     result.frames = trial.recording.NumFrames();
     result.rate = trial.recording.rate;
     resolved.push_back(mocap::ResolveSegments(map, trial.recording, 1));
+    result.unknown_labels = resolved.back().unknown;
     for (const std::string& label : resolved.back().unknown) {
       if (unknown_seen.insert(label).second) solution.unknown_labels.push_back(label);
     }

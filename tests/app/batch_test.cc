@@ -161,6 +161,31 @@ TEST(Batch, ASpikedSampleIsLeftOutAndSaidSo) {
   EXPECT_EQ(log.find("same subject"), std::string::npos) << log;
 }
 
+// A trial whose thorax markers are labelled otherwise: the session is solved from the others'
+// thorax, and the log and report say which segment the trial lacks and which labels it has
+// instead.
+TEST(Batch, ATrialLabelledOtherwiseIsSaidSo) {
+  testing_files::ScratchDir dir;
+  MakeArchive(dir.path() / "archive", 1);
+  const fs::path trial = dir.path() / "archive/subject1/session1/wave.trc";
+  std::string text = testing_files::ReadAll(trial.string());
+  for (size_t at; (at = text.find("Thorax_M")) != std::string::npos;) text.replace(at, 8, "TH_M");
+  std::ofstream(trial) << text;
+  const fs::path out = dir.path() / "out";
+  ASSERT_EQ(Cli("batch " + (dir.path() / "archive").string() + " -o " + out.string()).exit_code, 0);
+  const std::string log = testing_files::ReadAll((out / "subject1/session1/batch.log").string());
+  EXPECT_NE(log.find("trial wave has no marker of Thorax, which the session's other trials have; its labels in no "
+                     "segment: TH_M1, TH_M2, TH_M3, TH_M4"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("trial reach has no marker"), std::string::npos) << log;
+  const nlohmann::json report = ReadJson(out / "subject1/session1/skeleton.json");
+  for (const auto& t : report["trials"]) {
+    EXPECT_EQ(t.contains("labels_in_no_segment"), t["name"] == "wave") << t;
+    EXPECT_EQ(t["segments"]["Thorax"]["fit_rms_mm"].is_null(), t["name"] == "wave") << t;
+  }
+}
+
 TEST(Batch, ASecondRunReusesAndAChangedTrialRedoesOnlyItsSession) {
   testing_files::ScratchDir dir;
   const fs::path archive = dir.path() / "archive", out = dir.path() / "out";

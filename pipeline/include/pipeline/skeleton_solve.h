@@ -114,6 +114,7 @@ struct TrialResult {
   // Empty when the trial was used; else why it was left out (too short, static, no markers of
   // the map), and the session is solved from the others.
   std::string rejected;
+  std::vector<std::string> unknown_labels;  // its labels in no segment of the map
   size_t begin = 0;    // where its frames start in the solution's tracks (used trials only)
   // Per segment, in the solution's track order: the rms marker residual of the segment's rigid
   // fit over this trial's frames, and the rms and largest distance between the segment's
