@@ -39,8 +39,45 @@ std::string GroupLabels(const Group& g, const std::vector<std::string>& labels) 
 constexpr size_t kUnused = std::numeric_limits<size_t>::max();
 
 
-// Each pair's spread: the standard deviation of its distance over the frames both are seen in,
-// all recordings pooled (the markers stay put on the body through a session).
+// A capture's spikes: samples that leave both their neighbours in time by more than a marker
+// moves in a frame while the neighbours stay together (a sample a kilometre off). One in 600
+// frames made every spread of its marker 40 m, and left the marker out of its segment. "More
+// than a marker moves": kSpikeSteps times its median step from frame to frame, and at least
+// kSpikeMinMm. Only a lone sample counts: a stretch of frames off is motion, or a swap.
+constexpr double kSpikeSteps = 20.0, kSpikeMinMm = 200.0;
+constexpr size_t kSpikeReach = 3;
+
+// spike[f * points + p]: sample (f, p) is a spike.
+std::vector<char> Spikes(const mocap::MarkerRecording& rec) {
+  const size_t points = rec.NumPoints(), frames = rec.NumFrames();
+  std::vector<char> spike(points * frames, 0);
+  const auto position = [&](size_t f, size_t p) { return Eigen::Vector3d(rec.At(f, p, 0), rec.At(f, p, 1), rec.At(f, p, 2)); };
+  std::vector<double> steps;
+  for (size_t p = 0; p < points; ++p) {
+    steps.clear();
+    for (size_t f = 1; f < frames; ++f) {
+      if (rec.Present(f, p) && rec.Present(f - 1, p)) steps.push_back((position(f, p) - position(f - 1, p)).norm());
+    }
+    if (steps.empty()) continue;
+    std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+    const double bound = std::max(kSpikeMinMm, kSpikeSteps * steps[steps.size() / 2]);
+    for (size_t f = 1; f + 1 < frames; ++f) {
+      if (!rec.Present(f, p)) continue;
+      // The nearest samples seen on each side, within kSpikeReach frames: a gap beside a spike
+      // is common (the system lost the marker, then saw a ghost).
+      size_t a = f - 1, b = f + 1;
+      while (a > 0 && f - a < kSpikeReach && !rec.Present(a, p)) --a;
+      while (b + 1 < frames && b - f < kSpikeReach && !rec.Present(b, p)) ++b;
+      if (!rec.Present(a, p) || !rec.Present(b, p)) continue;
+      const Eigen::Vector3d before = position(a, p), at = position(f, p), after = position(b, p);
+      spike[f * points + p] = (at - before).norm() > bound && (at - after).norm() > bound && (after - before).norm() < bound;
+    }
+  }
+  return spike;
+}
+
+// Each pair's spread: the standard deviation of its distance over the frames both are seen in
+// (spikes left out), all recordings pooled (the markers stay put on the body through a session).
 class PairSpreads {
  public:
   PairSpreads(const std::vector<const mocap::MarkerRecording*>& recordings, const std::vector<std::vector<size_t>>& index,
@@ -54,19 +91,21 @@ class PairSpreads {
       const std::vector<size_t>& global = index[r];
       const size_t points = rec.NumPoints();
       const auto frames = static_cast<std::ptrdiff_t>(rec.NumFrames());
+      const std::vector<char> spike = Spikes(rec);
+      const auto Seen = [&](size_t f, size_t p) { return rec.Present(f, p) && !spike[f * points + p]; };
       for (size_t p = 0; p < points; ++p) {
         if (global[p] == kUnused) continue;
-        for (std::ptrdiff_t f = 0; f < frames; ++f) seen_[global[p]] += rec.Present(static_cast<size_t>(f), p);
+        for (std::ptrdiff_t f = 0; f < frames; ++f) seen_[global[p]] += Seen(static_cast<size_t>(f), p);
       }
 #pragma omp parallel for schedule(dynamic)
       for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(points); ++pi) {
         const auto p = static_cast<size_t>(pi);
         for (std::ptrdiff_t fi = 0; fi < frames; ++fi) {
           const auto f = static_cast<size_t>(fi);
-          if (global[p] == kUnused || !rec.Present(f, p)) continue;
+          if (global[p] == kUnused || !Seen(f, p)) continue;
           const double a[3] = {rec.At(f, p, 0), rec.At(f, p, 1), rec.At(f, p, 2)};
           for (size_t q = 0; q < points; ++q) {
-            if (global[q] == kUnused || global[q] <= global[p] || !rec.Present(f, q)) continue;
+            if (global[q] == kUnused || global[q] <= global[p] || !Seen(f, q)) continue;
             const double b[3] = {rec.At(f, q, 0), rec.At(f, q, 1), rec.At(f, q, 2)};
             const double d = std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
                                        (a[2] - b[2]) * (a[2] - b[2]));

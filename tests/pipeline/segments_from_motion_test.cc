@@ -198,6 +198,28 @@ TEST(FindSegments, GroupsJointedRigidBodiesWithGapsOverManySeeds) {
   EXPECT_GE(exact, 19) << "of 20 seeds";
 }
 
+// A capture's spikes, samples a kilometre off in one frame (some beside a gap): the segments
+// found are the clean markers' (each spike made its marker's spreads 40 m and left it out of its
+// segment: 0 of 10 seeds the same; 4 when only spikes between two seen samples were found).
+TEST(FindSegments, SpikesLeaveTheSegmentsAsTheCleanMarkersGiveThem) {
+  int same = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Bodies bodies = MakeBodies({5, 4, 4, 3, 4}, 800, 1.0, 0.05, seed);
+    const double clean = Index(FindSegments({&bodies.recording}), bodies);
+    std::mt19937_64 random(seed);
+    mocap::MarkerRecording& rec = bodies.recording;
+    for (int spike = 0; spike < 6;) {
+      const size_t f = random() % rec.NumFrames(), p = random() % rec.NumPoints();
+      if (!rec.Present(f, p) || f == 0 || f + 1 == rec.NumFrames()) continue;
+      const int axis = static_cast<int>(random() % 3);
+      rec.Set(f, p, axis, rec.At(f, p, axis) + 1e6);
+      ++spike;
+    }
+    same += Index(FindSegments({&bodies.recording}), bodies) == clean;
+  }
+  EXPECT_EQ(same, 10) << "of 10 seeds";
+}
+
 TEST(FindSegments, SaysHowClearlyRigidFitsPartTheNearestSegments) {
   const Bodies bodies = MakeBodies({4, 4, 4}, 800, 1.0, 0.02, 11);
   const FoundSegments found = FindSegments({&bodies.recording});
