@@ -13,7 +13,8 @@ namespace app {
 // The topology's fields (segments, mi, root, edges) and per edge its joint centre (mean place in
 // the world and in the parent's frame, mm), fit residual, bone deviation, confidence and
 // alternatives (AlternativesJson); "weights",
-// "model", "segment_fits" (model and fit RMS per segment, over all trials) and "trials" (TrialJson
+// "model", "segment_fits" (model, fit RMS and outlying samples and frames per segment, over all
+// trials) and "trials" (TrialJson
 // of each).
 nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution);
 

@@ -48,6 +48,7 @@ py::list Texts(const std::vector<std::string>& texts) {
 struct Recording {
   mocap::MarkerRecording markers;
   std::string name;    // the file's name without its extension: a session's trial name
+  std::string path;    // the file read, or "" for one made in Python
   std::string format;  // "C3D", "TRC", "BVH", "points2d", or "" for one made in Python
   std::vector<std::string> stated_labels;  // as the file states them (labels are made unique)
   // A C3D's points that are a model's output, not markers: solve and segments leave them out.
@@ -84,6 +85,7 @@ std::shared_ptr<Recording> Read(const std::string& path) {
   auto r = std::make_shared<Recording>();
   r->markers = std::move(loaded.recording);
   r->name = std::filesystem::path(path).stem().string();
+  r->path = path;
   r->format = mocap::ToString(loaded.format);
   r->stated_labels = std::move(loaded.stated_labels);
   r->computed_labels = std::move(loaded.computed_labels);
@@ -201,7 +203,7 @@ std::vector<std::shared_ptr<Recording>> RecordingList(const py::object& recordin
 std::vector<pipeline::Trial> Trials(const std::vector<std::shared_ptr<Recording>>& list) {
   std::vector<pipeline::Trial> trials;
   for (const auto& r : list) {
-    trials.push_back({r->name.empty() ? "trial" + std::to_string(trials.size() + 1) : r->name, r->markers, {}});
+    trials.push_back({r->name.empty() ? "trial" + std::to_string(trials.size() + 1) : r->name, r->markers, r->path});
     trials.back().recording.LeaveOutPoints(r->computed_labels);  // as the command line does
   }
   return trials;
@@ -311,6 +313,8 @@ PYBIND11_MODULE(mocaptopo, m) {
       .def_property_readonly("units", [](const Recording& r) { return Text(r.markers.units); },
                              "Units of .points (mm for C3D and TRC)")
       .def_property_readonly("format", [](const Recording& r) { return r.format; })
+      .def_property_readonly("path", [](const Recording& r) { return r.path; },
+                             "The file it was read from (a session's report gives it as each trial's \"file\")")
       .def_property_readonly("warnings", [](const Recording& r) { return Texts(r.warnings); },
                              "What the reader worked round")
       .def_property("name", [](const Recording& r) { return r.name; },

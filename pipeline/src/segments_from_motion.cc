@@ -51,7 +51,9 @@ constexpr size_t kSpikeReach = 3;
 std::vector<char> Spikes(const mocap::MarkerRecording& rec) {
   const size_t points = rec.NumPoints(), frames = rec.NumFrames();
   std::vector<char> spike(points * frames, 0);
-  const auto position = [&](size_t f, size_t p) { return Eigen::Vector3d(rec.At(f, p, 0), rec.At(f, p, 1), rec.At(f, p, 2)); };
+  const auto position = [&](size_t f, size_t p) {
+    return Eigen::Vector3d(rec.At(f, p, 0), rec.At(f, p, 1), rec.At(f, p, 2));
+  };
   std::vector<double> steps;
   for (size_t p = 0; p < points; ++p) {
     steps.clear();
@@ -70,7 +72,8 @@ std::vector<char> Spikes(const mocap::MarkerRecording& rec) {
       while (b + 1 < frames && b - f < kSpikeReach && !rec.Present(b, p)) ++b;
       if (!rec.Present(a, p) || !rec.Present(b, p)) continue;
       const Eigen::Vector3d before = position(a, p), at = position(f, p), after = position(b, p);
-      spike[f * points + p] = (at - before).norm() > bound && (at - after).norm() > bound && (after - before).norm() < bound;
+      spike[f * points + p] =
+          (at - before).norm() > bound && (at - after).norm() > bound && (after - before).norm() < bound;
     }
   }
   return spike;

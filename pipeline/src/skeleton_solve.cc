@@ -129,8 +129,8 @@ void FlagMisfitTrials(SkeletonSolution& solution) {
                  "): is it the same subject, with the same marker placement?";
     } else if (marker > kMisfitMarkerFloorMm && marker > kMisfitMarkerRatio * best_marker->MedianMarkerRmsMm()) {
       t.misfit = "the session's skeleton carries its markers " + mm(marker) + " rms from where they were seen "
-                 "(median over its segments), against " + mm(best_marker->MedianMarkerRmsMm()) + " in " + best_marker->name +
-                 ": is it the same subject, with the same marker placement?";
+                 "(median over its segments), against " + mm(best_marker->MedianMarkerRmsMm()) + " in " +
+                 best_marker->name + ": is it the same subject, with the same marker placement?";
     }
   }
 }
@@ -340,7 +340,8 @@ void DropUnposedSegments(size_t min_frames, std::vector<SessionSegment>& segment
           {names[s], "posed in " + std::to_string(posed) + " of the " + std::to_string(poses.size()) +
                          " frames (where 3 of its markers are seen together, not all on one line, or 2 for its "
                          "axis alone" +
-                         (outlying > 0 ? "; in " + std::to_string(outlying) + " more its markers fit no one pose" : "") +
+                         (outlying > 0 ? "; in " + std::to_string(outlying) + " more its markers fit no one pose"
+                                       : "") +
                          "), fewer than the " + std::to_string(min_frames) + " a joint needs"});
       continue;
     }

@@ -209,7 +209,8 @@ TEST(FitRigidTrack, ASpikeNeitherMovesItsPoseNorTheNoise) {
     // Where the spiked frame's pose puts the markers, against their true places.
     double misplaced = 0.0;
     for (size_t k = 0; k < kModel.size(); ++k) {
-      misplaced = std::max(misplaced, (*track.poses[spiked] * track.model_points[k] - noisy.truth[spiked] * kModel[k]).norm());
+      const Eigen::Vector3d placed = *track.poses[spiked] * track.model_points[k];
+      misplaced = std::max(misplaced, (placed - noisy.truth[spiked] * kModel[k]).norm());
     }
     good += misplaced < 8.0 && std::abs(track.rms - clean_rms) < 0.02 * clean_rms && track.outlying_samples == 1 &&
             track.outlying_frames == 0;

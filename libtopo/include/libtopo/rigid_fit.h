@@ -86,7 +86,8 @@ std::optional<Eigen::Isometry3d> FitRigidPose(const std::vector<Eigen::Vector3d>
 
 // Fits every frame of a segment. The model starts as the frame with the most markers present and
 // is then re-estimated as each marker's mean place in the segment's frame; it is centred on its
-// markers. Segments with 2 markers get the kAxis model; with fewer, no poses.
+// markers. Segments with 2 markers get the kAxis model; with fewer, no poses. Samples farther
+// from their pose than the segment is large are outlying (RigidTrack::rms).
 RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& options = {});
 
 }  // namespace topo
