@@ -129,6 +129,19 @@ void ModelMarkers(const SegmentPoints3d& segment, size_t t, const std::vector<bo
   }
 }
 
+// The mean of the model points of the markers in the model.
+Eigen::Vector3d ModelCentroid(const std::vector<Eigen::Vector3d>& points, const std::vector<bool>& in_model) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  size_t in = 0;
+  for (size_t k = 0; k < points.size(); ++k) {
+    if (in_model[k]) {
+      centroid += points[k];
+      ++in;
+    }
+  }
+  return centroid / static_cast<double>(in);
+}
+
 }  // namespace
 
 RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& options) {
@@ -164,15 +177,7 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   for (size_t t = 0; t < frames; t += stride) spread.push_back(t);
   std::vector<std::optional<Eigen::Vector3d>> observed;
   for (int round = 0; round <= options.model_rounds; ++round) {
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    size_t in = 0;
-    for (size_t k = 0; k < ref.size(); ++k) {
-      if (in_model[k]) {
-        centroid += track.model_points[k];
-        ++in;
-      }
-    }
-    centroid /= static_cast<double>(in);
+    const Eigen::Vector3d centroid = ModelCentroid(track.model_points, in_model);
     for (size_t k = 0; k < ref.size(); ++k) {
       if (in_model[k]) track.model_points[k] -= centroid;
     }
@@ -228,15 +233,7 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   double sum_sq = 0.0;
   size_t count = 0;
   if (!residuals.empty()) {
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    size_t in = 0;
-    for (size_t k = 0; k < ref.size(); ++k) {
-      if (in_model[k]) {
-        centroid += track.model_points[k];
-        ++in;
-      }
-    }
-    centroid /= static_cast<double>(in);
+    const Eigen::Vector3d centroid = ModelCentroid(track.model_points, in_model);
     double cut = options.loss_scale;
     for (size_t k = 0; k < ref.size(); ++k) {
       if (in_model[k]) cut = std::max(cut, (track.model_points[k] - centroid).norm());
