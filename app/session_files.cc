@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <map>
 
+#include <Eigen/Core>
 #include <spdlog/spdlog.h>
 
 #include "mocap_io/atomic_file.h"
@@ -14,13 +16,41 @@
 #include "topology_json.h"
 
 namespace app {
+namespace {
+
+// A body's markers span decimetres to metres in a frame: a hand, a small animal, a person, a
+// horse. Far outside that the file's units are likely wrong (metres stored as millimetres make
+// a person 1.8 mm tall), which the solve would not say: the reader's warning does.
+constexpr double kLeastBodyMm = 20.0, kMostBodyMm = 50000.0;
+
+// The median, over up to 200 frames spread over the recording, of the diagonal of the box
+// around the frame's markers; NaN with no frame of two markers.
+double MedianSpanMm(const mocap::MarkerRecording& r) {
+  const size_t frames = r.NumFrames(), stride = std::max<size_t>(1, frames / 200);
+  std::vector<double> spans;
+  for (size_t f = 0; f < frames; f += stride) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+    size_t seen = 0;
+    for (size_t p = 0; p < r.NumPoints(); ++p) {
+      if (!r.Present(f, p)) continue;
+      const Eigen::Vector3d x(r.At(f, p, 0), r.At(f, p, 1), r.At(f, p, 2));
+      lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+      ++seen;
+    }
+    if (seen >= 2) spans.push_back((hi - lo).norm());
+  }
+  if (spans.empty()) return NAN;
+  std::nth_element(spans.begin(), spans.begin() + static_cast<std::ptrdiff_t>(spans.size() / 2), spans.end());
+  return spans[spans.size() / 2];
+}
+
+}  // namespace
 
 pipeline::Trial ReadTrial(const std::string& path, std::vector<std::string>* warnings) {
   mocap::LoadedRecording loaded = mocap::LoadRecording(path);
   if (loaded.format == mocap::FileFormat::kBvh || loaded.recording.dims != 3) {
     throw mocap::IoError(path, "", "a skeleton needs 3-D labelled markers (C3D or TRC); for a BVH use 'topology'");
   }
-  if (warnings) *warnings = std::move(loaded.warnings);
   // A model's computed angles, forces, moments and powers stored as points (Plug-in Gait's) are
   // not markers: found segments would be made of them.
   if (const size_t computed = loaded.recording.LeaveOutPoints(loaded.computed_labels); computed > 0) {
@@ -28,6 +58,17 @@ pipeline::Trial ReadTrial(const std::string& path, std::vector<std::string>* war
                  "type parameters), not markers: left out",
                  path, computed);
   }
+  if (const double span = MedianSpanMm(loaded.recording); span < kLeastBodyMm || span > kMostBodyMm) {
+    const bool small = span < kLeastBodyMm;
+    const std::string& units = loaded.recording.file_units;
+    loaded.warnings.push_back(
+        span == 0.0 ? "its markers all sit at one point in most frames: the file may hold no positions"
+                    : fmt::format("its markers span {:.3g} mm in a frame (median over frames), far {} than a body: the "
+                                  "file's units ({}) may be wrong{}",
+                                  span, small ? "less" : "more", units.empty() ? "unstated" : units,
+                                  small ? " (metres stored as millimetres?)" : ""));
+  }
+  if (warnings) *warnings = std::move(loaded.warnings);
   return {std::filesystem::path(path).stem().string(), std::move(loaded.recording), path};
 }
 

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -557,6 +558,44 @@ TEST(CliVirtualMarkers, CountsTreesAndSaysWhichEdgesWereMissed) {
 }
 
 // --model picks the pose model the tree is found with; the report says which each segment got.
+// Metres stored as millimetres make a person 1.8 mm tall, and millimetres stated as metres 1.8 km:
+// the solve would go on without a word. Reading the trial says the units may be wrong; the
+// file as written says nothing.
+TEST(CliSkeleton, UnitsThatMakeNoBodyAreSaidToBeWrong) {
+  testing_files::ScratchDir dir;
+  const std::string trc = dir.File("h.trc"), map = dir.File("h.json");
+  ASSERT_EQ(Cli("-q synth humanoid --frames 100 -o " + trc + " --map " + map).exit_code, 0);
+  const std::string text = testing_files::ReadAll(trc);
+  // The same samples stated in metres (the header's units, row 3, column 5).
+  std::string stated_m = text;
+  const size_t header = stated_m.find("\tmm\t");
+  ASSERT_NE(header, std::string::npos);
+  stated_m.replace(header, 4, "\tm\t");
+  // The samples divided by 1 000, as a file in metres labelled mm holds them.
+  std::istringstream in(text);
+  std::string in_metres, line;
+  for (int row = 0; std::getline(in, line); ++row) {
+    if (row >= 6 && !line.empty()) {
+      std::istringstream cells(line);
+      std::string cell, out;
+      for (int c = 0; std::getline(cells, cell, '\t'); ++c) {
+        out += (c ? "\t" : "") + (c >= 2 && !cell.empty() ? std::to_string(std::stod(cell) / 1000.0) : cell);
+      }
+      line = out;
+    }
+    in_metres += line + "\n";
+  }
+  const auto Said = [&](const std::string& name, const std::string& content) {
+    return Cli("skeleton " + dir.Write(name, content) + " --segments " + map + " -o " + dir.File("out.bvh")).out;
+  };
+  EXPECT_EQ(Said("clean.trc", text).find("units"), std::string::npos);
+  const std::string large = Said("large.trc", stated_m), small = Said("small.trc", in_metres);
+  EXPECT_NE(large.find("far more than a body: the file's units (m) may be wrong"), std::string::npos) << large;
+  EXPECT_NE(small.find("far less than a body: the file's units (mm) may be wrong (metres stored as millimetres?)"),
+            std::string::npos)
+      << small;
+}
+
 TEST(CliSkeleton, ModelsAndWeights) {
   REQUIRE_SHARED_DATA(shared);
   testing_files::ScratchDir dir;
