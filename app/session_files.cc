@@ -12,6 +12,7 @@
 #include "mocap_io/atomic_file.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
+#include "libtopo/order_statistics.h"
 #include "mocap_io/recording_file.h"
 #include "topology_json.h"
 
@@ -39,9 +40,7 @@ double MedianSpanMm(const mocap::MarkerRecording& r) {
     }
     if (seen >= 2) spans.push_back((hi - lo).norm());
   }
-  if (spans.empty()) return NAN;
-  std::nth_element(spans.begin(), spans.begin() + static_cast<std::ptrdiff_t>(spans.size() / 2), spans.end());
-  return spans[spans.size() / 2];
+  return topo::SelectUpperMedian(spans);
 }
 
 }  // namespace

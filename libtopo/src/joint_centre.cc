@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include "libtopo/order_statistics.h"
 #include "pairwise.h"
 
 namespace topo {
@@ -111,8 +112,7 @@ std::optional<RobustJointFit> FitRobustly(const RigidTrack& a, const RigidTrack&
   fit.residuals.resize(n);
   std::vector<double> norms(n), sorted(n);
   for (size_t k = 0; k < n; ++k) norms[k] = fit.eq.u[k].norm();
-  std::nth_element(norms.begin(), norms.begin() + n / 2, norms.end());
-  fit.scale_floor = std::max(1e-7 * norms[n / 2], 1e-9);
+  fit.scale_floor = std::max(1e-7 * SelectUpperMedian(norms), 1e-9);
   for (int round = 0; round <= options.robust_iterations; ++round) {
     double total = 0.0;
     Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
@@ -130,8 +130,7 @@ std::optional<RobustJointFit> FitRobustly(const RigidTrack& a, const RigidTrack&
       norms[k] = fit.residuals[k].norm();
     }
     sorted = norms;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double scale = std::max(options.huber_scale * sorted[sorted.size() / 2], fit.scale_floor);
+    const double scale = std::max(options.huber_scale * SelectUpperMedian(sorted), fit.scale_floor);
     for (size_t k = 0; k < n; ++k) fit.weights[k] = norms[k] <= scale ? 1.0 : scale / norms[k];  // Huber
   }
   return fit;
@@ -401,8 +400,7 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
         norms[k] = (d.head<3>() - fit->eq.q[k] * d.tail<3>() - e[k]).norm();
         drawn_norms.insert(drawn_norms.end(), static_cast<size_t>(drawn[k]), norms[k]);
       }
-      std::nth_element(drawn_norms.begin(), drawn_norms.begin() + drawn_norms.size() / 2, drawn_norms.end());
-      const double scale = std::max(options.huber_scale * drawn_norms[drawn_norms.size() / 2], fit->scale_floor);
+      const double scale = std::max(options.huber_scale * SelectUpperMedian(drawn_norms), fit->scale_floor);
       pair = ResampleSums{};
       for (size_t k = 0; k < common; ++k) {
         if (drawn[k] > 0) {

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "libtopo/order_statistics.h"
 #include "kernel_density.h"
 #include "kernel_rows.h"
 
@@ -17,8 +18,7 @@ namespace {
 // nearest order statistics, found by selection (linear, not n log n). Reorders `values`.
 double ValueAtSortedPosition(std::span<double> values, double pos) {
   const auto lo = static_cast<size_t>(std::floor(pos));
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(lo), values.end());
-  const double below = values[lo];
+  const double below = SelectKth(values, lo);
   const double above = lo + 1 < values.size()
                            ? *std::min_element(values.begin() + static_cast<std::ptrdiff_t>(lo) + 1, values.end())
                            : below;

@@ -10,10 +10,10 @@
 
 #include <Eigen/Dense>
 
+#include "libtopo/order_statistics.h"
 #include "kernel_density.h"
 #include "kernel_rows.h"
 #include "motion_arrays.h"
-#include "order_statistics.h"
 #include "pairwise.h"
 
 namespace topo {

@@ -12,6 +12,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "libtopo/order_statistics.h"
 #include "pipeline/skeleton_solve.h"
 #include "pipeline/two_body_test.h"
 
@@ -61,8 +62,7 @@ std::vector<char> Spikes(const mocap::MarkerRecording& rec) {
       if (rec.Present(f, p) && rec.Present(f - 1, p)) steps.push_back((position(f, p) - position(f - 1, p)).norm());
     }
     if (steps.empty()) continue;
-    std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
-    const double bound = std::max(kSpikeMinMm, kSpikeSteps * steps[steps.size() / 2]);
+    const double bound = std::max(kSpikeMinMm, kSpikeSteps * topo::SelectUpperMedian(steps));
     for (size_t f = 1; f + 1 < frames; ++f) {
       if (!rec.Present(f, p)) continue;
       // The nearest samples seen on each side, within kSpikeReach frames: a gap beside a spike
@@ -137,9 +137,7 @@ class PairSpreads {
         if (j != i && !std::isnan(spread_[i * n_ + j])) own.push_back(spread_[i * n_ + j]);
       }
       if (own.size() < 2) continue;
-      const auto k = static_cast<std::ptrdiff_t>(std::min<size_t>(kFloorRank, own.size()) - 1);
-      std::nth_element(own.begin(), own.begin() + k, own.end());
-      floor_[i] = std::max(kMinFloorMm, own[static_cast<size_t>(k)]);
+      floor_[i] = std::max(kMinFloorMm, topo::SelectKth(own, std::min<size_t>(kFloorRank, own.size()) - 1));
     }
   }
 
@@ -169,9 +167,7 @@ class PairSpreads {
       }
     }
     if (values.empty()) return 0.0;
-    const size_t k = std::min(values.size() - 1, static_cast<size_t>(0.9 * static_cast<double>(values.size())));
-    std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
-    return values[k];
+    return topo::SelectKth(values, std::min(values.size() - 1, static_cast<size_t>(0.9 * static_cast<double>(values.size()))));
   }
 
  private:
@@ -358,8 +354,7 @@ FoundSegments FindSegments(const std::vector<const mocap::MarkerRecording*>& rec
   }
   std::vector<double> floors;
   for (size_t i : markers) floors.push_back(spreads.Floor(i));
-  std::nth_element(floors.begin(), floors.begin() + static_cast<std::ptrdiff_t>(floors.size() / 2), floors.end());
-  found.noise_floor_mm = floors[floors.size() / 2];
+  found.noise_floor_mm = topo::SelectUpperMedian(floors);
   // From here on, spreads are in noise floors (or stay in mm with a threshold in mm).
   if (options.rigidity_mm <= 0.0) spreads.Normalise();
   const double threshold = options.rigidity_mm > 0.0 ? options.rigidity_mm : options.rigidity;

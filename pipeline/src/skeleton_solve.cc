@@ -10,6 +10,7 @@
 #include <set>
 
 #include "libtopo/mutual_information.h"
+#include "libtopo/order_statistics.h"
 #include "libtopo/rigid_mutual_information.h"
 #include "libtopo/skeleton_motion.h"
 #include "libtopo/spanning_tree.h"
@@ -232,10 +233,7 @@ double MedianOfFinite(const std::vector<double>& values) {
   for (const double v : values) {
     if (std::isfinite(v)) finite.push_back(v);
   }
-  if (finite.empty()) return kNaN;
-  const auto middle = finite.begin() + static_cast<std::ptrdiff_t>(finite.size() / 2);
-  std::nth_element(finite.begin(), middle, finite.end());
-  return *middle;
+  return topo::SelectUpperMedian(finite);
 }
 
 }  // namespace

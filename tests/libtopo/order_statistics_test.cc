@@ -1,4 +1,4 @@
-#include "order_statistics.h"
+#include "libtopo/order_statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -41,6 +41,25 @@ TEST(UpperMedian, IsTheOrderStatisticNthElementGives) {
     }
   }
   EXPECT_EQ(compared, 5 * 301);
+}
+
+// Selection gives the sorted order's k-th value, ties and all, and no median of nothing.
+TEST(SelectKth, IsTheSortedValueAtK) {
+  std::mt19937_64 rng(31);
+  std::uniform_int_distribution<int> small(-20, 20);
+  for (size_t n = 1; n <= 60; ++n) {
+    std::vector<double> values(n);
+    for (double& v : values) v = 0.5 * small(rng);
+    std::vector<double> sorted = values;
+    std::sort(sorted.begin(), sorted.end());
+    for (size_t k = 0; k < n; ++k) {
+      std::vector<double> shuffled = values;
+      EXPECT_EQ(topo::SelectKth(shuffled, k), sorted[k]) << n << " values, k " << k;
+    }
+    std::vector<double> shuffled = values;
+    EXPECT_EQ(topo::SelectUpperMedian(shuffled), sorted[n / 2]) << n << " values";
+  }
+  EXPECT_TRUE(std::isnan(topo::SelectUpperMedian(std::span<double>{})));
 }
 
 }  // namespace

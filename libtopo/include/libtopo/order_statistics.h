@@ -1,14 +1,29 @@
-// Order statistics of many floats, found faster than std::nth_element finds them.
+// Order statistics: the k-th smallest and the median of doubles by selection, and the median of
+// many floats found faster than std::nth_element finds it.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cmath>
 #include <cstring>
 #include <span>
 #include <vector>
 
 namespace topo {
+
+// The k-th smallest of `values` (k from 0, below size()), by selection: linear, not n log n.
+// Reorders `values`.
+inline double SelectKth(std::span<double> values, std::size_t k) {
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
+  return values[k];
+}
+
+// The upper median of `values` (the one at size() / 2 in sorted order), NaN for none. Reorders
+// `values`.
+inline double SelectUpperMedian(std::span<double> values) {
+  return values.empty() ? NAN : SelectKth(values, values.size() / 2);
+}
 
 // The upper median of `values` (none NaN): the value std::nth_element puts at size() / 2, by
 // one pass counting the values' leading 12 bits and a selection among those that share the
