@@ -234,7 +234,8 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   size_t count = 0;
   if (!residuals.empty()) {
     const Eigen::Vector3d centroid = ModelCentroid(track.model_points, in_model);
-    double cut = options.loss_scale;
+    double& cut = track.outlying_distance;
+    cut = options.loss_scale;
     for (size_t k = 0; k < ref.size(); ++k) {
       if (in_model[k]) cut = std::max(cut, (track.model_points[k] - centroid).norm());
     }

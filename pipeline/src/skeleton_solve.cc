@@ -47,6 +47,8 @@ topo::RigidTrack SliceTrack(const topo::RigidTrack& track, size_t begin, size_t 
   slice.model = track.model;
   slice.model_points = track.model_points;
   slice.rms = track.rms;
+  // The outlying counts are the whole track's: how many fall in the slice is not kept.
+  slice.outlying_distance = track.outlying_distance;
   slice.poses.assign(track.poses.begin() + begin, track.poses.begin() + end);
   if (!track.pose_covariance.empty()) {
     slice.pose_covariance.assign(track.pose_covariance.begin() + begin, track.pose_covariance.begin() + end);
@@ -137,7 +139,8 @@ void FlagMisfitTrials(SkeletonSolution& solution) {
 }
 
 // Each segment's rigid-fit residual, and its markers' distance from where the skeleton puts
-// them, over frames [begin, end).
+// them, over frames [begin, end), of the samples its fit kept: one spike a kilometre off would
+// make a trial's figures its own and call the trial another subject's.
 void MeasureTrial(const SkeletonSolution& solution, const std::vector<SessionSegment>& segments,
                   TrialResult& trial) {
   const size_t n = solution.tracks.size();
@@ -157,7 +160,9 @@ void MeasureTrial(const SkeletonSolution& solution, const std::vector<SessionSeg
       const auto& seen = segments[s].points.frames[t];
       for (size_t k = 0; k < seen.size() && k < track.model_points.size(); ++k) {
         if (!seen[k]) continue;
-        fit_sq[s] += (*track.poses[t] * track.model_points[k] - *seen[k]).squaredNorm();
+        const double fit = (*track.poses[t] * track.model_points[k] - *seen[k]).norm();
+        if (fit > track.outlying_distance) continue;
+        fit_sq[s] += fit * fit;
         const double d = (placed * track.model_points[k] - *seen[k]).norm();
         skeleton_sq[s] += d * d;
         skeleton_max[s] = std::max(skeleton_max[s], d);

@@ -157,8 +157,16 @@ TEST(Batch, ASpikedSampleIsLeftOutAndSaidSo) {
   EXPECT_EQ(outlying, 1u);
   const std::string log = testing_files::ReadAll((out / "subject1/session1/batch.log").string());
   EXPECT_NE(log.find("1 marker samples lie far"), std::string::npos) << log;
-  // One sample of 9 000 does not make the trial another subject's.
+  // One sample of 9 000 does not make the trial another subject's, nor its figures its own.
   EXPECT_EQ(log.find("same subject"), std::string::npos) << log;
+  const auto wave_rms = [](const nlohmann::json& summary) {
+    for (const auto& row : summary["trials"]) {
+      if (row["trial"] == "wave") return row["marker_rms_mm"].get<double>();
+    }
+    return -1.0;
+  };
+  EXPECT_GT(wave_rms(clean), 0.0);
+  EXPECT_NEAR(wave_rms(spiked), wave_rms(clean), 0.05 * wave_rms(clean));
 }
 
 // A trial whose thorax markers are labelled otherwise: the session is solved from the others'

@@ -233,8 +233,8 @@ TEST(SessionSolve, TrialsReportHowTheSkeletonFitsTheirMarkers) {
 
 // A gap at a trial's start is filled from that trial, never from the one before it.
 TEST(SessionSolve, GapsAreFilledWithinTheirTrial) {
-  topo::RigidTrack a{"A", topo::RigidModel::kRigid, {}, {}, 0.0, 0, 0, {}}, b = a;
-  b.name = "B";
+  topo::RigidTrack a, b;
+  a.name = "A", b.name = "B";
   for (int t = 0; t < 40; ++t) {
     Eigen::Isometry3d pa = Eigen::Isometry3d::Identity(), pb = Eigen::Isometry3d::Identity();
     pa.translation() = Eigen::Vector3d(t, 0, 0);

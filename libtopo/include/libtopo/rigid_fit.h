@@ -2,6 +2,7 @@
 // for motion capture, where markers are measured in 3-D.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,12 +49,13 @@ struct RigidTrack {
   // segment's frame has its origin at its markers' centroid in the reference frame.
   std::vector<std::optional<Eigen::Isometry3d>> poses;
   std::vector<Eigen::Vector3d> model_points;  // the markers in the segment's frame
-  // Root mean square marker residual over all posed frames, of the samples within the segment's
-  // size (its markers' farthest distance from their centroid, at least RigidFitOptions::
-  // loss_scale); those beyond (spikes, ghosts, markers of another segment) are counted in
-  // outlying_samples, and a frame left with fewer such markers than its model needs is unposed,
-  // counted in outlying_frames.
+  // Root mean square marker residual over all posed frames, of the samples within
+  // outlying_distance: the segment's size (its markers' farthest distance from their centroid, at
+  // least RigidFitOptions::loss_scale). Those beyond (spikes, ghosts, markers of another segment)
+  // are counted in outlying_samples, and a frame left with fewer such markers than its model needs
+  // is unposed, counted in outlying_frames. Infinite, none outlying, where not fitted to markers.
   double rms = 0.0;
+  double outlying_distance = std::numeric_limits<double>::infinity();
   size_t outlying_samples = 0, outlying_frames = 0;
   // Each frame's pose noise, with sigma² from `rms`; empty where not fitted from markers (known
   // motion, the axis model), nullopt in frames without a pose.
