@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -107,6 +108,17 @@ int RunSkeleton(const SkeletonArgs& args) {
   if (session && !args.exported.empty()) {
     spdlog::error("--export takes one input; a session's trials are written as BVH into the -o folder");
     return kExitUsage;
+  }
+  // A new folder named like a file would be taken for one by the next tool (a glob of *.bvh).
+  if (session && !std::filesystem::exists(args.output)) {
+    std::string extension = std::filesystem::path(args.output).extension().string();
+    for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (extension == ".bvh" || extension == ".json" || extension == ".gltf" || extension == ".glb") {
+      spdlog::error("-o {}: several inputs are one session, written as a folder (skeleton.json and one BVH a "
+                    "trial); give -o a folder's name, or one input for one BVH",
+                    args.output);
+      return kExitUsage;
+    }
   }
   std::vector<pipeline::Trial> trials;
   mocap::SegmentMap map;

@@ -512,6 +512,13 @@ TEST(CliSkeletonSession, SeveralInputsAreOneSession) {
                 (dir.path() / "file.bvh").string())
                 .exit_code,
             1);
+  // Nor make a folder named like a BVH file.
+  const CliRun named_as_file = Cli("-q skeleton" + inputs + " --segments " + (session / "segments.json").string() +
+                                   " -o " + (dir.path() / "new.BVH").string());
+  EXPECT_EQ(named_as_file.exit_code, 2);
+  EXPECT_NE(named_as_file.out.find("several inputs are one session, written as a folder"), std::string::npos)
+      << named_as_file.out;
+  EXPECT_FALSE(fs::exists(dir.path() / "new.BVH"));
   EXPECT_EQ(Cli("-q skeleton" + inputs + " --segments " + (session / "segments.json").string() + " -o " +
                 (dir.path() / "o2").string() + " --gltf " + (dir.path() / "x.glb").string())
                 .exit_code,
