@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -40,47 +41,100 @@ std::string GroupLabels(const Group& g, const std::vector<std::string>& labels) 
 constexpr size_t kUnused = std::numeric_limits<size_t>::max();
 
 
-// A capture's spikes: samples that leave both their neighbours in time by more than a marker
-// moves in a frame while the neighbours stay together (a sample a kilometre off). One in 600
-// frames made every spread of its marker 40 m, and left the marker out of its segment. "More
-// than a marker moves": kSpikeSteps times its median step from frame to frame, and at least
-// kSpikeMinMm. Only a lone sample counts: a stretch of frames off is motion, or a swap.
-constexpr double kSpikeSteps = 20.0, kSpikeMinMm = 200.0;
-constexpr size_t kSpikeReach = 3;
+// A capture's glitches: a spike (one sample a kilometre off), a ghost, or a label swap (two
+// markers trading labels for a stretch of frames, the commonest fault of a labelled capture).
+// Each makes a marker leap farther in one frame than it moves: a jump, at the glitch's start
+// and again at its end. One spike in 600 frames made every spread of its marker 40 m; one swap of
+// 6 frames left a whole segment out. "Farther than it moves": kJumpSteps times the marker's
+// median step from frame to frame, and at least kJumpMinMm.
+constexpr double kJumpSteps = 20.0, kJumpMinMm = 10.0;
+// A pair's distance can jump where neither marker leaps past its own bound: a marker at the end
+// of a fast limb steps far from frame to frame, while the distance to its rigid partners barely
+// steps. A jump of the distance: kPairJumpSteps times its mean step, and at least kPairJumpMinMm.
+constexpr double kPairJumpSteps = 20.0, kPairJumpMinMm = 5.0;
+// Samples more than this many frames apart are not compared: across a gap anything may move.
+constexpr size_t kJumpReach = 3;
+// Between jumps a pair's distance runs in pieces. The longest piece is the pair as it is; a piece
+// whose mean distance is more than kLevelSteps of the pair's mean steps (and kLevelMinMm) from
+// the longest's is a glitch while it lasts and is left out, unless the pieces so left out would
+// be more than kMostLeftOut of the pair's frames: then the jumps are the motion's own.
+constexpr double kLevelSteps = 3.0, kLevelMinMm = 1.0, kMostLeftOut = 0.25;
 
-// spike[f * points + p]: sample (f, p) is a spike.
-std::vector<char> Spikes(const mocap::MarkerRecording& rec) {
+inline double Squared(double x) { return x * x; }
+
+// jumps[f * points + p]: how many of marker p's samples up to frame f are jumps (farther from the
+// marker's last sample within kJumpReach frames than kJumpSteps median steps and kJumpMinMm).
+std::vector<std::uint32_t> MarkerJumps(const mocap::MarkerRecording& rec) {
   const size_t points = rec.NumPoints(), frames = rec.NumFrames();
-  std::vector<char> spike(points * frames, 0);
-  const auto position = [&](size_t f, size_t p) {
-    return Eigen::Vector3d(rec.At(f, p, 0), rec.At(f, p, 1), rec.At(f, p, 2));
+  std::vector<std::uint32_t> jumps(points * frames, 0);
+  const auto distance = [&](size_t f, size_t g, size_t p) {
+    return std::sqrt(Squared(rec.At(f, p, 0) - rec.At(g, p, 0)) + Squared(rec.At(f, p, 1) - rec.At(g, p, 1)) +
+                     Squared(rec.At(f, p, 2) - rec.At(g, p, 2)));
   };
   std::vector<double> steps;
   for (size_t p = 0; p < points; ++p) {
     steps.clear();
     for (size_t f = 1; f < frames; ++f) {
-      if (rec.Present(f, p) && rec.Present(f - 1, p)) steps.push_back((position(f, p) - position(f - 1, p)).norm());
+      if (rec.Present(f, p) && rec.Present(f - 1, p)) steps.push_back(distance(f, f - 1, p));
     }
     if (steps.empty()) continue;
-    const double bound = std::max(kSpikeMinMm, kSpikeSteps * topo::SelectUpperMedian(steps));
-    for (size_t f = 1; f + 1 < frames; ++f) {
-      if (!rec.Present(f, p)) continue;
-      // The nearest samples seen on each side, within kSpikeReach frames: a gap beside a spike
-      // is common (the system lost the marker, then saw a ghost).
-      size_t a = f - 1, b = f + 1;
-      while (a > 0 && f - a < kSpikeReach && !rec.Present(a, p)) --a;
-      while (b + 1 < frames && b - f < kSpikeReach && !rec.Present(b, p)) ++b;
-      if (!rec.Present(a, p) || !rec.Present(b, p)) continue;
-      const Eigen::Vector3d before = position(a, p), at = position(f, p), after = position(b, p);
-      spike[f * points + p] =
-          (at - before).norm() > bound && (at - after).norm() > bound && (after - before).norm() < bound;
+    const double bound = std::max(kJumpMinMm, kJumpSteps * topo::SelectUpperMedian(steps));
+    std::ptrdiff_t last = -1;
+    std::uint32_t count = 0;
+    for (size_t f = 0; f < frames; ++f) {
+      if (rec.Present(f, p)) {
+        if (last >= 0 && f - static_cast<size_t>(last) <= kJumpReach) {
+          count += distance(f, static_cast<size_t>(last), p) > bound;
+        }
+        last = static_cast<std::ptrdiff_t>(f);
+      }
+      jumps[f * points + p] = count;
     }
   }
-  return spike;
+  return jumps;
+}
+
+// The three passes PairSpreads makes over a recording's pairs.
+enum class Pass {
+  kSteps,   // each pair's mean step from frame to frame within pieces
+  kPieces,  // its pieces between jumps, and each piece's mean distance
+  kSpread,  // the kept pieces' distances, summed
+};
+
+// A piece of a pair's distance: its sum and its frames.
+struct Piece {
+  double sum = 0.0;
+  size_t frames = 0;
+};
+
+// Which pieces each pair keeps (kLevelSteps above); empties `pieces`.
+void KeepPieces(const std::vector<double>& step_sum, const std::vector<size_t>& steps,
+                std::vector<std::vector<Piece>>& pieces, std::vector<std::vector<char>>& kept) {
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    kept[k].assign(pieces[k].size(), 1);
+    if (pieces[k].size() < 2) continue;
+    const Piece& longest = *std::max_element(pieces[k].begin(), pieces[k].end(),
+                                             [](const Piece& x, const Piece& y) { return x.frames < y.frames; });
+    const double level = longest.sum / static_cast<double>(longest.frames);
+    const double tolerance =
+        std::max(kLevelMinMm, kLevelSteps * step_sum[k] / std::max(1.0, static_cast<double>(steps[k])));
+    size_t frames = 0, left_out = 0;
+    for (size_t c = 0; c < pieces[k].size(); ++c) {
+      const Piece& piece = pieces[k][c];
+      frames += piece.frames;
+      if (piece.frames > 0 && std::abs(piece.sum / static_cast<double>(piece.frames) - level) > tolerance) {
+        kept[k][c] = 0;
+        left_out += piece.frames;
+      }
+    }
+    if (static_cast<double>(left_out) > kMostLeftOut * static_cast<double>(frames)) kept[k].assign(pieces[k].size(), 1);
+    pieces[k].clear();
+  }
 }
 
 // Each pair's spread: the standard deviation of its distance over the frames both are seen in
-// (spikes left out), all recordings pooled (the markers stay put on the body through a session).
+// (glitches left out: the pieces above), all recordings pooled (the markers stay put on the body
+// through a session).
 class PairSpreads {
  public:
   PairSpreads(const std::vector<const mocap::MarkerRecording*>& recordings, const std::vector<std::vector<size_t>>& index,
@@ -89,38 +143,74 @@ class PairSpreads {
     // Distances are summed about the pair's first one, so that the variance keeps its digits.
     std::vector<double> first(n_ * n_, kNaN), sum(n_ * n_, 0.0), sum_sq(n_ * n_, 0.0);
     std::vector<size_t> count(n_ * n_, 0);
+    // Each recording's pairs as the passes go: the last distance and its frame, the piece and
+    // the pair's own jumps so far, and the mean step's sums.
+    std::vector<double> last(n_ * n_, 0.0), step_sum(n_ * n_, 0.0);
+    std::vector<std::ptrdiff_t> last_frame(n_ * n_, -1);
+    std::vector<std::uint32_t> piece(n_ * n_, 0), pair_jumps(n_ * n_, 0);
+    std::vector<size_t> steps(n_ * n_, 0);
+    std::vector<std::vector<Piece>> pieces(n_ * n_);
+    std::vector<std::vector<char>> kept(n_ * n_);
     for (size_t r = 0; r < recordings.size(); ++r) {
       const mocap::MarkerRecording& rec = *recordings[r];
       const std::vector<size_t>& global = index[r];
       const size_t points = rec.NumPoints();
       const auto frames = static_cast<std::ptrdiff_t>(rec.NumFrames());
-      const std::vector<char> spike = Spikes(rec);
-      const auto Seen = [&](size_t f, size_t p) { return rec.Present(f, p) && !spike[f * points + p]; };
+      const std::vector<std::uint32_t> jumps = MarkerJumps(rec);
       for (size_t p = 0; p < points; ++p) {
         if (global[p] == kUnused) continue;
-        for (std::ptrdiff_t f = 0; f < frames; ++f) seen_[global[p]] += Seen(static_cast<size_t>(f), p);
+        for (std::ptrdiff_t f = 0; f < frames; ++f) seen_[global[p]] += rec.Present(static_cast<size_t>(f), p);
       }
+      for (const Pass pass : {Pass::kSteps, Pass::kPieces, Pass::kSpread}) {
+        std::fill(last_frame.begin(), last_frame.end(), -1);
+        std::fill(piece.begin(), piece.end(), 0);
+        std::fill(pair_jumps.begin(), pair_jumps.end(), 0);
 #pragma omp parallel for schedule(dynamic)
-      for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(points); ++pi) {
-        const auto p = static_cast<size_t>(pi);
-        for (std::ptrdiff_t fi = 0; fi < frames; ++fi) {
-          const auto f = static_cast<size_t>(fi);
-          if (global[p] == kUnused || !Seen(f, p)) continue;
-          const double a[3] = {rec.At(f, p, 0), rec.At(f, p, 1), rec.At(f, p, 2)};
-          for (size_t q = 0; q < points; ++q) {
-            if (global[q] == kUnused || global[q] <= global[p] || !Seen(f, q)) continue;
-            const double b[3] = {rec.At(f, q, 0), rec.At(f, q, 1), rec.At(f, q, 2)};
-            const double d = std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                                       (a[2] - b[2]) * (a[2] - b[2]));
-            const size_t k = global[p] * n_ + global[q];
-            if (std::isnan(first[k])) first[k] = d;
-            const double x = d - first[k];
-            sum[k] += x;
-            sum_sq[k] += x * x;
-            ++count[k];
+        for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(points); ++pi) {
+          const auto p = static_cast<size_t>(pi);
+          if (global[p] == kUnused) continue;
+          for (std::ptrdiff_t fi = 0; fi < frames; ++fi) {
+            const auto f = static_cast<size_t>(fi);
+            if (!rec.Present(f, p)) continue;
+            const double a[3] = {rec.At(f, p, 0), rec.At(f, p, 1), rec.At(f, p, 2)};
+            for (size_t q = 0; q < points; ++q) {
+              if (global[q] == kUnused || global[q] <= global[p] || !rec.Present(f, q)) continue;
+              const double d = std::sqrt(Squared(a[0] - rec.At(f, q, 0)) + Squared(a[1] - rec.At(f, q, 1)) +
+                                         Squared(a[2] - rec.At(f, q, 2)));
+              const size_t k = global[p] * n_ + global[q];
+              const bool near = last_frame[k] >= 0 && static_cast<size_t>(fi - last_frame[k]) <= kJumpReach;
+              const double step = near ? d - last[k] : 0.0;
+              last[k] = d;
+              last_frame[k] = fi;
+              // A new piece where either marker jumped since the pair's last common frame, or
+              // (after the first pass) their distance did.
+              const std::uint32_t marker_jumps = jumps[f * points + p] + jumps[f * points + q];
+              if (pass == Pass::kSteps) {
+                if (near && marker_jumps == piece[k]) step_sum[k] += std::abs(step), ++steps[k];
+                piece[k] = marker_jumps;
+                continue;
+              }
+              const double mean_step = step_sum[k] / std::max(1.0, static_cast<double>(steps[k]));
+              if (near && std::abs(step) > std::max(kPairJumpMinMm, kPairJumpSteps * mean_step)) ++pair_jumps[k];
+              piece[k] = marker_jumps + pair_jumps[k];
+              if (pass == Pass::kPieces) {
+                if (pieces[k].size() <= piece[k]) pieces[k].resize(piece[k] + 1);
+                pieces[k][piece[k]].sum += d;
+                ++pieces[k][piece[k]].frames;
+                continue;
+              }
+              if (!kept[k][piece[k]]) continue;
+              if (std::isnan(first[k])) first[k] = d;
+              sum[k] += d - first[k];
+              sum_sq[k] += (d - first[k]) * (d - first[k]);
+              ++count[k];
+            }
           }
         }
+        if (pass == Pass::kPieces) KeepPieces(step_sum, steps, pieces, kept);
       }
+      std::fill(step_sum.begin(), step_sum.end(), 0.0);
+      std::fill(steps.begin(), steps.end(), 0);
     }
     for (size_t i = 0; i < n_; ++i) {
       for (size_t j = i + 1; j < n_; ++j) {

@@ -220,6 +220,35 @@ TEST(FindSegments, SpikesLeaveTheSegmentsAsTheCleanMarkersGiveThem) {
   EXPECT_EQ(same, 10) << "of 10 seeds";
 }
 
+// Label swaps, the commonest fault of a labelled capture: two markers of two bodies trade labels
+// for a stretch of 3 to 80 frames, twice a recording. The segments found are the clean markers'
+// (a pair's distance jumps away and back: the frames between are left out of its spread).
+// Without that, 0 of 10 seeds the same.
+TEST(FindSegments, LabelSwapsLeaveTheSegmentsAsTheCleanMarkersGiveThem) {
+  int same = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Bodies bodies = MakeBodies({5, 4, 4, 3, 4}, 800, 1.0, 0.05, seed);
+    const double clean = Index(FindSegments({&bodies.recording}), bodies);
+    std::mt19937_64 random(seed);
+    mocap::MarkerRecording& rec = bodies.recording;
+    for (int swap = 0; swap < 2;) {
+      const size_t p = random() % rec.NumPoints(), q = random() % rec.NumPoints();
+      if (bodies.truth.at(rec.labels[p]) == bodies.truth.at(rec.labels[q])) continue;
+      const size_t length = 3 + random() % 78, begin = random() % (rec.NumFrames() - length);
+      for (size_t f = begin; f < begin + length; ++f) {
+        for (int axis = 0; axis < 3; ++axis) {  // a missing sample (NaN) trades places too
+          const double x = rec.At(f, p, axis);
+          rec.Set(f, p, axis, rec.At(f, q, axis));
+          rec.Set(f, q, axis, x);
+        }
+      }
+      ++swap;
+    }
+    same += Index(FindSegments({&bodies.recording}), bodies) == clean;
+  }
+  EXPECT_GE(same, 9) << "of 10 seeds";
+}
+
 TEST(FindSegments, SaysHowClearlyRigidFitsPartTheNearestSegments) {
   const Bodies bodies = MakeBodies({4, 4, 4}, 800, 1.0, 0.02, 11);
   const FoundSegments found = FindSegments({&bodies.recording});

@@ -63,7 +63,8 @@ struct FoundSegments {
 
 // Finds the segments from one recording or a session's trials (markers matched by label; a
 // pair's spread pools the frames of every trial in which both are seen, so two segments locked in
-// one trial and moving in another come apart). The markers are split by normalised cuts of the
+// one trial and moving in another come apart, and leaves out a capture's glitches: where a marker
+// leaps farther in a frame than it moves and back, a spike, a ghost or a label swap). The markers are split by normalised cuts of the
 // pairs' affinity exp(-spread² / 2 rigidity²) until every group is rigid, then groups whose
 // union is still rigid are merged. Throws SolveError: kBadInput for 2-D points or bad options,
 // kTooLittleMotion when fewer than two segments move against each other (nothing moves, or too
