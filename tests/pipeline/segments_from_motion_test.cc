@@ -157,6 +157,39 @@ TEST(TestTwoBodies, ItsZIsCalibratedOnOneBodyAndLargeForTwoThatTurn) {
   EXPECT_LT(std::abs(sum_z / seeds), 0.5);
 }
 
+// A label swap (a marker of the cut body trading places with one of the other body for 40 of
+// 300 frames) is no noise of either model: left out, one body cut in two stays about standard
+// normal, and two that turn stay far beyond. Kept in, the swap's residuals made z strongly
+// negative, so that the command line warned that two clearly parted segments were barely parted.
+TEST(TestTwoBodies, ALabelSwapChangesNeitherVerdict) {
+  int false_parts = 0, far_below = 0;
+  const int seeds = 20;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    Bodies bodies = MakeBodies({8, 4}, 300, 1.0, 0.02, seed);
+    const auto of = MarkersOfBodies(bodies);
+    mocap::MarkerRecording& rec = bodies.recording;
+    for (size_t f = 100; f < 140; ++f) {
+      for (int axis = 0; axis < 3; ++axis) {
+        const double x = rec.At(f, of[0][0], axis);
+        rec.Set(f, of[0][0], axis, rec.At(f, of[1][0], axis));
+        rec.Set(f, of[1][0], axis, x);
+      }
+    }
+    std::vector<size_t> identity(rec.labels.size());
+    std::iota(identity.begin(), identity.end(), 0);
+    const std::vector<size_t> half(of[0].begin(), of[0].begin() + 4), other(of[0].begin() + 4, of[0].end());
+    const auto one = TestTwoBodies({&rec}, {identity}, half, other);
+    ASSERT_TRUE(one.has_value());
+    false_parts += one->z > 3.0;
+    far_below += one->z < -3.0;
+    const auto two = TestTwoBodies({&rec}, {identity}, of[0], of[1]);
+    ASSERT_TRUE(two.has_value());
+    EXPECT_GT(two->z, 20.0) << "seed " << seed;
+  }
+  EXPECT_LE(false_parts, 1);
+  EXPECT_LE(far_below, 1);
+}
+
 // Each recording's point of each marker, whatever its order; the first point of a repeated label;
 // none where a recording lacks the label.
 TEST(TestTwoBodies, PointsOfMarkersFindEachLabelInEachRecording) {
