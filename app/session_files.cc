@@ -9,10 +9,10 @@
 #include <Eigen/Core>
 #include <spdlog/spdlog.h>
 
+#include "libtopo/order_statistics.h"
 #include "mocap_io/atomic_file.h"
 #include "mocap_io/bvh.h"
 #include "mocap_io/io_error.h"
-#include "libtopo/order_statistics.h"
 #include "mocap_io/recording_file.h"
 #include "topology_json.h"
 

@@ -26,13 +26,15 @@ using LeftOut = std::set<std::tuple<size_t, size_t, size_t>>;
 
 struct BodyFit {
   double rss = 0.0, dof = 0.0;
-  LeftOut outlying;  // with trim: samples farther from their pose than kOutlyingMedians median residuals
+  LeftOut outlying;      // with trim: samples farther from their pose than kOutlyingMedians median residuals
+  bool trimmed = false;  // some sample was left out in some round
 };
 
 // The least-squares fit of `group` as one rigid body over `frames`, the samples of `left_out`
-// missing, and with `trim` those its own residuals call glitches (BodyFit::outlying): its residual sum of squares and residual degrees of freedom, 3N - 6P - (3n - 6) for N
-// marker samples in P posed frames of a shape of n markers (less its 6 gauge freedoms). Nullopt
-// when no frame shows every marker.
+// missing, and with `trim` those its own residuals call glitches (BodyFit::outlying): its
+// residual sum of squares and residual degrees of freedom, 3N - 6P - (3n - 6) for N marker
+// samples in P posed frames of a shape of n markers (less its 6 gauge freedoms). Nullopt when no
+// frame shows every marker.
 std::optional<BodyFit> FitOneBody(const std::vector<const mocap::MarkerRecording*>& recordings,
                                   const std::vector<std::vector<size_t>>& point_of, const std::vector<size_t>& group,
                                   const std::vector<FrameRef>& frames, const LeftOut& left_out, bool trim) {
@@ -96,6 +98,7 @@ std::optional<BodyFit> FitOneBody(const std::vector<const mocap::MarkerRecording
         const double r = (*pose * shape[k] - *seen[k]).norm();
         residuals.push_back(r);
         if (r > cut) {
+          body.trimmed = true;
           if (round == kShapeRounds) body.outlying.insert({frames[at].recording, frames[at].frame, group[k]});
           continue;
         }
@@ -170,9 +173,14 @@ std::optional<TwoBodyTest> TestTwoBodies(const std::vector<const mocap::MarkerRe
   left_out.insert(second_pass->outlying.begin(), second_pass->outlying.end());
   if (!left_out.empty()) frames = Frames(left_out);
   const auto one = FitOneBody(recordings, point_of, both, frames, left_out, false);
-  // With nothing left out, a trimmed fit is the untrimmed one (its first round only finds the cut).
-  const auto first = left_out.empty() ? first_pass : FitOneBody(recordings, point_of, a, frames, left_out, false);
-  const auto second = left_out.empty() ? second_pass : FitOneBody(recordings, point_of, b, frames, left_out, false);
+  // A trim that left nothing out in any round is the untrimmed fit (its first round only finds
+  // the cut).
+  const auto first = left_out.empty() && !first_pass->trimmed
+                         ? first_pass
+                         : FitOneBody(recordings, point_of, a, frames, left_out, false);
+  const auto second = left_out.empty() && !second_pass->trimmed
+                          ? second_pass
+                          : FitOneBody(recordings, point_of, b, frames, left_out, false);
   if (!one || !first || !second) return std::nullopt;
   TwoBodyTest test;
   test.frames = frames.size();
