@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -231,15 +232,25 @@ TEST(FindSegments, GroupsJointedRigidBodiesWithGapsOverManySeeds) {
   EXPECT_GE(exact, 19) << "of 20 seeds";
 }
 
-// A capture's spikes, samples a kilometre off in one frame (some beside a gap): the segments
-// found are the clean markers' (each spike made its marker's spreads 40 m and left it out of its
-// segment: 0 of 10 seeds the same; 4 when only spikes between two seen samples were found).
-TEST(FindSegments, SpikesLeaveTheSegmentsAsTheCleanMarkersGiveThem) {
+// Of 10 seeds of jointed bodies with gaps, how many give the same segments as their clean
+// markers once `glitch` has been done to the recording (with a random source of the seed).
+int SeedsGivingTheCleanSegments(const std::function<void(Bodies&, std::mt19937_64&)>& glitch) {
   int same = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     Bodies bodies = MakeBodies({5, 4, 4, 3, 4}, 800, 1.0, 0.05, seed);
     const double clean = Index(FindSegments({&bodies.recording}), bodies);
     std::mt19937_64 random(seed);
+    glitch(bodies, random);
+    same += Index(FindSegments({&bodies.recording}), bodies) == clean;
+  }
+  return same;
+}
+
+// A capture's spikes, samples a kilometre off in one frame (some beside a gap): the segments
+// found are the clean markers' (each spike made its marker's spreads 40 m and left it out of its
+// segment: 0 of 10 seeds the same; 4 when only spikes between two seen samples were found).
+TEST(FindSegments, SpikesLeaveTheSegmentsAsTheCleanMarkersGiveThem) {
+  const int same = SeedsGivingTheCleanSegments([](Bodies& bodies, std::mt19937_64& random) {
     mocap::MarkerRecording& rec = bodies.recording;
     for (int spike = 0; spike < 6;) {
       const size_t f = random() % rec.NumFrames(), p = random() % rec.NumPoints();
@@ -248,8 +259,7 @@ TEST(FindSegments, SpikesLeaveTheSegmentsAsTheCleanMarkersGiveThem) {
       rec.Set(f, p, axis, rec.At(f, p, axis) + 1e6);
       ++spike;
     }
-    same += Index(FindSegments({&bodies.recording}), bodies) == clean;
-  }
+  });
   EXPECT_EQ(same, 10) << "of 10 seeds";
 }
 
@@ -258,11 +268,7 @@ TEST(FindSegments, SpikesLeaveTheSegmentsAsTheCleanMarkersGiveThem) {
 // (a pair's distance jumps away and back: the frames between are left out of its spread).
 // Without that, 0 of 10 seeds the same.
 TEST(FindSegments, LabelSwapsLeaveTheSegmentsAsTheCleanMarkersGiveThem) {
-  int same = 0;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    Bodies bodies = MakeBodies({5, 4, 4, 3, 4}, 800, 1.0, 0.05, seed);
-    const double clean = Index(FindSegments({&bodies.recording}), bodies);
-    std::mt19937_64 random(seed);
+  const int same = SeedsGivingTheCleanSegments([](Bodies& bodies, std::mt19937_64& random) {
     mocap::MarkerRecording& rec = bodies.recording;
     for (int swap = 0; swap < 2;) {
       const size_t p = random() % rec.NumPoints(), q = random() % rec.NumPoints();
@@ -277,8 +283,7 @@ TEST(FindSegments, LabelSwapsLeaveTheSegmentsAsTheCleanMarkersGiveThem) {
       }
       ++swap;
     }
-    same += Index(FindSegments({&bodies.recording}), bodies) == clean;
-  }
+  });
   EXPECT_GE(same, 9) << "of 10 seeds";
 }
 
