@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+
+#include "libtopo/marker_jumps.h"
 
 namespace topo {
 namespace {
@@ -142,6 +146,152 @@ Eigen::Vector3d ModelCentroid(const std::vector<Eigen::Vector3d>& points, const 
   return centroid / static_cast<double>(in);
 }
 
+// A glitch the segment-size cut below keeps: a marker swapped onto one nearer than the segment
+// is large (a thorax marker onto the head's, 13 cm off, made the thorax's rms 1.2 -> 15 mm and
+// its joint with the pelvis undetermined). It begins and ends with a jump (JumpCounts) of the
+// marker's offset from where its pose puts it, which steps by the noise alone from frame to
+// frame. Between its jumps the offset runs in pieces; a piece whose mean offset is more than
+// kGlitchLevels times the longest piece's, and more than half a jump's least distance above it,
+// is a glitch while it lasts, unless such pieces would be more than kMostGlitched of the
+// marker's samples (the jumps are then the motion's own). Skin that slides over bone moves
+// smoothly and makes no jump.
+constexpr double kGlitchLevels = 3.0, kMostGlitched = 0.25;
+
+// The pieces of marker k's samples in `residuals` (frame_begin, marker_of: each residual's frame
+// and marker; infinite: left out) that are a glitch, as a mask over the residuals, and how far
+// the worst glitch stands above its bound (0: none).
+double GlitchOf(const RigidTrack& track, const SegmentPoints3d& segment, size_t k, const std::vector<double>& residuals,
+                const std::vector<size_t>& frame_begin, const std::vector<size_t>& marker_of, std::vector<char>& mask) {
+  const size_t frames = segment.frames.size();
+  // The offset steps by noise alone, whose 3-D norm passes 8 times its median about once in
+  // 10^20 steps: a tighter bound than a moving marker's own.
+  JumpOptions jumps;
+  jumps.steps = 8.0;
+  std::vector<Eigen::Vector3d> offset(frames);
+  std::vector<size_t> sample(frames, residuals.size());  // frame -> k's residual, or none
+  for (size_t t = 0; t < frames; ++t) {
+    for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) {
+      if (marker_of[i] != k || std::isinf(residuals[i])) continue;
+      sample[t] = i;
+      offset[t] = *segment.frames[t][k] - *track.poses[t] * track.model_points[k];
+    }
+  }
+  const auto seen = [&](size_t t) { return sample[t] < residuals.size(); };
+  const std::vector<std::uint32_t> piece_of =
+      JumpCounts(frames, [&](size_t t) { return seen(t) ? &offset[t] : nullptr; }, jumps);
+  if (piece_of.empty() || piece_of.back() == 0) return 0.0;
+  std::vector<double> sum(piece_of.back() + 1, 0.0);
+  std::vector<size_t> count(sum.size(), 0);
+  for (size_t t = 0; t < frames; ++t) {
+    if (!seen(t)) continue;
+    sum[piece_of[t]] += offset[t].norm();
+    ++count[piece_of[t]];
+  }
+  const size_t longest = static_cast<size_t>(std::max_element(count.begin(), count.end()) - count.begin());
+  const double level = sum[longest] / static_cast<double>(count[longest]);
+  const double bound = std::max(kGlitchLevels * level, level + 0.5 * jumps.min_distance);
+  std::vector<char> glitch(sum.size(), 0);
+  size_t total = 0, glitched = 0;
+  double worst = 0.0;
+  for (size_t c = 0; c < sum.size(); ++c) {
+    total += count[c];
+    if (count[c] == 0) continue;
+    const double mean = sum[c] / static_cast<double>(count[c]);
+    if (mean <= bound) continue;
+    glitch[c] = 1;
+    glitched += count[c];
+    worst = std::max(worst, mean / bound);
+  }
+  if (glitched == 0 || static_cast<double>(glitched) > kMostGlitched * static_cast<double>(total)) return 0.0;
+  mask.assign(residuals.size(), 0);
+  for (size_t t = 0; t < frames; ++t) {
+    if (seen(t) && glitch[piece_of[t]]) mask[sample[t]] = 1;
+  }
+  return worst;
+}
+
+// Sets the residuals of glitches beyond any cut, one marker at a time. A glitch pulls its frame's
+// pose, and with it its partners' offsets, which then jump too (on four markers a partner's can
+// jump where the glitch's own hardly does): in the frames of a piece that looks like a glitch,
+// the marker left out is the one without which the others fit best. Those frames are posed
+// again without it before the next is judged.
+void LeaveOutGlitches(RigidTrack& track, const SegmentPoints3d& segment, const std::vector<bool>& in_model,
+                      const RigidFitOptions& options, std::vector<double>& residuals,
+                      const std::vector<size_t>& frame_begin, const std::vector<size_t>& marker_of) {
+  const size_t frames = segment.frames.size();
+  std::vector<char> mask;
+  std::vector<std::optional<Eigen::Vector3d>> observed;
+  // The frames `mask` touches posed without its samples: their poses, and the others' residuals
+  // (left-out samples stay infinite). Returns the rms of those residuals.
+  const auto Repose = [&](const std::vector<char>& left_out, std::vector<std::optional<Eigen::Isometry3d>>& poses,
+                          std::vector<double>& refit) {
+    poses.assign(frames, std::nullopt);
+    refit = residuals;
+    double sum_sq = 0.0;
+    size_t count = 0;
+    for (size_t t = 0; t < frames; ++t) {
+      bool touched = false;
+      for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) {
+        if (left_out[i]) refit[i] = std::numeric_limits<double>::infinity(), touched = true;
+      }
+      if (!touched) continue;
+      ModelMarkers(segment, t, in_model, observed);
+      for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) {
+        if (std::isinf(refit[i])) observed[marker_of[i]].reset();
+      }
+      poses[t] = FitFramePose(track, observed, options);
+      if (!poses[t]) continue;  // too few markers left: the count in FitRigidTrack unposes the frame
+      for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) {
+        if (std::isinf(refit[i])) continue;
+        refit[i] = (*poses[t] * track.model_points[marker_of[i]] - *observed[marker_of[i]]).norm();
+        sum_sq += refit[i] * refit[i];
+        ++count;
+      }
+    }
+    return count > 0 ? std::sqrt(sum_sq / static_cast<double>(count)) : 0.0;
+  };
+  std::vector<std::optional<Eigen::Isometry3d>> poses, best_poses;
+  std::vector<double> refit, best_refit;
+  std::vector<char> candidate, worst_mask;
+  for (size_t round = 0; round < in_model.size(); ++round) {
+    // The marker whose offset looks most like a glitch: its pieces' frames.
+    double worst = 0.0;
+    for (size_t k = 0; k < in_model.size(); ++k) {
+      if (!in_model[k]) continue;
+      if (const double excess = GlitchOf(track, segment, k, residuals, frame_begin, marker_of, mask); excess > worst) {
+        worst = excess;
+        worst_mask.swap(mask);
+      }
+    }
+    if (worst == 0.0) return;
+    std::vector<char> in_glitch(frames, 0);
+    for (size_t t = 0; t < frames; ++t) {
+      for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) in_glitch[t] |= worst_mask[i];
+    }
+    // In those frames, each marker in turn left out.
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < in_model.size(); ++j) {
+      if (!in_model[j]) continue;
+      candidate.assign(residuals.size(), 0);
+      for (size_t t = 0; t < frames; ++t) {
+        for (size_t i = frame_begin[t]; i < frame_begin[t + 1] && in_glitch[t]; ++i) {
+          candidate[i] = marker_of[i] == j && !std::isinf(residuals[i]);
+        }
+      }
+      if (const double rms = Repose(candidate, poses, refit); rms < best) {
+        best = rms;
+        best_poses.swap(poses);
+        best_refit.swap(refit);
+      }
+    }
+    if (!std::isfinite(best)) return;
+    residuals.swap(best_refit);
+    for (size_t t = 0; t < frames; ++t) {
+      if (best_poses[t]) track.poses[t] = best_poses[t];
+    }
+  }
+}
+
 }  // namespace
 
 RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& options) {
@@ -220,16 +370,19 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   // that than its model needs (3, or 2 for the axis) has a pose its markers do not hold (three
   // markers of which one is a kilometre off fit no triangle): it is unposed.
   std::vector<double> residuals;
-  std::vector<size_t> frame_begin(frames + 1, 0);
+  std::vector<size_t> frame_begin(frames + 1, 0), marker_of;
   for (size_t t = 0; t < frames; ++t) {
     frame_begin[t] = residuals.size();
     if (!track.poses[t]) continue;
     for (size_t k = 0; k < ref.size(); ++k) {
       const auto& seen = in_model[k] && k < segment.frames[t].size() ? segment.frames[t][k] : std::nullopt;
-      if (seen) residuals.push_back((*track.poses[t] * track.model_points[k] - *seen).norm());
+      if (!seen) continue;
+      residuals.push_back((*track.poses[t] * track.model_points[k] - *seen).norm());
+      marker_of.push_back(k);
     }
   }
   frame_begin[frames] = residuals.size();
+  LeaveOutGlitches(track, segment, in_model, options, residuals, frame_begin, marker_of);
   double sum_sq = 0.0;
   size_t count = 0;
   if (!residuals.empty()) {

@@ -13,6 +13,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "libtopo/marker_jumps.h"
 #include "libtopo/order_statistics.h"
 #include "pipeline/skeleton_solve.h"
 #include "pipeline/two_body_test.h"
@@ -41,19 +42,14 @@ std::string GroupLabels(const Group& g, const std::vector<std::string>& labels) 
 constexpr size_t kUnused = std::numeric_limits<size_t>::max();
 
 
-// A capture's glitches: a spike (one sample a kilometre off), a ghost, or a label swap (two
-// markers trading labels for a stretch of frames, the commonest fault of a labelled capture).
-// Each makes a marker leap farther in one frame than it moves: a jump, at the glitch's start
-// and again at its end. One spike in 600 frames made every spread of its marker 40 m; one swap of
-// 6 frames left a whole segment out. "Farther than it moves": kJumpSteps times the marker's
-// median step from frame to frame, and at least kJumpMinMm.
-constexpr double kJumpSteps = 20.0, kJumpMinMm = 10.0;
+// A capture's glitches (topo::JumpCounts: spikes, ghosts, label swaps) make a marker leap
+// farther in one frame than it moves. One spike in 600 frames made every spread of its marker
+// 40 m; one swap of 6 frames left a whole segment out.
+
 // A pair's distance can jump where neither marker leaps past its own bound: a marker at the end
 // of a fast limb steps far from frame to frame, while the distance to its rigid partners barely
 // steps. A jump of the distance: kPairJumpSteps times its mean step, and at least kPairJumpMinMm.
 constexpr double kPairJumpSteps = 20.0, kPairJumpMinMm = 5.0;
-// Samples more than this many frames apart are not compared: across a gap anything may move.
-constexpr size_t kJumpReach = 3;
 // Between jumps a pair's distance runs in pieces. The longest piece is the pair as it is; a piece
 // whose mean distance is more than kLevelSteps of the pair's mean steps (and kLevelMinMm) from
 // the longest's is a glitch while it lasts and is left out, unless the pieces so left out would
@@ -62,34 +58,16 @@ constexpr double kLevelSteps = 3.0, kLevelMinMm = 1.0, kMostLeftOut = 0.25;
 
 inline double Squared(double x) { return x * x; }
 
-// jumps[f * points + p]: how many of marker p's samples up to frame f are jumps (farther from the
-// marker's last sample within kJumpReach frames than kJumpSteps median steps and kJumpMinMm).
+// jumps[f * points + p]: how many of marker p's samples up to frame f are jumps.
 std::vector<std::uint32_t> MarkerJumps(const mocap::MarkerRecording& rec) {
   const size_t points = rec.NumPoints(), frames = rec.NumFrames();
   std::vector<std::uint32_t> jumps(points * frames, 0);
-  const auto distance = [&](size_t f, size_t g, size_t p) {
-    return std::sqrt(Squared(rec.At(f, p, 0) - rec.At(g, p, 0)) + Squared(rec.At(f, p, 1) - rec.At(g, p, 1)) +
-                     Squared(rec.At(f, p, 2) - rec.At(g, p, 2)));
-  };
-  std::vector<double> steps;
+  std::vector<Eigen::Vector3d> track(frames);
   for (size_t p = 0; p < points; ++p) {
-    steps.clear();
-    for (size_t f = 1; f < frames; ++f) {
-      if (rec.Present(f, p) && rec.Present(f - 1, p)) steps.push_back(distance(f, f - 1, p));
-    }
-    if (steps.empty()) continue;
-    const double bound = std::max(kJumpMinMm, kJumpSteps * topo::SelectUpperMedian(steps));
-    std::ptrdiff_t last = -1;
-    std::uint32_t count = 0;
-    for (size_t f = 0; f < frames; ++f) {
-      if (rec.Present(f, p)) {
-        if (last >= 0 && f - static_cast<size_t>(last) <= kJumpReach) {
-          count += distance(f, static_cast<size_t>(last), p) > bound;
-        }
-        last = static_cast<std::ptrdiff_t>(f);
-      }
-      jumps[f * points + p] = count;
-    }
+    for (size_t f = 0; f < frames; ++f) track[f] = Eigen::Vector3d(rec.At(f, p, 0), rec.At(f, p, 1), rec.At(f, p, 2));
+    const std::vector<std::uint32_t> own = topo::JumpCounts(
+        frames, [&](size_t f) { return rec.Present(f, p) ? &track[f] : nullptr; });
+    for (size_t f = 0; f < frames; ++f) jumps[f * points + p] = own[f];
   }
   return jumps;
 }
@@ -178,7 +156,7 @@ class PairSpreads {
               const double d = std::sqrt(Squared(a[0] - rec.At(f, q, 0)) + Squared(a[1] - rec.At(f, q, 1)) +
                                          Squared(a[2] - rec.At(f, q, 2)));
               const size_t k = global[p] * n_ + global[q];
-              const bool near = last_frame[k] >= 0 && static_cast<size_t>(fi - last_frame[k]) <= kJumpReach;
+              const bool near = last_frame[k] >= 0 && static_cast<size_t>(fi - last_frame[k]) <= topo::JumpOptions{}.reach;
               const double step = near ? d - last[k] : 0.0;
               last[k] = d;
               last_frame[k] = fi;

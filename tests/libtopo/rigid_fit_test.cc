@@ -219,6 +219,24 @@ TEST(FitRigidTrack, ASpikeNeitherMovesItsPoseNorTheNoise) {
   EXPECT_EQ(three_unposed, 20);
 }
 
+// A label swap onto a marker nearer than the segment is large: for 60 frames one marker is seen
+// 35 mm from its place (the size cut, at the segment's 60 mm, keeps it). Its offset from the pose
+// jumps there and back, and those samples are left out as outlying: the rms stays the noise's.
+// Kept in, they made it 2.9-4.3 times the noise's (0 of 20 seeds within 5 %).
+TEST(FitRigidTrack, ALabelSwapNearerThanTheSegmentLeavesTheNoiseAlone) {
+  int good = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    NoisySegment noisy(seed, 600);
+    const double clean_rms = topo::FitRigidTrack(noisy.segment).rms;
+    const Eigen::Vector3d away = Eigen::Vector3d(20.0, -25.0, 15.0) * (35.0 / std::sqrt(20.0 * 20 + 25 * 25 + 15 * 15));
+    for (size_t t = 200; t < 260; ++t) *noisy.segment.frames[t][seed % 4] += noisy.truth[t].linear() * away;
+    const topo::RigidTrack track = topo::FitRigidTrack(noisy.segment);
+    good += std::abs(track.rms - clean_rms) < 0.05 * clean_rms && track.outlying_samples >= 60 &&
+            track.outlying_samples <= 70;
+  }
+  EXPECT_GE(good, 19) << "of 20 seeds";
+}
+
 TEST(FitRigidTrack, TwoMarkersGetTheAxisModel) {
   topo::SegmentPoints3d segment{"Hand", {}};
   std::mt19937_64 rng(3);

@@ -1,0 +1,55 @@
+// A capture's glitches in one marker's track: a spike (one sample a kilometre off), a ghost, or a
+// label swap (two markers trading labels for a stretch of frames, the commonest fault of a
+// labelled capture). Each makes the marker leap farther in one frame than it moves: a jump, at the
+// glitch's start and again at its end, which motion does not make.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "libtopo/order_statistics.h"
+
+namespace topo {
+
+struct JumpOptions {
+  // A jump: farther from the marker's last sample than this many of its median steps from frame
+  // to frame, and at least min_distance (length units, as the markers).
+  double steps = 20.0;
+  double min_distance = 10.0;
+  // Samples more than this many frames apart are not compared: across a gap anything may move.
+  std::size_t reach = 3;
+};
+
+// jumps[t]: how many of the marker's samples up to frame t are jumps. `position(t)` is the
+// marker's place in frame t, or nullptr where it was not seen. Frames between two counts that
+// differ lie on different pieces of the track.
+template <typename Position>
+std::vector<std::uint32_t> JumpCounts(std::size_t frames, const Position& position, const JumpOptions& options = {}) {
+  std::vector<std::uint32_t> jumps(frames, 0);
+  std::vector<double> steps;
+  for (std::size_t t = 1; t < frames; ++t) {
+    const Eigen::Vector3d *a = position(t - 1), *b = position(t);
+    if (a && b) steps.push_back((*b - *a).norm());
+  }
+  if (steps.empty()) return jumps;
+  const double bound = std::max(options.min_distance, options.steps * SelectUpperMedian(steps));
+  const Eigen::Vector3d* last = nullptr;
+  std::size_t last_frame = 0;
+  std::uint32_t count = 0;
+  for (std::size_t t = 0; t < frames; ++t) {
+    if (const Eigen::Vector3d* x = position(t)) {
+      if (last && t - last_frame <= options.reach) count += (*x - *last).norm() > bound;
+      last = x;
+      last_frame = t;
+    }
+    jumps[t] = count;
+  }
+  return jumps;
+}
+
+}  // namespace topo
