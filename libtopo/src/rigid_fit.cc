@@ -161,14 +161,18 @@ constexpr double kGlitchLevels = 3.0, kMostGlitched = 0.25;
 // and marker; infinite: left out) that are a glitch, as a mask over the residuals, and how far
 // the worst glitch stands above its bound (0: none).
 double GlitchOf(const RigidTrack& track, const SegmentPoints3d& segment, size_t k, const std::vector<double>& residuals,
-                const std::vector<size_t>& frame_begin, const std::vector<size_t>& marker_of, std::vector<char>& mask) {
+                const std::vector<size_t>& frame_begin, const std::vector<std::uint16_t>& marker_of, std::vector<char>& mask) {
   const size_t frames = segment.frames.size();
   // The offset steps by noise alone, whose 3-D norm passes 8 times its median about once in
   // 10^20 steps: a tighter bound than a moving marker's own.
   JumpOptions jumps;
   jumps.steps = 8.0;
-  std::vector<Eigen::Vector3d> offset(frames);
-  std::vector<size_t> sample(frames, residuals.size());  // frame -> k's residual, or none
+  // Per frame, a buffer each thread keeps (every marker of every segment comes here).
+  thread_local std::vector<Eigen::Vector3d> offset;
+  thread_local std::vector<size_t> sample;  // frame -> k's residual, or none
+  thread_local std::vector<std::uint32_t> piece_of;
+  offset.resize(frames);
+  sample.assign(frames, residuals.size());
   for (size_t t = 0; t < frames; ++t) {
     for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) {
       if (marker_of[i] != k || std::isinf(residuals[i])) continue;
@@ -177,8 +181,7 @@ double GlitchOf(const RigidTrack& track, const SegmentPoints3d& segment, size_t 
     }
   }
   const auto seen = [&](size_t t) { return sample[t] < residuals.size(); };
-  const std::vector<std::uint32_t> piece_of =
-      JumpCounts(frames, [&](size_t t) { return seen(t) ? &offset[t] : nullptr; }, jumps);
+  JumpCounts(frames, [&](size_t t) { return seen(t) ? &offset[t] : nullptr; }, piece_of, jumps);
   if (piece_of.empty() || piece_of.back() == 0) return 0.0;
   std::vector<double> sum(piece_of.back() + 1, 0.0);
   std::vector<size_t> count(sum.size(), 0);
@@ -217,7 +220,7 @@ double GlitchOf(const RigidTrack& track, const SegmentPoints3d& segment, size_t 
 // again without it before the next is judged.
 void LeaveOutGlitches(RigidTrack& track, const SegmentPoints3d& segment, const std::vector<bool>& in_model,
                       const RigidFitOptions& options, std::vector<double>& residuals,
-                      const std::vector<size_t>& frame_begin, const std::vector<size_t>& marker_of) {
+                      const std::vector<size_t>& frame_begin, const std::vector<std::uint16_t>& marker_of) {
   const size_t frames = segment.frames.size();
   std::vector<char> mask;
   std::vector<std::optional<Eigen::Vector3d>> observed;
@@ -370,7 +373,8 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   // that than its model needs (3, or 2 for the axis) has a pose its markers do not hold (three
   // markers of which one is a kilometre off fit no triangle): it is unposed.
   std::vector<double> residuals;
-  std::vector<size_t> frame_begin(frames + 1, 0), marker_of;
+  std::vector<size_t> frame_begin(frames + 1, 0);
+  std::vector<std::uint16_t> marker_of;  // each residual's marker (a segment has a few)
   for (size_t t = 0; t < frames; ++t) {
     frame_begin[t] = residuals.size();
     if (!track.poses[t]) continue;
@@ -378,7 +382,7 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
       const auto& seen = in_model[k] && k < segment.frames[t].size() ? segment.frames[t][k] : std::nullopt;
       if (!seen) continue;
       residuals.push_back((*track.poses[t] * track.model_points[k] - *seen).norm());
-      marker_of.push_back(k);
+      marker_of.push_back(static_cast<std::uint16_t>(k));
     }
   }
   frame_begin[frames] = residuals.size();

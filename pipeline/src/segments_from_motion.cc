@@ -63,10 +63,10 @@ std::vector<std::uint32_t> MarkerJumps(const mocap::MarkerRecording& rec) {
   const size_t points = rec.NumPoints(), frames = rec.NumFrames();
   std::vector<std::uint32_t> jumps(points * frames, 0);
   std::vector<Eigen::Vector3d> track(frames);
+  std::vector<std::uint32_t> own;
   for (size_t p = 0; p < points; ++p) {
     for (size_t f = 0; f < frames; ++f) track[f] = Eigen::Vector3d(rec.At(f, p, 0), rec.At(f, p, 1), rec.At(f, p, 2));
-    const std::vector<std::uint32_t> own = topo::JumpCounts(
-        frames, [&](size_t f) { return rec.Present(f, p) ? &track[f] : nullptr; });
+    topo::JumpCounts(frames, [&](size_t f) { return rec.Present(f, p) ? &track[f] : nullptr; }, own);
     for (size_t f = 0; f < frames; ++f) jumps[f * points + p] = own[f];
   }
   return jumps;

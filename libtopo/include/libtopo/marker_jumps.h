@@ -27,16 +27,19 @@ struct JumpOptions {
 
 // jumps[t]: how many of the marker's samples up to frame t are jumps. `position(t)` is the
 // marker's place in frame t, or nullptr where it was not seen. Frames between two counts that
-// differ lie on different pieces of the track.
+// differ lie on different pieces of the track. Called for every marker of every segment: the
+// steps go to a buffer each thread keeps, and `jumps` is the caller's to reuse.
 template <typename Position>
-std::vector<std::uint32_t> JumpCounts(std::size_t frames, const Position& position, const JumpOptions& options = {}) {
-  std::vector<std::uint32_t> jumps(frames, 0);
-  std::vector<double> steps;
+void JumpCounts(std::size_t frames, const Position& position, std::vector<std::uint32_t>& jumps,
+                const JumpOptions& options = {}) {
+  jumps.assign(frames, 0);
+  thread_local std::vector<double> steps;
+  steps.clear();
   for (std::size_t t = 1; t < frames; ++t) {
     const Eigen::Vector3d *a = position(t - 1), *b = position(t);
     if (a && b) steps.push_back((*b - *a).norm());
   }
-  if (steps.empty()) return jumps;
+  if (steps.empty()) return;
   const double bound = std::max(options.min_distance, options.steps * SelectUpperMedian(steps));
   const Eigen::Vector3d* last = nullptr;
   std::size_t last_frame = 0;
@@ -49,7 +52,6 @@ std::vector<std::uint32_t> JumpCounts(std::size_t frames, const Position& positi
     }
     jumps[t] = count;
   }
-  return jumps;
 }
 
 }  // namespace topo
