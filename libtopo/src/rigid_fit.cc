@@ -152,10 +152,16 @@ Eigen::Vector3d ModelCentroid(const std::vector<Eigen::Vector3d>& points, const 
 // marker's offset from where its pose puts it, which steps by the noise alone from frame to
 // frame. Between its jumps the offset runs in pieces; a piece whose mean offset is more than
 // kGlitchLevels times the longest piece's, and more than half a jump's least distance above it,
-// is a glitch while it lasts, unless such pieces would be more than kMostGlitched of the
-// marker's samples (the jumps are then the motion's own). Skin that slides over bone moves
-// smoothly and makes no jump.
-constexpr double kGlitchLevels = 3.0, kMostGlitched = 0.25;
+// is a glitch while it lasts (GlitchPieces: unless such pieces would be more than a quarter of
+// the marker's samples). Skin that slides over bone moves smoothly and makes no jump.
+constexpr double kGlitchLevels = 3.0;
+
+// A piece of a marker's offset from its pose between jumps: its frames and their offsets summed.
+struct OffsetPiece {
+  double sum = 0.0;
+  size_t frames = 0;
+  double Mean() const { return sum / static_cast<double>(frames); }
+};
 
 // The pieces of marker k's samples in `residuals` (frame_begin, marker_of: each residual's frame
 // and marker; infinite: left out) that are a glitch, as a mask over the residuals, and how far
@@ -183,29 +189,22 @@ double GlitchOf(const RigidTrack& track, const SegmentPoints3d& segment, size_t 
   const auto seen = [&](size_t t) { return sample[t] < residuals.size(); };
   JumpCounts(frames, [&](size_t t) { return seen(t) ? &offset[t] : nullptr; }, piece_of, jumps);
   if (piece_of.empty() || piece_of.back() == 0) return 0.0;
-  std::vector<double> sum(piece_of.back() + 1, 0.0);
-  std::vector<size_t> count(sum.size(), 0);
+  thread_local std::vector<OffsetPiece> pieces;
+  pieces.assign(piece_of.back() + 1, {});
   for (size_t t = 0; t < frames; ++t) {
     if (!seen(t)) continue;
-    sum[piece_of[t]] += offset[t].norm();
-    ++count[piece_of[t]];
+    pieces[piece_of[t]].sum += offset[t].norm();
+    ++pieces[piece_of[t]].frames;
   }
-  const size_t longest = static_cast<size_t>(std::max_element(count.begin(), count.end()) - count.begin());
-  const double level = sum[longest] / static_cast<double>(count[longest]);
-  const double bound = std::max(kGlitchLevels * level, level + 0.5 * jumps.min_distance);
-  std::vector<char> glitch(sum.size(), 0);
-  size_t total = 0, glitched = 0;
+  const auto Bound = [&](double level) { return std::max(kGlitchLevels * level, level + 0.5 * jumps.min_distance); };
+  thread_local std::vector<char> glitch;
+  const std::optional<double> level =
+      GlitchPieces(pieces, [&](double mean, double longest) { return mean > Bound(longest); }, glitch);
+  if (!level) return 0.0;
   double worst = 0.0;
-  for (size_t c = 0; c < sum.size(); ++c) {
-    total += count[c];
-    if (count[c] == 0) continue;
-    const double mean = sum[c] / static_cast<double>(count[c]);
-    if (mean <= bound) continue;
-    glitch[c] = 1;
-    glitched += count[c];
-    worst = std::max(worst, mean / bound);
+  for (size_t c = 0; c < pieces.size(); ++c) {
+    if (glitch[c]) worst = std::max(worst, pieces[c].Mean() / Bound(*level));
   }
-  if (glitched == 0 || static_cast<double>(glitched) > kMostGlitched * static_cast<double>(total)) return 0.0;
   mask.assign(residuals.size(), 0);
   for (size_t t = 0; t < frames; ++t) {
     if (seen(t) && glitch[piece_of[t]]) mask[sample[t]] = 1;

@@ -52,9 +52,9 @@ constexpr size_t kUnused = std::numeric_limits<size_t>::max();
 constexpr double kPairJumpSteps = 20.0, kPairJumpMinMm = 5.0;
 // Between jumps a pair's distance runs in pieces. The longest piece is the pair as it is; a piece
 // whose mean distance is more than kLevelSteps of the pair's mean steps (and kLevelMinMm) from
-// the longest's is a glitch while it lasts and is left out, unless the pieces so left out would
-// be more than kMostLeftOut of the pair's frames: then the jumps are the motion's own.
-constexpr double kLevelSteps = 3.0, kLevelMinMm = 1.0, kMostLeftOut = 0.25;
+// the longest's is a glitch while it lasts and is left out (topo::GlitchPieces: unless such
+// pieces would be more than a quarter of the pair's frames).
+constexpr double kLevelSteps = 3.0, kLevelMinMm = 1.0;
 
 inline double Squared(double x) { return x * x; }
 
@@ -72,40 +72,49 @@ std::vector<std::uint32_t> MarkerJumps(const mocap::MarkerRecording& rec) {
   return jumps;
 }
 
-// The three passes PairSpreads makes over a recording's pairs.
+// The two passes PairSpreads makes over a recording's pairs.
 enum class Pass {
   kSteps,   // each pair's mean step from frame to frame within pieces
-  kPieces,  // its pieces between jumps, and each piece's mean distance
-  kSpread,  // the kept pieces' distances, summed
+  kPieces,  // its pieces between jumps, each piece's distances summed
 };
 
-// A piece of a pair's distance: its sum and its frames.
+// A piece of a pair's distance: its frames, and their distances summed about the piece's first
+// one, so that the variance keeps its digits whatever the glitch's distance is.
 struct Piece {
-  double sum = 0.0;
+  double origin = 0.0, sum = 0.0, sum_sq = 0.0;
   size_t frames = 0;
+  double Mean() const { return origin + sum / static_cast<double>(frames); }
+  // The sum of squared deviations from the mean.
+  double Deviations() const { return std::max(0.0, sum_sq - sum * sum / static_cast<double>(frames)); }
 };
 
-// Which pieces each pair keeps (kLevelSteps above); empties `pieces`.
-void KeepPieces(const std::vector<double>& step_sum, const std::vector<size_t>& steps,
-                std::vector<std::vector<Piece>>& pieces, std::vector<std::vector<char>>& kept) {
+// The frames, mean and sum of squared deviations of a pair's kept pieces, merged piece by piece
+// (Chan, Golub & LeVeque's pairwise update).
+struct Moments {
+  size_t frames = 0;
+  double mean = 0.0, deviations = 0.0;
+  void Add(const Piece& piece) {
+    if (piece.frames == 0) return;
+    const double n = static_cast<double>(frames), m = static_cast<double>(piece.frames);
+    const double delta = piece.Mean() - mean;
+    mean += delta * m / (n + m);
+    deviations += piece.Deviations() + delta * delta * n * m / (n + m);
+    frames += piece.frames;
+  }
+};
+
+// Adds each pair's pieces but its glitches (kLevelSteps above) to its moments; empties `pieces`.
+void AddKeptPieces(const std::vector<double>& step_sum, const std::vector<size_t>& steps,
+                   std::vector<std::vector<Piece>>& pieces, std::vector<Moments>& moments) {
+  std::vector<char> glitch;
   for (size_t k = 0; k < pieces.size(); ++k) {
-    kept[k].assign(pieces[k].size(), 1);
-    if (pieces[k].size() < 2) continue;
-    const Piece& longest = *std::max_element(pieces[k].begin(), pieces[k].end(),
-                                             [](const Piece& x, const Piece& y) { return x.frames < y.frames; });
-    const double level = longest.sum / static_cast<double>(longest.frames);
+    if (pieces[k].empty()) continue;
     const double tolerance =
         std::max(kLevelMinMm, kLevelSteps * step_sum[k] / std::max(1.0, static_cast<double>(steps[k])));
-    size_t frames = 0, left_out = 0;
+    topo::GlitchPieces(pieces[k], [&](double mean, double level) { return std::abs(mean - level) > tolerance; }, glitch);
     for (size_t c = 0; c < pieces[k].size(); ++c) {
-      const Piece& piece = pieces[k][c];
-      frames += piece.frames;
-      if (piece.frames > 0 && std::abs(piece.sum / static_cast<double>(piece.frames) - level) > tolerance) {
-        kept[k][c] = 0;
-        left_out += piece.frames;
-      }
+      if (!glitch[c]) moments[k].Add(pieces[k][c]);
     }
-    if (static_cast<double>(left_out) > kMostLeftOut * static_cast<double>(frames)) kept[k].assign(pieces[k].size(), 1);
     pieces[k].clear();
   }
 }
@@ -118,9 +127,7 @@ class PairSpreads {
   PairSpreads(const std::vector<const mocap::MarkerRecording*>& recordings, const std::vector<std::vector<size_t>>& index,
               size_t markers, size_t min_common)
       : n_(markers), spread_(n_ * n_, kNaN), seen_(n_, 0) {
-    // Distances are summed about the pair's first one, so that the variance keeps its digits.
-    std::vector<double> first(n_ * n_, kNaN), sum(n_ * n_, 0.0), sum_sq(n_ * n_, 0.0);
-    std::vector<size_t> count(n_ * n_, 0);
+    std::vector<Moments> moments(n_ * n_);
     // Each recording's pairs as the passes go: the last distance and its frame, the piece and
     // the pair's own jumps so far, and the mean step's sums.
     std::vector<double> last(n_ * n_, 0.0), step_sum(n_ * n_, 0.0);
@@ -128,7 +135,6 @@ class PairSpreads {
     std::vector<std::uint32_t> piece(n_ * n_, 0), pair_jumps(n_ * n_, 0);
     std::vector<size_t> steps(n_ * n_, 0);
     std::vector<std::vector<Piece>> pieces(n_ * n_);
-    std::vector<std::vector<char>> kept(n_ * n_);
     for (size_t r = 0; r < recordings.size(); ++r) {
       const mocap::MarkerRecording& rec = *recordings[r];
       const std::vector<size_t>& global = index[r];
@@ -139,7 +145,7 @@ class PairSpreads {
         if (global[p] == kUnused) continue;
         for (std::ptrdiff_t f = 0; f < frames; ++f) seen_[global[p]] += rec.Present(static_cast<size_t>(f), p);
       }
-      for (const Pass pass : {Pass::kSteps, Pass::kPieces, Pass::kSpread}) {
+      for (const Pass pass : {Pass::kSteps, Pass::kPieces}) {
         std::fill(last_frame.begin(), last_frame.end(), -1);
         std::fill(piece.begin(), piece.end(), 0);
         std::fill(pair_jumps.begin(), pair_jumps.end(), 0);
@@ -171,21 +177,16 @@ class PairSpreads {
               const double mean_step = step_sum[k] / std::max(1.0, static_cast<double>(steps[k]));
               if (near && std::abs(step) > std::max(kPairJumpMinMm, kPairJumpSteps * mean_step)) ++pair_jumps[k];
               piece[k] = marker_jumps + pair_jumps[k];
-              if (pass == Pass::kPieces) {
-                if (pieces[k].size() <= piece[k]) pieces[k].resize(piece[k] + 1);
-                pieces[k][piece[k]].sum += d;
-                ++pieces[k][piece[k]].frames;
-                continue;
-              }
-              if (!kept[k][piece[k]]) continue;
-              if (std::isnan(first[k])) first[k] = d;
-              sum[k] += d - first[k];
-              sum_sq[k] += (d - first[k]) * (d - first[k]);
-              ++count[k];
+              if (pieces[k].size() <= piece[k]) pieces[k].resize(piece[k] + 1);
+              Piece& current = pieces[k][piece[k]];
+              if (current.frames == 0) current.origin = d;
+              current.sum += d - current.origin;
+              current.sum_sq += (d - current.origin) * (d - current.origin);
+              ++current.frames;
             }
           }
         }
-        if (pass == Pass::kPieces) KeepPieces(step_sum, steps, pieces, kept);
+        if (pass == Pass::kPieces) AddKeptPieces(step_sum, steps, pieces, moments);
       }
       std::fill(step_sum.begin(), step_sum.end(), 0.0);
       std::fill(steps.begin(), steps.end(), 0);
@@ -193,9 +194,8 @@ class PairSpreads {
     for (size_t i = 0; i < n_; ++i) {
       for (size_t j = i + 1; j < n_; ++j) {
         const size_t k = i * n_ + j;
-        if (count[k] < std::max<size_t>(min_common, 2)) continue;
-        const double mean = sum[k] / static_cast<double>(count[k]);
-        spread_[k] = spread_[j * n_ + i] = std::sqrt(std::max(0.0, sum_sq[k] / static_cast<double>(count[k]) - mean * mean));
+        if (moments[k].frames < std::max<size_t>(min_common, 2)) continue;
+        spread_[k] = spread_[j * n_ + i] = std::sqrt(moments[k].deviations / static_cast<double>(moments[k].frames));
       }
     }
     floor_.assign(n_, 0.0);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -52,6 +53,34 @@ void JumpCounts(std::size_t frames, const Position& position, std::vector<std::u
     }
     jumps[t] = count;
   }
+}
+
+// A track's pieces between jumps, and which are glitches. The longest piece is the track as it
+// is; a piece that `off_level(mean, level)` says stands off it (level: the longest's mean) is a
+// glitch while it lasts, unless such pieces would be more than kMostGlitched of the track's
+// frames: then the jumps are the motion's own, and no piece is one. Piece: anything with
+// `frames` and `Mean()`; pieces with no frames are none. glitch[c] says whether piece c is one;
+// returns the level when any is.
+constexpr double kMostGlitched = 0.25;
+template <typename Piece, typename OffLevel>
+std::optional<double> GlitchPieces(const std::vector<Piece>& pieces, const OffLevel& off_level, std::vector<char>& glitch) {
+  glitch.assign(pieces.size(), 0);
+  if (pieces.size() < 2) return std::nullopt;
+  const Piece& longest =
+      *std::max_element(pieces.begin(), pieces.end(), [](const Piece& x, const Piece& y) { return x.frames < y.frames; });
+  const double level = longest.Mean();
+  std::size_t frames = 0, glitched = 0;
+  for (std::size_t c = 0; c < pieces.size(); ++c) {
+    frames += pieces[c].frames;
+    if (pieces[c].frames == 0 || !off_level(pieces[c].Mean(), level)) continue;
+    glitch[c] = 1;
+    glitched += pieces[c].frames;
+  }
+  if (glitched == 0 || static_cast<double>(glitched) > kMostGlitched * static_cast<double>(frames)) {
+    std::fill(glitch.begin(), glitch.end(), 0);
+    return std::nullopt;
+  }
+  return level;
 }
 
 }  // namespace topo
