@@ -223,37 +223,42 @@ void LeaveOutGlitches(RigidTrack& track, const SegmentPoints3d& segment, const s
   const size_t frames = segment.frames.size();
   std::vector<char> mask;
   std::vector<std::optional<Eigen::Vector3d>> observed;
-  // The frames `mask` touches posed without its samples: their poses, and the others' residuals
-  // (left-out samples stay infinite). Returns the rms of those residuals.
-  const auto Repose = [&](const std::vector<char>& left_out, std::vector<std::optional<Eigen::Isometry3d>>& poses,
-                          std::vector<double>& refit) {
-    poses.assign(frames, std::nullopt);
-    refit = residuals;
+  // The frames a candidate touches posed again without its samples: their new poses (none where
+  // too few markers are left: the count in FitRigidTrack unposes the frame), their samples' new
+  // residuals (the candidate's infinite), and the rms of the finite ones.
+  struct Refit {
+    std::vector<std::pair<size_t, Eigen::Isometry3d>> poses;
+    std::vector<std::pair<size_t, double>> residuals;
+    double rms = 0.0;
+  };
+  const auto Repose = [&](const std::vector<char>& left_out, Refit& refit) {
+    refit.poses.clear();
+    refit.residuals.clear();
     double sum_sq = 0.0;
     size_t count = 0;
     for (size_t t = 0; t < frames; ++t) {
       bool touched = false;
-      for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) {
-        if (left_out[i]) refit[i] = std::numeric_limits<double>::infinity(), touched = true;
-      }
+      for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) touched |= left_out[i] != 0;
       if (!touched) continue;
       ModelMarkers(segment, t, in_model, observed);
       for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) {
-        if (std::isinf(refit[i])) observed[marker_of[i]].reset();
+        if (left_out[i] || std::isinf(residuals[i])) observed[marker_of[i]].reset();
+        if (left_out[i]) refit.residuals.emplace_back(i, std::numeric_limits<double>::infinity());
       }
-      poses[t] = FitFramePose(track, observed, options);
-      if (!poses[t]) continue;  // too few markers left: the count in FitRigidTrack unposes the frame
+      const std::optional<Eigen::Isometry3d> pose = FitFramePose(track, observed, options);
+      if (!pose) continue;
+      refit.poses.emplace_back(t, *pose);
       for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) {
-        if (std::isinf(refit[i])) continue;
-        refit[i] = (*poses[t] * track.model_points[marker_of[i]] - *observed[marker_of[i]]).norm();
-        sum_sq += refit[i] * refit[i];
+        if (!observed[marker_of[i]]) continue;
+        const double r = (*pose * track.model_points[marker_of[i]] - *observed[marker_of[i]]).norm();
+        refit.residuals.emplace_back(i, r);
+        sum_sq += r * r;
         ++count;
       }
     }
-    return count > 0 ? std::sqrt(sum_sq / static_cast<double>(count)) : 0.0;
+    refit.rms = count > 0 ? std::sqrt(sum_sq / static_cast<double>(count)) : 0.0;
   };
-  std::vector<std::optional<Eigen::Isometry3d>> poses, best_poses;
-  std::vector<double> refit, best_refit;
+  Refit refit, best_refit;
   std::vector<char> candidate, worst_mask;
   for (size_t round = 0; round < in_model.size(); ++round) {
     // The marker whose offset looks most like a glitch: its pieces' frames.
@@ -280,17 +285,15 @@ void LeaveOutGlitches(RigidTrack& track, const SegmentPoints3d& segment, const s
           candidate[i] = marker_of[i] == j && !std::isinf(residuals[i]);
         }
       }
-      if (const double rms = Repose(candidate, poses, refit); rms < best) {
-        best = rms;
-        best_poses.swap(poses);
-        best_refit.swap(refit);
+      Repose(candidate, refit);
+      if (refit.rms < best) {
+        best = refit.rms;
+        std::swap(best_refit, refit);
       }
     }
     if (!std::isfinite(best)) return;
-    residuals.swap(best_refit);
-    for (size_t t = 0; t < frames; ++t) {
-      if (best_poses[t]) track.poses[t] = best_poses[t];
-    }
+    for (const auto& [i, r] : best_refit.residuals) residuals[i] = r;
+    for (const auto& [t, pose] : best_refit.poses) track.poses[t] = pose;
   }
 }
 
@@ -390,8 +393,7 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   size_t count = 0;
   if (!residuals.empty()) {
     const Eigen::Vector3d centroid = ModelCentroid(track.model_points, in_model);
-    double& cut = track.outlying_distance;
-    cut = options.loss_scale;
+    double cut = options.loss_scale;
     for (size_t k = 0; k < ref.size(); ++k) {
       if (in_model[k]) cut = std::max(cut, (track.model_points[k] - centroid).norm());
     }
@@ -406,9 +408,12 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
         ++track.outlying_frames;
         continue;
       }
-      for (auto r = begin; r != end; ++r) {
-        if (*r > cut) continue;
-        sum_sq += *r * *r;
+      for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) {
+        if (residuals[i] > cut) {
+          track.left_out.emplace_back(t, marker_of[i]);
+          continue;
+        }
+        sum_sq += residuals[i] * residuals[i];
         ++count;
       }
     }
@@ -422,6 +427,9 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
       if (!track.poses[t]) continue;
       // The model points of the markers this frame's pose was fitted to.
       ModelMarkers(segment, t, in_model, observed);
+      for (size_t k = 0; k < observed.size(); ++k) {
+        if (track.LeftOut(t, k)) observed[k].reset();
+      }
       PoseCovariance c;
       size_t fitted = 0;
       for (size_t k = 0; k < observed.size(); ++k) {

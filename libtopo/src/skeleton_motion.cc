@@ -109,7 +109,7 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
                           sum_d_cross_r = Eigen::Vector3d::Zero();
           Eigen::Matrix3d sum_dd = Eigen::Matrix3d::Zero();
           for (size_t k = 0; k < seen.size() && k < track.model_points.size(); ++k) {
-            if (!seen[k]) continue;
+            if (!seen[k] || track.LeftOut(t, k)) continue;
             const Eigen::Vector3d d = rotation[i] * (track.model_points[k] - skeleton.origin[i]);
             const Eigen::Vector3d r = joint[i] + d - *seen[k];
             const double distance = r.norm();

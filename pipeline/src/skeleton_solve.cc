@@ -47,8 +47,10 @@ topo::RigidTrack SliceTrack(const topo::RigidTrack& track, size_t begin, size_t 
   slice.model = track.model;
   slice.model_points = track.model_points;
   slice.rms = track.rms;
-  // The outlying counts are the whole track's: how many fall in the slice is not kept.
-  slice.outlying_distance = track.outlying_distance;
+  // The outlying counts are the whole track's; its left-out samples, those in the slice.
+  for (const auto& [t, k] : track.left_out) {
+    if (t >= begin && t < end) slice.left_out.emplace_back(t - begin, k);
+  }
   slice.poses.assign(track.poses.begin() + begin, track.poses.begin() + end);
   if (!track.pose_covariance.empty()) {
     slice.pose_covariance.assign(track.pose_covariance.begin() + begin, track.pose_covariance.begin() + end);
@@ -159,9 +161,8 @@ void MeasureTrial(const SkeletonSolution& solution, const std::vector<SessionSeg
       placed.translation() = chain[i] - placed.linear() * skeleton.origin[i];
       const auto& seen = segments[s].points.frames[t];
       for (size_t k = 0; k < seen.size() && k < track.model_points.size(); ++k) {
-        if (!seen[k]) continue;
+        if (!seen[k] || track.LeftOut(t, k)) continue;
         const double fit = (*track.poses[t] * track.model_points[k] - *seen[k]).norm();
-        if (fit > track.outlying_distance) continue;
         fit_sq[s] += fit * fit;
         const double d = (placed * track.model_points[k] - *seen[k]).norm();
         skeleton_sq[s] += d * d;

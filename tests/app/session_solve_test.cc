@@ -231,6 +231,44 @@ TEST(SessionSolve, TrialsReportHowTheSkeletonFitsTheirMarkers) {
   }
 }
 
+// A label swap nearer than the segment is large (a thorax marker traded with the head's, 13 cm,
+// for 60 frames of one trial): the glitch's samples are left out of the thorax's fit, and the
+// trial's figures, which leave out the same samples, stay the clean trial's. Counting them, as
+// the figures once did, made the thorax's fit 12.4 mm against a clean 1.2 and its largest
+// marker distance 131 mm.
+TEST(SessionSolve, ALabelSwapLeavesTheTrialsFiguresAsTheCleanTrialsAre) {
+  int as_clean = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const SyntheticSession session = MakeSyntheticSession(seed);
+    std::vector<pipeline::Trial> trials = Trials(session);
+    const pipeline::SkeletonSolution clean = pipeline::SolveSkeleton(trials, session.map, TreeOnly());
+    mocap::MarkerRecording& wave = trials[2].recording;
+    ASSERT_EQ(trials[2].name, "wave");
+    const auto label = [&](const std::string& name) {
+      return static_cast<size_t>(std::find(wave.labels.begin(), wave.labels.end(), name) - wave.labels.begin());
+    };
+    const size_t thorax = label("Thorax_M1"), head = label("Head_M1");
+    ASSERT_LT(head, wave.NumPoints());
+    for (size_t f = 100; f < 160; ++f) {
+      for (int axis = 0; axis < 3; ++axis) {
+        const double x = wave.At(f, thorax, axis);
+        wave.Set(f, thorax, axis, wave.At(f, head, axis));
+        wave.Set(f, head, axis, x);
+      }
+    }
+    const pipeline::SkeletonSolution swapped = pipeline::SolveSkeleton(trials, session.map, TreeOnly());
+    bool near = ScoreTree(swapped.topology, Truth(session)).Exact();
+    for (size_t s = 0; s < clean.tracks.size(); ++s) {
+      const pipeline::TrialResult &a = clean.trials[2], &b = swapped.trials[2];
+      near &= std::abs(b.fit_rms_mm[s] - a.fit_rms_mm[s]) < 0.1 * a.fit_rms_mm[s];
+      near &= std::abs(b.marker_rms_mm[s] - a.marker_rms_mm[s]) < 0.1 * a.marker_rms_mm[s];
+      near &= b.marker_max_mm[s] < 1.5 * a.marker_max_mm[s];
+    }
+    as_clean += near;
+  }
+  EXPECT_EQ(as_clean, 4) << "of 4 seeds";
+}
+
 // A gap at a trial's start is filled from that trial, never from the one before it.
 TEST(SessionSolve, GapsAreFilledWithinTheirTrial) {
   topo::RigidTrack a, b;

@@ -222,9 +222,10 @@ TEST(FitRigidTrack, ASpikeNeitherMovesItsPoseNorTheNoise) {
 // A label swap onto a marker nearer than the segment is large: for 60 frames one marker is seen
 // 35 mm from its place (the size cut, at the segment's 60 mm, keeps it). Its offset from the pose
 // jumps there and back, and those samples are left out as outlying: the rms stays the noise's.
-// Kept in, they made it 2.9-4.3 times the noise's (0 of 20 seeds within 5 %).
+// Kept in, they made it 2.9-4.3 times the noise's (0 of 20 seeds within 5 %). The track says
+// which samples it left out, and those frames' pose noise is of the three markers left.
 TEST(FitRigidTrack, ALabelSwapNearerThanTheSegmentLeavesTheNoiseAlone) {
-  int good = 0;
+  int good = 0, listed = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     NoisySegment noisy(seed, 600);
     const double clean_rms = topo::FitRigidTrack(noisy.segment).rms;
@@ -233,8 +234,16 @@ TEST(FitRigidTrack, ALabelSwapNearerThanTheSegmentLeavesTheNoiseAlone) {
     const topo::RigidTrack track = topo::FitRigidTrack(noisy.segment);
     good += std::abs(track.rms - clean_rms) < 0.05 * clean_rms && track.outlying_samples >= 60 &&
             track.outlying_samples <= 70;
+    size_t swapped_listed = 0;
+    for (size_t t = 200; t < 260; ++t) swapped_listed += track.LeftOut(t, seed % 4);
+    ASSERT_TRUE(track.pose_covariance[230] && track.pose_covariance[100]);
+    const double variance_ratio =
+        track.pose_covariance[230]->centroid_variance / track.pose_covariance[100]->centroid_variance;
+    listed += swapped_listed >= 59 && track.left_out.size() == track.outlying_samples &&
+              std::abs(variance_ratio - 4.0 / 3.0) < 1e-9 && !track.LeftOut(100, seed % 4);
   }
   EXPECT_GE(good, 19) << "of 20 seeds";
+  EXPECT_GE(listed, 19) << "of 20 seeds";
 }
 
 TEST(FitRigidTrack, TwoMarkersGetTheAxisModel) {

@@ -2,9 +2,11 @@
 // for motion capture, where markers are measured in 3-D.
 #pragma once
 
-#include <limits>
+#include <algorithm>
+#include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -49,14 +51,20 @@ struct RigidTrack {
   // segment's frame has its origin at its markers' centroid in the reference frame.
   std::vector<std::optional<Eigen::Isometry3d>> poses;
   std::vector<Eigen::Vector3d> model_points;  // the markers in the segment's frame
-  // Root mean square marker residual over all posed frames, of the samples within
-  // outlying_distance: the segment's size (its markers' farthest distance from their centroid, at
-  // least RigidFitOptions::loss_scale). Those beyond (spikes, ghosts, markers of another segment)
-  // are counted in outlying_samples, and a frame left with fewer such markers than its model needs
+  // Root mean square marker residual over all posed frames, of the samples within the segment's
+  // size (its markers' farthest distance from their centroid, at least
+  // RigidFitOptions::loss_scale) and not glitches. Those beyond (spikes, ghosts, markers of
+  // another segment) and the glitches are counted in outlying_samples, and a frame left with fewer such markers than its model needs
   // is unposed, counted in outlying_frames. Infinite, none outlying, where not fitted to markers.
   double rms = 0.0;
-  double outlying_distance = std::numeric_limits<double>::infinity();
   size_t outlying_samples = 0, outlying_frames = 0;
+  // The samples of posed frames that rms leaves out (outlying, or glitches: FitRigidTrack), as
+  // (frame, marker) in frame order. What is measured later on the segment's markers (a trial's
+  // figures, the skeleton's motion, the poses' noise) leaves out the same.
+  std::vector<std::pair<std::size_t, std::size_t>> left_out;
+  bool LeftOut(std::size_t frame, std::size_t marker) const {
+    return std::binary_search(left_out.begin(), left_out.end(), std::pair{frame, marker});
+  }
   // Each frame's pose noise, with sigma² from `rms`; empty where not fitted from markers (known
   // motion, the axis model), nullopt in frames without a pose.
   std::vector<std::optional<PoseCovariance>> pose_covariance;
