@@ -167,7 +167,7 @@ struct OffsetPiece {
 // and marker; infinite: left out) that are a glitch, as a mask over the residuals, and how far
 // the worst glitch stands above its bound (0: none).
 double GlitchOf(const RigidTrack& track, const SegmentPoints3d& segment, size_t k, const std::vector<double>& residuals,
-                const std::vector<size_t>& frame_begin, const std::vector<std::uint16_t>& marker_of, std::vector<char>& mask) {
+                const std::vector<size_t>& frame_begin, const std::vector<std::uint32_t>& marker_of, std::vector<char>& mask) {
   const size_t frames = segment.frames.size();
   // The offset steps by noise alone, whose 3-D norm passes 8 times its median about once in
   // 10^20 steps: a tighter bound than a moving marker's own.
@@ -219,7 +219,7 @@ double GlitchOf(const RigidTrack& track, const SegmentPoints3d& segment, size_t 
 // again without it before the next is judged.
 void LeaveOutGlitches(RigidTrack& track, const SegmentPoints3d& segment, const std::vector<bool>& in_model,
                       const RigidFitOptions& options, std::vector<double>& residuals,
-                      const std::vector<size_t>& frame_begin, const std::vector<std::uint16_t>& marker_of) {
+                      const std::vector<size_t>& frame_begin, const std::vector<std::uint32_t>& marker_of) {
   const size_t frames = segment.frames.size();
   std::vector<char> mask;
   std::vector<std::optional<Eigen::Vector3d>> observed;
@@ -376,7 +376,7 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   // markers of which one is a kilometre off fit no triangle): it is unposed.
   std::vector<double> residuals;
   std::vector<size_t> frame_begin(frames + 1, 0);
-  std::vector<std::uint16_t> marker_of;  // each residual's marker (a segment has a few)
+  std::vector<std::uint32_t> marker_of;  // each residual's marker (a segment has a few)
   for (size_t t = 0; t < frames; ++t) {
     frame_begin[t] = residuals.size();
     if (!track.poses[t]) continue;
@@ -384,7 +384,7 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
       const auto& seen = in_model[k] && k < segment.frames[t].size() ? segment.frames[t][k] : std::nullopt;
       if (!seen) continue;
       residuals.push_back((*track.poses[t] * track.model_points[k] - *seen).norm());
-      marker_of.push_back(static_cast<std::uint16_t>(k));
+      marker_of.push_back(static_cast<std::uint32_t>(k));
     }
   }
   frame_begin[frames] = residuals.size();
