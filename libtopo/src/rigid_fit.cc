@@ -275,6 +275,16 @@ void LeaveOutGlitches(RigidTrack& track, const SegmentPoints3d& segment, const s
     for (size_t t = 0; t < frames; ++t) {
       for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) in_glitch[t] |= worst_mask[i];
     }
+    // A glitch does not pause for a few frames: the frames between two of its frames at most
+    // JumpOptions::reach apart are its too. The pieces miss them where that marker is not seen (a
+    // gap of the capture), or where, as one of three, its pull on the pose hides its offset;
+    // then the pose stood 40-60 mm off, and later rounds cannot find it, since a jump is judged
+    // only within reach frames of the marker's last sample kept.
+    for (size_t t = 0, last = frames; t < frames; ++t) {
+      if (!in_glitch[t]) continue;
+      if (last < t && t - last <= JumpOptions{}.reach + 1) std::fill(in_glitch.begin() + last + 1, in_glitch.begin() + t, 1);
+      last = t;
+    }
     // In those frames, each marker in turn left out.
     double best = std::numeric_limits<double>::infinity();
     for (size_t j = 0; j < in_model.size(); ++j) {

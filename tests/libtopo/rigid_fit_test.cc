@@ -246,6 +246,37 @@ TEST(FitRigidTrack, ALabelSwapNearerThanTheSegmentLeavesTheNoiseAlone) {
   EXPECT_GE(listed, 19) << "of 20 seeds";
 }
 
+// The same swap, 35 to 130 mm, with each partner missing in one of its frames (gaps of the
+// capture): there the swapped marker is one of three and pulls the pose, and either the partner
+// whose offset looks most like a glitch is not seen to say so, or the pull hides the swapped
+// marker's own offset. Those frames lie between frames of the glitch and are its too: they are
+// unposed (two markers hold no pose), not posed wrong. Such a pose once stood 40-60 mm off, and a
+// session's skeleton carried the upper body a metre astray there; before, 10, 17 and 15 of 20
+// seeds at 35, 80 and 130 mm had no pose more than 8 mm off.
+TEST(FitRigidTrack, ASwappedMarkerOneOfThreeInAGapIsNotPosed) {
+  for (const double distance : {35.0, 80.0, 130.0}) {
+    int good = 0;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      NoisySegment noisy(seed, 600);
+      const size_t swapped = seed % 4;
+      const Eigen::Vector3d away =
+          Eigen::Vector3d(20.0, -25.0, 15.0) * (distance / std::sqrt(20.0 * 20 + 25 * 25 + 15 * 15));
+      for (size_t t = 200; t < 260; ++t) *noisy.segment.frames[t][swapped] += noisy.truth[t].linear() * away;
+      for (size_t p = 1; p < 4; ++p) noisy.segment.frames[200 + 15 * p][(swapped + p) % 4].reset();
+      const topo::RigidTrack track = topo::FitRigidTrack(noisy.segment);
+      double misplaced = 0.0;
+      for (size_t t = 200; t < 260; ++t) {
+        if (!track.poses[t]) continue;
+        for (size_t k = 0; k < kModel.size(); ++k) {
+          misplaced = std::max(misplaced, (*track.poses[t] * track.model_points[k] - noisy.truth[t] * kModel[k]).norm());
+        }
+      }
+      good += misplaced < 8.0;
+    }
+    EXPECT_GE(good, 19) << "of 20 seeds, " << distance << " mm";
+  }
+}
+
 TEST(FitRigidTrack, TwoMarkersGetTheAxisModel) {
   topo::SegmentPoints3d segment{"Hand", {}};
   std::mt19937_64 rng(3);
