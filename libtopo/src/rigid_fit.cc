@@ -282,7 +282,10 @@ void LeaveOutGlitches(RigidTrack& track, const SegmentPoints3d& segment, const s
     // only within reach frames of the marker's last sample kept.
     for (size_t t = 0, last = frames; t < frames; ++t) {
       if (!in_glitch[t]) continue;
-      if (last < t && t - last <= JumpOptions{}.reach + 1) std::fill(in_glitch.begin() + last + 1, in_glitch.begin() + t, 1);
+      if (last < t && t - last <= JumpOptions{}.reach + 1) {
+        std::fill(in_glitch.begin() + static_cast<std::ptrdiff_t>(last) + 1,
+                  in_glitch.begin() + static_cast<std::ptrdiff_t>(t), 1);
+      }
       last = t;
     }
     // In those frames, each marker in turn left out.

@@ -54,8 +54,9 @@ struct RigidTrack {
   // Root mean square marker residual over all posed frames, of the samples within the segment's
   // size (its markers' farthest distance from their centroid, at least
   // RigidFitOptions::loss_scale) and not glitches. Those beyond (spikes, ghosts, markers of
-  // another segment) and the glitches are counted in outlying_samples, and a frame left with fewer such markers than its model needs
-  // is unposed, counted in outlying_frames. Infinite, none outlying, where not fitted to markers.
+  // another segment) and the glitches are counted in outlying_samples, and a frame left with
+  // fewer other markers than its model needs is unposed, counted in outlying_frames. Infinite,
+  // none outlying, where not fitted to markers.
   double rms = 0.0;
   size_t outlying_samples = 0, outlying_frames = 0;
   // The samples of posed frames that rms leaves out (outlying, or glitches: FitRigidTrack), as
