@@ -1,5 +1,7 @@
 #include "libtopo/skeleton_motion.h"
 
+#include <limits>
+
 #include <Eigen/Dense>
 
 #include "libtopo/nearest_rotation.h"
@@ -42,8 +44,9 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
 #pragma omp parallel
   {
     Eigen::MatrixXd normal(unknowns, unknowns);
-    Eigen::VectorXd rhs(unknowns);
-    std::vector<Eigen::Matrix3d> rotation(n), turn(n);
+    Eigen::VectorXd rhs(unknowns), step(unknowns);
+    std::vector<Eigen::Matrix3d> rotation(n), turn(n), best_rotation(n);
+    Eigen::Vector3d best_root = Eigen::Vector3d::Zero();
     std::vector<Eigen::Vector3d> joint(n);
     std::vector<size_t> moved;  // the rotations a segment's markers depend on: unlocked ancestors
 #pragma omp for schedule(static)
@@ -93,11 +96,33 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
       for (size_t i = 0; i < n; ++i) {
         if (locked(i)) rotation[i] = rotation[skeleton.parent[i]] * held[i];  // turned with its parent
       }
-      for (int iteration = 0; iteration < options.iterations; ++iteration) {
+      // A whole Gauss-Newton step can raise the cost where many markers lie in Huber's linear
+      // part (on 01_01.c3d, in a third of the frames), or run astray from a start far off (a
+      // segment's pose pulled 40-60 mm by a glitch once carried the upper body a metre away).
+      // Each state's cost is summed as its step is built, and one more pass sums the last's; a
+      // state that costs more than the best (by more than a part in a million, so that
+      // converged steps stand) is given up, and half the step is taken from the best instead.
+      double best_cost = std::numeric_limits<double>::infinity(), scale = 1.0;
+      // The state `scale` times `step` from the best. The Jacobian turns each joint's whole
+      // subtree about it, so the step does too: a segment turns by its own step after its
+      // parent's (parents come before children).
+      const auto take_step = [&] {
+        root = best_root + scale * step.head<3>();
+        for (size_t i = 0; i < n; ++i) {
+          const Eigen::Vector3d w = scale * step.segment<3>(3 + 3 * static_cast<int>(i));
+          const Eigen::Matrix3d own =
+              w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+          turn[i] = skeleton.parent[i] < 0 ? own : own * turn[skeleton.parent[i]];
+          rotation[i] = turn[i] * best_rotation[i];
+        }
+      };
+      for (int iteration = 0; iteration <= options.iterations; ++iteration) {
+        const bool evaluate_only = iteration == options.iterations;
         place_joints();
         normal.setZero();
         rhs.setZero();
         bool any = false;
+        double cost = 0.0;
         for (size_t i = 0; i < n; ++i) {
           const RigidTrack& track = tracks[skeleton.track[i]];
           const auto& seen = markers[skeleton.track[i]].frames[t];
@@ -114,6 +139,8 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
             const Eigen::Vector3d r = joint[i] + d - *seen[k];
             const double distance = r.norm();
             const double w = distance <= options.huber ? 1.0 : options.huber / distance;  // Huber
+            cost += distance <= options.huber ? 0.5 * distance * distance
+                                               : options.huber * (distance - 0.5 * options.huber);
             total += w;
             sum_d += w * d;
             sum_dd += w * d * d.transpose();
@@ -122,6 +149,7 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
           }
           if (total == 0.0) continue;
           any = true;
+          if (evaluate_only) continue;
           // A marker's Jacobian is I for the root position and B_a = [p_a]x for the rotation
           // about each joint a above it, p_a = j_a - x = e_a - d with e_a = j_a - j_i. Summed
           // over the markers: sum w B_a = [W e_a - D]x, sum w B_aᵀ B_b = (sum w p_a.p_b) I -
@@ -149,19 +177,25 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
           }
         }
         if (!any) break;
+        if (cost > best_cost * (1.0 + 1e-6)) {
+          scale *= 0.5;
+          take_step();
+          continue;
+        }
+        best_cost = std::min(best_cost, cost);
+        best_root = root;
+        best_rotation = rotation;
+        if (evaluate_only) break;
         // A little damping: rotations no marker depends on stay where they are.
         for (int u = 0; u < unknowns; ++u) normal(u, u) += std::max(1e-6 * normal(u, u), 1e-3);
-        const Eigen::VectorXd step = normal.ldlt().solve(rhs);
-        root += step.head<3>();
-        // The Jacobian turns each joint's whole subtree about it, so the step does too: a segment
-        // turns by its own step after its parent's (parents come before children).
-        for (size_t i = 0; i < n; ++i) {
-          const Eigen::Vector3d w = step.segment<3>(3 + 3 * static_cast<int>(i));
-          const Eigen::Matrix3d own =
-              w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
-          turn[i] = skeleton.parent[i] < 0 ? own : own * turn[skeleton.parent[i]];
-          rotation[i] = turn[i] * rotation[i];
-        }
+        step = normal.ldlt().solve(rhs);
+        scale = 1.0;
+        take_step();
+      }
+      // The best state evaluated (not a half step the last pass gave up, which none evaluated).
+      if (best_cost < std::numeric_limits<double>::infinity()) {
+        root = best_root;
+        rotation = best_rotation;
       }
       place_joints();
       for (size_t i = 0; i < n; ++i) {

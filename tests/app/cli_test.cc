@@ -456,6 +456,29 @@ TEST(CliSkeleton, BalletGivesABvhAReportAndAGltf) {
   EXPECT_TRUE(std::filesystem::exists(gltf));
 }
 
+// The skeleton's motion carries real recordings' markers near where they were seen. Whole
+// Gauss-Newton steps raised the cost in a third of 01_01.c3d's frames (its markers 10.8 mm rms
+// from the skeleton's, 182 mm at worst; now 8.1 and 116) and ran PlugInC3D.c3d's astray (30.5
+// mm rms, 1 316 at worst; now 3.2 and 72): a step that raises the cost is halved.
+TEST(CliSkeleton, RealRecordingsMarkersStayNearTheSkeleton) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const struct {
+    const char *file, *markerset;
+    double rms, largest;
+  } cases[] = {{"samples/cmu/01_01.c3d", "cmu41", 9.5, 150.0},
+               {"samples/c3d/c3d.org/sample09/PlugInC3D.c3d", "plugin-gait", 8.0, 200.0}};
+  for (const auto& c : cases) {
+    const std::string report = dir.File("report.json");
+    const CliRun run = Cli("-q skeleton " + (shared / c.file).string() + " --markerset " + c.markerset + " -o " +
+                           dir.File("out.bvh") + " --json " + report);
+    ASSERT_EQ(run.exit_code, 0) << c.file << ": " << run.out;
+    const nlohmann::json trial = ReadJson(report)["trials"].at(0);
+    EXPECT_LT(trial["marker_rms_mm"].get<double>(), c.rms) << c.file;
+    EXPECT_LT(trial["marker_max_mm"].get<double>(), c.largest) << c.file;
+  }
+}
+
 // The embedded default of the README's first command: a made-up humanoid's markers -> skeleton.
 TEST(CliSkeleton, SynthHumanoidGivesItsOwnTree) {
   testing_files::ScratchDir dir;

@@ -114,5 +114,54 @@ TEST(FitSkeletonMotion, ARootUnseenForAStretchFollowsTheMarkersBelowIt) {
   }
 }
 
-}  // namespace
+// Frame t's cost as the fit sums it: Huber's (scale 10) over every segment's markers.
+double FrameCost(const topo::RecoveredSkeleton& skeleton, const ChainMarkers& chain, size_t t) {
+  constexpr double kHuber = 10.0;
+  const std::vector<Eigen::Vector3d> joints = topo::JointPositions(skeleton, t);
+  double cost = 0.0;
+  for (size_t s = 0; s < skeleton.names.size(); ++s) {
+    const topo::RigidTrack& track = chain.tracks[skeleton.track[s]];
+    Eigen::Isometry3d placed = skeleton.poses[s][t];
+    placed.translation() = joints[s] - placed.linear() * skeleton.origin[s];
+    for (size_t k = 0; k < chain.markers[skeleton.track[s]].frames[t].size(); ++k) {
+      const double r = (placed * track.model_points[k] - *chain.markers[skeleton.track[s]].frames[t][k]).norm();
+      cost += r <= kHuber ? 0.5 * r * r : kHuber * (r - 0.5 * kHuber);
+    }
+  }
+  return cost;
+}
 
+// Bones that do not fit the markers (each offset 10 mm off, as a misplaced joint's are), so that
+// many markers lie in Huber's linear part, and in every tenth frame the middle segment's own pose
+// turned 2.5 rad about a random axis (a start far off). Each frame ends costing no more than it
+// started. Whole Gauss-Newton steps ended 2 of the 4 800 frames costlier; on 01_01.c3d they
+// raised the cost in a third of the frames.
+TEST(FitSkeletonMotion, NoFrameEndsCostlierThanItStarts) {
+  int frames_worse = 0, total = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const ChainMarkers chain = NoisyChain(seed);
+    std::vector<topo::DirectedEdge> edges;
+    for (int s = 1; s < 5; ++s) edges.push_back({s - 1, s});
+    topo::RecoveredSkeleton skeleton = topo::BuildSkeleton(chain.tracks, edges, 0);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> g(0.0, 1.0);
+    for (size_t i = 1; i < skeleton.names.size(); ++i) {
+      skeleton.offset[i] += 10.0 * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    }
+    const size_t middle = 2, frames = skeleton.poses[middle].size();
+    for (size_t t = 0; t < frames; t += 10) {
+      const Eigen::Vector3d axis = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      skeleton.poses[middle][t].linear() = Eigen::AngleAxisd(2.5, axis).toRotationMatrix() * skeleton.poses[middle][t].linear();
+    }
+    std::vector<double> start(frames);
+    for (size_t t = 0; t < frames; ++t) start[t] = FrameCost(skeleton, chain, t);
+    topo::FitSkeletonMotion(skeleton, chain.tracks, chain.markers);
+    for (size_t t = 0; t < frames; ++t) {
+      ++total;
+      frames_worse += FrameCost(skeleton, chain, t) > start[t] * (1.0 + 1e-6);
+    }
+  }
+  EXPECT_EQ(frames_worse, 0) << "of " << total << " frames";
+}
+
+}  // namespace
