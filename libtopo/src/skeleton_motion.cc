@@ -192,7 +192,7 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
         scale = 1.0;
         take_step();
       }
-      // The best state evaluated (not a half step the last pass gave up, which none evaluated).
+      // The frame keeps the best state evaluated: a half step taken after the last pass never was.
       if (best_cost < std::numeric_limits<double>::infinity()) {
         root = best_root;
         rotation = best_rotation;

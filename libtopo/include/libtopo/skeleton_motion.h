@@ -11,7 +11,9 @@
 namespace topo {
 
 struct SkeletonMotionOptions {
-  int iterations = 4;      // Gauss-Newton steps a frame, from the segments' own rotations
+  // Gauss-Newton steps a frame, from the segments' own rotations; a step that raises the cost is
+  // halved instead, which counts as one.
+  int iterations = 4;
   double huber = 10.0;     // a marker this far (length units) from its place loses its pull
   // Per skeleton segment (empty: none): its joint holds one rotation against its parent in every
   // frame, the chordal mean of the segments' own relative rotations. For joints the recording
