@@ -48,8 +48,10 @@ topo::RigidTrack SliceTrack(const topo::RigidTrack& track, size_t begin, size_t 
   slice.model_points = track.model_points;
   slice.rms = track.rms;
   // The outlying counts are the whole track's; its left-out samples, those in the slice.
-  for (const auto& [t, k] : track.left_out) {
-    if (t >= begin && t < end) slice.left_out.emplace_back(t - begin, k);
+  // (Sorted by frame: the slice's are one run of them.)
+  for (auto it = std::lower_bound(track.left_out.begin(), track.left_out.end(), std::pair<size_t, size_t>{begin, 0});
+       it != track.left_out.end() && it->first < end; ++it) {
+    slice.left_out.emplace_back(it->first - begin, it->second);
   }
   slice.poses.assign(track.poses.begin() + begin, track.poses.begin() + end);
   if (!track.pose_covariance.empty()) {
