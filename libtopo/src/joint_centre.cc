@@ -88,19 +88,29 @@ struct RobustJointFit {
   double scale_floor = 1e-9;
 };
 
-// The 6x6 normal equations of sum_t w_t |c_a - Q_t c_b - u_t|² from the sums W = sum w,
-// S = sum w Q, sum w u and sum w Qᵀu: [[W I, -S], [-Sᵀ, W I]] (c_a; c_b) = (sum w u; -sum w Qᵀu).
-Eigen::Matrix<double, 6, 1> SolveJointNormal(double total, const Eigen::Matrix3d& s, const Eigen::Vector3d& sum_u,
-                                             const Eigen::Vector3d& sum_qt_u) {
-  Eigen::Matrix<double, 6, 6> normal;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+// The 6x6 normal matrix of sum_t w_t |c_a - Q_t c_b - u_t|² from the sums W = sum w and
+// S = sum w Q: [[W I, -S], [-Sᵀ, W I]].
+Matrix6d JointNormal(double total, const Eigen::Matrix3d& s) {
+  Matrix6d normal;
   normal << total * Eigen::Matrix3d::Identity(), -s, -s.transpose(), total * Eigen::Matrix3d::Identity();
-  Eigen::Matrix<double, 6, 1> rhs;
+  return normal;
+}
+
+// The normal equations JointNormal (c_a; c_b) = (sum w u; -sum w Qᵀu).
+Vector6d SolveJointNormal(double total, const Eigen::Matrix3d& s, const Eigen::Vector3d& sum_u,
+                          const Eigen::Vector3d& sum_qt_u) {
+  Matrix6d normal = JointNormal(total, s);
+  Vector6d rhs;
   rhs << sum_u, -sum_qt_u;
   // Segments that never move against each other leave the centre free along their common
   // motion: a little ridge picks the solution nearest their origins.
-  normal += 1e-9 * std::max(1.0, normal.trace()) * Eigen::Matrix<double, 6, 6>::Identity();
+  normal += 1e-9 * std::max(1.0, normal.trace()) * Matrix6d::Identity();
   return normal.ldlt().solve(rhs);
 }
+
 
 std::optional<RobustJointFit> FitRobustly(const RigidTrack& a, const RigidTrack& b, const JointFitOptions& options) {
   RobustJointFit fit;
@@ -143,26 +153,31 @@ double JointWeightOf(double rotation_rms, double rms, const JointFitOptions& opt
   return std::log((displacement + floor) / (rms + floor));
 }
 
+// The joint at centre x = (c_a; c_b) of a robust fit, its rms under the fit's weights: frames
+// the loss discounts (a segment fitted from fewer markers that frame, a swapped marker) count as
+// little in the weight as in the fit.
+JointCentre CentreOf(const RobustJointFit& fit, const Vector6d& x) {
+  JointCentre joint;
+  joint.in_a = x.head<3>();
+  joint.in_b = x.tail<3>();
+  joint.frames = fit.frames.size();
+  double sum_sq = 0.0, sum_weights = 0.0;
+  for (size_t k = 0; k < fit.frames.size(); ++k) {
+    sum_sq += fit.weights[k] * (joint.in_a - fit.eq.q[k] * joint.in_b - fit.eq.u[k]).squaredNorm();
+    sum_weights += fit.weights[k];
+  }
+  joint.rms = std::sqrt(sum_sq / sum_weights);
+  joint.rotation_rms = RotationRms(fit.eq.q);
+  return joint;
+}
+
 }  // namespace
 
 std::optional<JointCentre> FitJointCentre(const RigidTrack& a, const RigidTrack& b,
                                           const JointFitOptions& options) {
   const std::optional<RobustJointFit> fit = FitRobustly(a, b, options);
   if (!fit) return std::nullopt;
-  JointCentre joint;
-  joint.in_a = fit->x.head<3>();
-  joint.in_b = fit->x.tail<3>();
-  joint.frames = fit->frames.size();
-  // The rms under the loss's weights: frames the loss discounts (a segment fitted from fewer
-  // markers that frame, a swapped marker) count as little in the weight as in the fit.
-  double sum_sq = 0.0, sum_weights = 0.0;
-  for (size_t k = 0; k < fit->frames.size(); ++k) {
-    sum_sq += fit->weights[k] * fit->residuals[k].squaredNorm();
-    sum_weights += fit->weights[k];
-  }
-  joint.rms = std::sqrt(sum_sq / sum_weights);
-  joint.rotation_rms = RotationRms(fit->eq.q);
-  return joint;
+  return CentreOf(*fit, fit->x);
 }
 
 namespace {
@@ -219,10 +234,9 @@ struct RefineProblem {
   }
 };
 
-}  // namespace
-
-JointCentre RefineJointCentre(const RigidTrack& a, const RigidTrack& b, const JointCentre& initial,
-                              const JointRefineOptions& options) {
+// RefineJointCentre, its steps kept off direction `held` (unit) where one is given.
+JointCentre RefineHolding(const RigidTrack& a, const RigidTrack& b, const JointCentre& initial,
+                          const JointRefineOptions& options, const std::optional<Vector6d>& held) {
   if (a.pose_covariance.empty() || b.pose_covariance.empty() || options.tie <= 0) return initial;
   std::vector<size_t> frames = CommonFrames(a, b);
   std::erase_if(frames, [&](size_t t) { return !a.pose_covariance[t] || !b.pose_covariance[t]; });
@@ -235,11 +249,17 @@ JointCentre RefineJointCentre(const RigidTrack& a, const RigidTrack& b, const Jo
   // Gauss-Newton steps on the full gradient, each halved until f falls: the stationary point of
   // f itself (a general solver's; it was Ceres with automatic derivatives, a fifth of skeleton's
   // time, issue #14), reached without differentiating the Gauss-Newton matrix.
+  // Held: the steps span the other five directions (basis: the last five eigenvectors of
+  // held heldᵀ, whose first is `held` itself), Newton's within them.
+  Eigen::Matrix<double, 6, 5> free_basis;
+  if (held) free_basis = Eigen::SelfAdjointEigenSolver<Matrix6d>(-*held * held->transpose()).eigenvectors().rightCols<5>();
   Eigen::Matrix<double, 6, 1> centre = start, gradient;
   Eigen::Matrix<double, 6, 6> hessian;
   double f = problem.Evaluate(centre, &gradient, &hessian);
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
-    const Eigen::Matrix<double, 6, 1> step = -hessian.ldlt().solve(gradient);
+    const Eigen::Matrix<double, 6, 1> step =
+        held ? Vector6d(-free_basis * (free_basis.transpose() * hessian * free_basis).ldlt().solve(free_basis.transpose() * gradient))
+             : Vector6d(-hessian.ldlt().solve(gradient));
     double length = 1.0, next_f = f;
     Eigen::Matrix<double, 6, 1> next = centre;
     for (int halving = 0; halving < 20; ++halving, length *= 0.5) {
@@ -264,11 +284,78 @@ JointCentre RefineJointCentre(const RigidTrack& a, const RigidTrack& b, const Jo
   return refined;
 }
 
+}  // namespace
+
+JointCentre RefineJointCentre(const RigidTrack& a, const RigidTrack& b, const JointCentre& initial,
+                              const JointRefineOptions& options) {
+  return RefineHolding(a, b, initial, options, std::nullopt);
+}
+
 std::optional<JointCentre> LocateJoint(const RigidTrack& a, const RigidTrack& b, const JointFitOptions& fit,
                                        const JointRefineOptions& refine) {
   const std::optional<JointCentre> joint = FitJointCentre(a, b, fit);
   if (!joint) return joint;
   return RefineJointCentre(a, b, *joint, refine);
+}
+
+std::optional<JointCentre> LocateHingeJoint(const RigidTrack& a, const RigidTrack& b, const NeighbourJoints& neighbours,
+                                            const JointFitOptions& fit_options, const JointRefineOptions& refine) {
+  if (neighbours.empty()) return std::nullopt;
+  const std::optional<RobustJointFit> fit = FitRobustly(a, b, fit_options);
+  if (!fit) return std::nullopt;
+  // The direction least squares determines least, k = (k_a; k_b) (unit): its curvature
+  // kᵀ N k = sum w |k_a - Q k_b|² against what the poses' noise alone gives it. A rotation
+  // error e moves k_b's image by e x Q k_b, |e x .|² averaging 2/3 |e|² over directions, and
+  // |k_b|² is a half for a hinge's axis: sum w (tr Σ_a + tr Σ_b) / 3.
+  double total = 0.0, noise_curvature = 0.0;
+  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+  for (size_t k = 0; k < fit->frames.size(); ++k) {
+    const size_t t = fit->frames[k];
+    total += fit->weights[k];
+    s += fit->weights[k] * fit->eq.q[k];
+    if (!a.pose_covariance.empty() && !b.pose_covariance.empty() && a.pose_covariance[t] && b.pose_covariance[t]) {
+      noise_curvature +=
+          fit->weights[k] * (a.pose_covariance[t]->rotation.trace() + b.pose_covariance[t]->rotation.trace()) / 3.0;
+    }
+  }
+  const Matrix6d normal = JointNormal(total, s);
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eigen(normal);
+  const Vector6d k = eigen.eigenvectors().col(0);
+  const double curvature = eigen.eigenvalues()(0);
+  // A hinge: that direction within the noise, the next one well beyond it (a pair that hardly
+  // turns has three directions near the noise, and no axis to be level along).
+  const double free_curvature = neighbours.z_axis * neighbours.z_axis * noise_curvature;
+  const bool free_axis = curvature <= std::max(free_curvature, 1e-6 * normal.trace()) &&
+                         eigen.eigenvalues()(1) > neighbours.z_others * neighbours.z_others * noise_curvature;
+  if (!free_axis) return std::nullopt;
+  // Along k, level with the neighbours: x + m k, m the least squares of
+  // sum_p (k_P . (x_P + m k_P) - k_P . p)² / |k_P|² over each point p in segment P's frame
+  // whose bone runs across the axis (within 60 degrees of square to it). A forearm that turns
+  // about its own length has its wrist along that axis, not level with the elbow. Where two
+  // neighbours disagree on the level by more than a quarter of the shorter bone (15 degrees
+  // off square; 01_01.c3d's right elbow: +68 and -70 mm, where virtual markers' agree within
+  // 25 mm), the bones do not run square to this axis, and the motion's place stands.
+  double num = 0.0, den = 0.0, lowest = INFINITY, highest = -INFINITY, shortest = INFINITY;
+  const auto level = [&](int part, const std::vector<Eigen::Vector3d>& points) {
+    const Eigen::Vector3d kp = k.segment<3>(part);
+    for (const Eigen::Vector3d& p : points) {
+      const Eigen::Vector3d bone = p - fit->x.segment<3>(part);
+      if (std::abs(kp.dot(bone)) > 0.5 * kp.norm() * bone.norm()) continue;
+      num += kp.dot(bone);
+      den += kp.squaredNorm();
+      const double shift = kp.dot(bone) / kp.squaredNorm();
+      lowest = std::min(lowest, shift);
+      highest = std::max(highest, shift);
+      shortest = std::min(shortest, bone.norm());
+    }
+  };
+  level(0, neighbours.in_a);
+  level(3, neighbours.in_b);
+  if (!(den > 1e-12) || highest - lowest > 0.25 * shortest) return std::nullopt;
+  const JointCentre joint = CentreOf(*fit, fit->x + (num / den) * k);
+  // The refinement keeps that place: the whitened sum alone drifts along a free axis, since the
+  // poses' noise grows away from the markers and nothing in the motion holds the centre there.
+  return RefineHolding(a, b, joint, refine, k);
 }
 
 Eigen::MatrixXd RelativeRotationRms(const std::vector<RigidTrack>& tracks, size_t min_frames) {

@@ -56,11 +56,25 @@ RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
     s.poses.push_back(FilledPoses(tracks[track], trial_starts, filled));
     s.filled_frames.push_back(filled);
   };
-  // The joints first, each on its own (a Ceres fit over all frames), in parallel.
-  std::vector<std::optional<JointCentre>> joints(edges.size());
+  // The joints first, each on its own, in parallel; then again, each with its neighbours as the
+  // first pass placed them (NeighbourJoints: where the motion leaves a joint free along a hinge's
+  // axis, level with the parent's joint above and the child's below).
+  std::vector<std::optional<JointCentre>> alone(edges.size()), joints(edges.size());
 #pragma omp parallel for schedule(dynamic)
   for (size_t i = 0; i < edges.size(); ++i) {
-    joints[i] = LocateJoint(tracks[edges[i].parent], tracks[edges[i].child], options);
+    alone[i] = LocateJoint(tracks[edges[i].parent], tracks[edges[i].child], options);
+  }
+#pragma omp parallel for schedule(dynamic)
+  for (size_t i = 0; i < edges.size(); ++i) {
+    NeighbourJoints neighbours;
+    for (size_t j = 0; j < edges.size(); ++j) {
+      if (!alone[j]) continue;
+      if (edges[j].child == edges[i].parent) neighbours.in_a.push_back(alone[j]->in_b);
+      if (edges[j].parent == edges[i].child) neighbours.in_b.push_back(alone[j]->in_a);
+    }
+    const auto hinge = alone[i] ? LocateHingeJoint(tracks[edges[i].parent], tracks[edges[i].child], neighbours, options)
+                                : std::nullopt;
+    joints[i] = hinge ? hinge : alone[i];
   }
   add(root, -1);
   for (size_t i = 0; i < edges.size(); ++i) {  // breadth first: the parent is already in

@@ -179,6 +179,132 @@ TEST(RefineJointCentre, LeavesNoiselessOrKnownMotionAlone) {
   EXPECT_EQ(topo::RefineJointCentre(chain[0], chain[1], *chain_joint).in_a, chain_joint->in_a);
 }
 
+// A knee: thigh a, hanging from a hip 400 mm above the knee, turns freely; shank b, 400 mm long
+// to its ankle, turns against it about one axis (flexion 0.1-1.3 rad) across both bones. Four
+// markers a segment, 20-80 % down its bone and 30-60 mm off it, as virtual-markers places them.
+// Returns the tracks, the knee's true place in each frame, the axis (world, each frame), and the
+// hip and ankle in the tracks' frames (as the skeleton's other joints would give them).
+struct MarkedHinge {
+  std::vector<topo::RigidTrack> tracks;
+  std::vector<Eigen::Vector3d> joint, axis;
+  topo::NeighbourJoints neighbours;
+};
+MarkedHinge MarkedKnee(std::uint64_t seed, double noise_mm, int frames = 300) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Eigen::Vector3d down(0, -1, 0), across(1, 0, 0);  // in both bodies' own frames
+  const auto place_markers = [&] {
+    std::vector<Eigen::Vector3d> markers;
+    for (int k = 0; k < 4; ++k) {
+      Eigen::Vector3d side(g(rng), 0.0, g(rng));
+      markers.push_back((0.2 + 0.6 * unit(rng)) * 400.0 * down + (30.0 + 30.0 * unit(rng)) * side.normalized());
+    }
+    return markers;
+  };
+  const std::vector<Eigen::Vector3d> thigh = place_markers(), shank = place_markers();  // from the hip, the knee
+  auto rotation = [](const Eigen::Vector3d& v) {
+    return v.norm() > 0 ? Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  };
+  MarkedHinge knee;
+  std::vector<topo::SegmentPoints3d> segments(2);
+  std::vector<Eigen::Isometry3d> hips, knees;
+  Eigen::Vector3d turn(0.2, 0.1, -0.1), place(0, 900, 0);
+  for (int t = 0; t < frames; ++t) {
+    turn += 0.05 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    place += 5.0 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    const double flexion = 0.7 + 0.6 * std::sin(0.07 * t + 0.3 * g(rng));
+    Eigen::Isometry3d hip = Eigen::Isometry3d::Identity();
+    hip.linear() = rotation(turn);
+    hip.translation() = place;
+    Eigen::Isometry3d shank_pose = hip;
+    shank_pose.translation() = hip * (400.0 * down);
+    shank_pose.linear() = hip.linear() * Eigen::AngleAxisd(flexion, across).toRotationMatrix();
+    hips.push_back(hip);
+    knees.push_back(shank_pose);
+    knee.joint.push_back(shank_pose.translation());
+    knee.axis.push_back(hip.linear() * across);
+    for (int s = 0; s < 2; ++s) {
+      std::vector<std::optional<Eigen::Vector3d>> seen;
+      for (const Eigen::Vector3d& m : s == 0 ? thigh : shank) {
+        seen.emplace_back((s == 0 ? hip : shank_pose) * m + noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+      }
+      segments[s].frames.push_back(seen);
+    }
+  }
+  for (const auto& segment : segments) knee.tracks.push_back(topo::FitRigidTrack(segment));
+  // The hip and the ankle in the tracks' frames, averaged over the fitted poses.
+  Eigen::Vector3d hip_in_a = Eigen::Vector3d::Zero(), ankle_in_b = Eigen::Vector3d::Zero();
+  for (int t = 0; t < frames; ++t) {
+    hip_in_a += knee.tracks[0].poses[t]->inverse() * hips[t].translation() / frames;
+    ankle_in_b += knee.tracks[1].poses[t]->inverse() * (knees[t] * (400.0 * down)) / frames;
+  }
+  knee.neighbours.in_a.push_back(hip_in_a);
+  knee.neighbours.in_b.push_back(ankle_in_b);
+  return knee;
+}
+
+// How far along the axis, rms over the frames, a centre (as placed by the thigh) is from the knee.
+double AlongAxisError(const MarkedHinge& knee, const topo::JointCentre& centre) {
+  double sum_sq = 0.0;
+  for (size_t t = 0; t < knee.joint.size(); ++t) {
+    const double along = (*knee.tracks[0].poses[t] * centre.in_a - knee.joint[t]).dot(knee.axis[t]);
+    sum_sq += along * along;
+  }
+  return std::sqrt(sum_sq / static_cast<double>(knee.joint.size()));
+}
+
+TEST(LocateHingeJoint, PutsAHingeLevelWithItsNeighbours) {
+  // Noise-free: least squares leaves the axis free and its ridge picks a point 10-30 mm along
+  // it; the neighbours put the knee where it is.
+  int exact = 0, level = 0;
+  double alone_sum = 0.0, level_sum = 0.0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const MarkedHinge clean = MarkedKnee(seed, 0.0);
+    const auto with = topo::LocateHingeJoint(clean.tracks[0], clean.tracks[1], clean.neighbours);
+    ASSERT_TRUE(with);
+    exact += AlongAxisError(clean, *with) < 0.01;
+    // At 1 mm, the noise alone puts the knee wherever along the axis.
+    const MarkedHinge knee = MarkedKnee(seed, 1.0);
+    const auto alone = topo::LocateJoint(knee.tracks[0], knee.tracks[1]);
+    const auto beside = topo::LocateHingeJoint(knee.tracks[0], knee.tracks[1], knee.neighbours);
+    ASSERT_TRUE(alone && beside);
+    alone_sum += AlongAxisError(knee, *alone);
+    level_sum += AlongAxisError(knee, *beside);
+    level += AlongAxisError(knee, *beside) < 5.0;
+  }
+  // Seeds 1-20: 20 exact, 19 within 5 mm, 2.3 mm on average against 33 alone; held out (21-80):
+  // 60, 59, 2.1 against 29.6.
+  EXPECT_EQ(exact, 20);
+  EXPECT_GE(level, 18);
+  EXPECT_LT(level_sum, 0.25 * alone_sum) << level_sum / 20 << " mm against " << alone_sum / 20;
+}
+
+TEST(LocateHingeJoint, LeavesAJointTheMotionPlacesAlone) {
+  // The trunk pair hardly turns: three weak directions, no axis to be level along; a random
+  // chain's joints turn every way.
+  topo::NeighbourJoints neighbours;
+  neighbours.in_a.emplace_back(0, -100, 0);
+  neighbours.in_b.emplace_back(0, 300, 0);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const MarkedPair pair = MarkedTrunkPair(seed, 1.0);
+    EXPECT_FALSE(topo::LocateHingeJoint(pair.tracks[0], pair.tracks[1], neighbours)) << seed;
+    const auto chain = topo_test::RigidChain(2, 200, seed, 0.01);
+    EXPECT_FALSE(topo::LocateHingeJoint(chain[0], chain[1], neighbours)) << seed;
+  }
+  // The hinge itself, with neighbours whose bones do not run square to its axis: one along it,
+  // or two that disagree on its level.
+  const MarkedHinge knee = MarkedKnee(1, 1.0);
+  ASSERT_TRUE(topo::LocateHingeJoint(knee.tracks[0], knee.tracks[1], knee.neighbours));
+  const Eigen::Isometry3d shank_at_start = knee.tracks[1].poses[0]->inverse();
+  topo::NeighbourJoints along;  // 250 mm along the axis from the knee
+  along.in_b.push_back(shank_at_start * (knee.joint[0] + 250.0 * knee.axis[0]));
+  EXPECT_FALSE(topo::LocateHingeJoint(knee.tracks[0], knee.tracks[1], along));
+  topo::NeighbourJoints askew = knee.neighbours;  // the ankle 120 mm along the axis: 17 degrees
+  askew.in_b[0] += shank_at_start.linear() * (120.0 * knee.axis[0]);
+  EXPECT_FALSE(topo::LocateHingeJoint(knee.tracks[0], knee.tracks[1], askew));
+}
+
 TEST(PoseCovariance, PredictsTheScatterOfFittedPoints) {
   // A point 150 mm from the markers: its fitted place scatters as AtPoint says, within 15 %.
   const MarkedPair pair = MarkedTrunkPair(3, 1.0, 2000);

@@ -77,9 +77,34 @@ struct JointRefineOptions {
 JointCentre RefineJointCentre(const RigidTrack& a, const RigidTrack& b, const JointCentre& initial,
                               const JointRefineOptions& options = {});
 
+// Where the motion leaves a joint free, what its neighbours say. A hinge turns about one axis,
+// and every point of that axis is as fixed in both segments as the joint: noise-free virtual
+// markers on the Bandai clips, whose knees and elbows are exact hinges, put them 10-30 mm along
+// it, where least squares' ridge happens to, and with noise where the noise does. A bone runs
+// from joint to joint across its hinge's axis, so along that axis a joint lies level with the
+// segments' other joints (points here, in a's or b's frame). Used where the direction the fit
+// determines least is curved no more than z_axis² times what the poses' noise alone would curve
+// it, and the next direction more than z_others² times. Chosen on virtual-marker sessions
+// (seeds 1-10, 1 mm, 4 markers): the hinges' axes curve 1.0-1.3 times the noise, a ball joint's
+// weakest direction 6 or more; pairs that hardly turn (chest-shoulder, neck, wrists) 0.4-3.3,
+// their next direction 1.5-9. z_axis 1.3-1.5 with z_others 5 placed the joints best; z_others 3
+// or 8 and z_axis 1.8 or 2 less well.
+struct NeighbourJoints {
+  std::vector<Eigen::Vector3d> in_a, in_b;
+  double z_axis = 1.5, z_others = 5.0;
+  bool empty() const { return in_a.empty() && in_b.empty(); }
+};
+
 // Where skeleton puts a joint: FitJointCentre, then RefineJointCentre.
 std::optional<JointCentre> LocateJoint(const RigidTrack& a, const RigidTrack& b,
                                        const JointFitOptions& fit = {}, const JointRefineOptions& refine = {});
+
+// Where skeleton puts a hinge: the point of the axis level with the neighbours, refined by
+// RefineJointCentre without leaving that level (rms: the residual there). nullopt where the
+// motion leaves no direction free as NeighbourJoints says, or the neighbours do not apply (their
+// bones run along the axis, or they disagree): LocateJoint's place stands there.
+std::optional<JointCentre> LocateHingeJoint(const RigidTrack& a, const RigidTrack& b, const NeighbourJoints& neighbours,
+                                            const JointFitOptions& fit = {}, const JointRefineOptions& refine = {});
 
 // How far every pair turns against each other: FitJointCentre's rotation_rms without the fit
 // (radians; 0 for pairs with fewer than min_frames common frames). What tells a static recording

@@ -28,8 +28,9 @@ struct RecoveredSkeleton {
 };
 
 // Requires edges that form a tree over the tracks, directed from `root`. Each joint is placed by
-// LocateJoint (least squares, then refined by the pose noise where the tracks carry it); where
-// it cannot be fitted, the child's origin is the joint. The tracks may hold several trials one
+// LocateJoint (least squares, then refined by the pose noise where the tracks carry it), a hinge
+// whose axis the motion leaves free by LocateHingeJoint, level with its neighbours as the first
+// placed them; where it cannot be fitted, the child's origin is the joint. The tracks may hold several trials one
 // after another (`trial_starts`: the frames where each after the first begins): each joint is
 // fitted over all of them, and a gap is filled from its own trial only.
 RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
