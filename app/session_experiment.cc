@@ -266,12 +266,25 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
     for (size_t i = 0; i < s.names.size(); ++i) {
       if (s.parent[i] >= 0 && IsHinge(s.names[i])) axis[i] = HingeAxis(s, i, trial.begin, trial.begin + trial.frames);
     }
+    // Where the skeleton has each true joint: at the segment's own joint, or, where the tree
+    // turned the edge round (the root a child of the clip's root), at its true parent's: the
+    // root itself has no joint, only its frame's origin.
+    std::vector<size_t> placed_at(s.names.size());
+    for (size_t i = 0; i < s.names.size(); ++i) {
+      placed_at[i] = i;
+      const auto truth = sets[k].true_joints.find(s.names[i]);
+      if (truth == sets[k].true_joints.end()) continue;
+      const auto parent = std::find(s.names.begin(), s.names.end(), truth->second.parent);
+      if (parent == s.names.end()) continue;
+      const auto j = static_cast<size_t>(parent - s.names.begin());
+      if (s.parent[j] == static_cast<int>(i)) placed_at[i] = j;
+    }
     for (size_t t = 0; t < trial.frames; ++t) {
       const std::vector<Eigen::Vector3d> chain = topo::JointPositions(s, trial.begin + t);
       for (size_t i = 0; i < s.names.size(); ++i) {
         const auto truth = sets[k].true_joints.find(s.names[i]);
         if (truth == sets[k].true_joints.end()) continue;
-        const Eigen::Vector3d error = chain[i] - truth->second.place[t];
+        const Eigen::Vector3d error = chain[placed_at[i]] - truth->second.place[t];
         sum_sq[i] += error.squaredNorm();
         const double along = (s.poses[i][trial.begin + t].linear().transpose() * error).dot(axis[i]);
         axial_sq[i] += along * along;

@@ -334,6 +334,30 @@ TEST(SessionSolve, MotionFittedToAllMarkersBeatsTheChainedFits) {
   EXPECT_EQ(closer_joints, 4);
 }
 
+// The scores compare each true joint with the skeleton's: a skeleton rooted elsewhere than the
+// clip has the same joints, one edge turned round. Rooted at the thorax, the pelvis-thorax joint
+// is the pelvis's joint with its parent, not the root's origin (its markers' middle, 50 mm and
+// more off on the Bandai sessions until 2026-12-21).
+TEST(SessionScore, ARootThatIsNotTheClipsScoresTheSameJoints) {
+  const SyntheticSession session = MakeSyntheticSession(1);
+  std::vector<VirtualMarkerSet> sets;
+  std::vector<std::string> names;
+  for (const auto& t : session.trials) {
+    sets.push_back(t.markers);
+    names.push_back(t.name);
+  }
+  pipeline::SkeletonSolveOptions at_thorax = TreeOnly();
+  at_thorax.root = "Thorax";
+  const auto pelvis_rooted = ScoreSession(sets, names, TreeOnly(), false).joint_error_mm;
+  const auto thorax_rooted = ScoreSession(sets, names, at_thorax, false).joint_error_mm;
+  ASSERT_TRUE(pelvis_rooted.count("Thorax") && thorax_rooted.count("Thorax"));
+  ASSERT_EQ(pelvis_rooted.at("Thorax").size(), thorax_rooted.at("Thorax").size());
+  for (size_t k = 0; k < pelvis_rooted.at("Thorax").size(); ++k) {
+    EXPECT_LT(thorax_rooted.at("Thorax")[k], 5.0) << names[k];
+    EXPECT_NEAR(thorax_rooted.at("Thorax")[k], pelvis_rooted.at("Thorax")[k], 1.0) << names[k];
+  }
+}
+
 }  // namespace
 }  // namespace app
 
