@@ -111,7 +111,6 @@ Vector6d SolveJointNormal(double total, const Eigen::Matrix3d& s, const Eigen::V
   return normal.ldlt().solve(rhs);
 }
 
-
 std::optional<RobustJointFit> FitRobustly(const RigidTrack& a, const RigidTrack& b, const JointFitOptions& options) {
   RobustJointFit fit;
   fit.frames = CommonFrames(a, b);
@@ -249,8 +248,8 @@ JointCentre RefineHolding(const RigidTrack& a, const RigidTrack& b, const JointC
   // Gauss-Newton steps on the full gradient, each halved until f falls: the stationary point of
   // f itself (a general solver's; it was Ceres with automatic derivatives, a fifth of skeleton's
   // time, issue #14), reached without differentiating the Gauss-Newton matrix.
-  // Held: the steps span the other five directions (basis: the last five eigenvectors of
-  // held heldᵀ, whose first is `held` itself), Newton's within them.
+  // Held: the steps span the other five directions (basis: the eigenvectors of -held heldᵀ
+  // after its first, which is `held` itself, eigenvalue -1), Newton's within them.
   Eigen::Matrix<double, 6, 5> free_basis;
   if (held) free_basis = Eigen::SelfAdjointEigenSolver<Matrix6d>(-*held * held->transpose()).eigenvectors().rightCols<5>();
   Eigen::Matrix<double, 6, 1> centre = start, gradient;
@@ -330,7 +329,7 @@ std::optional<JointCentre> LocateHingeJoint(const RigidTrack& a, const RigidTrac
   if (!free_axis) return std::nullopt;
   // Along k, level with the neighbours: x + m k, m the least squares of
   // sum_p (k_P . (x_P + m k_P) - k_P . p)² / |k_P|² over each point p in segment P's frame
-  // whose bone runs across the axis (within 60 degrees of square to it). A forearm that turns
+  // whose bone runs across the axis (at least 60 degrees from it). A forearm that turns
   // about its own length has its wrist along that axis, not level with the elbow. Where two
   // neighbours disagree on the level by more than a quarter of the shorter bone (15 degrees
   // off square; 01_01.c3d's right elbow: +68 and -70 mm, where virtual markers' agree within
@@ -338,6 +337,7 @@ std::optional<JointCentre> LocateHingeJoint(const RigidTrack& a, const RigidTrac
   double num = 0.0, den = 0.0, lowest = INFINITY, highest = -INFINITY, shortest = INFINITY;
   const auto level = [&](int part, const std::vector<Eigen::Vector3d>& points) {
     const Eigen::Vector3d kp = k.segment<3>(part);
+    if (!(kp.norm() > 1e-6)) return;  // the direction hardly moves this segment's centre
     for (const Eigen::Vector3d& p : points) {
       const Eigen::Vector3d bone = p - fit->x.segment<3>(part);
       if (std::abs(kp.dot(bone)) > 0.5 * kp.norm() * bone.norm()) continue;
