@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
 #include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
+#include "libtopo/recovered_skeleton.h"
 #include "libtopo/rigid_groups.h"
 #include "pipeline/rigid_bodies.h"
 
@@ -156,15 +158,24 @@ mocap::Skeleton HoldJoints(const mocap::Skeleton& clip, const std::vector<std::s
 
 std::map<std::string, double> JointCentreErrors(const VirtualMarkerSet& set,
                                                 const std::vector<topo::RigidTrack>& tracks) {
-  std::map<std::string, const topo::RigidTrack*> by_name;
-  for (const auto& t : tracks) by_name[t.name] = &t;
-  std::map<std::string, double> errors;
+  std::map<std::string, int> index_of;
+  for (size_t i = 0; i < tracks.size(); ++i) index_of[tracks[i].name] = static_cast<int>(i);
+  // The true tree's joints, placed as topo::BuildSkeleton places a tree's.
+  std::vector<topo::DirectedEdge> edges;
+  std::vector<std::string> children;
   for (const auto& [child, joint] : set.true_joints) {
-    if (!by_name.count(child) || !by_name.count(joint.parent)) continue;
-    const topo::RigidTrack& a = *by_name[joint.parent];
-    const topo::RigidTrack& b = *by_name[child];
-    const auto centre = topo::LocateJoint(a, b);
+    if (!index_of.count(child) || !index_of.count(joint.parent)) continue;
+    edges.push_back({index_of[joint.parent], index_of[child]});
+    children.push_back(child);
+  }
+  const std::vector<std::optional<topo::JointCentre>> centres = topo::LocateJoints(tracks, edges);
+  std::map<std::string, double> errors;
+  for (size_t e = 0; e < edges.size(); ++e) {
+    const std::optional<topo::JointCentre>& centre = centres[e];
     if (!centre) continue;
+    const topo::RigidTrack& a = tracks[edges[e].parent];
+    const topo::RigidTrack& b = tracks[edges[e].child];
+    const VirtualMarkerSet::Joint& joint = set.true_joints.at(children[e]);
     const std::vector<Eigen::Vector3d>& truth = joint.place;
     double sum_sq = 0.0;
     size_t frames = 0;
@@ -174,7 +185,7 @@ std::map<std::string, double> JointCentreErrors(const VirtualMarkerSet& set,
       sum_sq += (fitted - truth[t]).squaredNorm();
       ++frames;
     }
-    if (frames > 0) errors[child] = std::sqrt(sum_sq / static_cast<double>(frames));
+    if (frames > 0) errors[children[e]] = std::sqrt(sum_sq / static_cast<double>(frames));
   }
   return errors;
 }

@@ -65,8 +65,8 @@ std::vector<VirtualMarkerSet> MakeVirtualSession(const std::vector<mocap::Skelet
 // a standing variant of a clip holds the hips and legs, an arms-hanging one the arms.
 mocap::Skeleton HoldJoints(const mocap::Skeleton& clip, const std::vector<std::string>& joints);
 
-// How far the joint centres fitted from the markers (LocateJoint on the segments' rigid tracks,
-// as skeleton places them) are from the true joints: for each true edge, by its child segment's
+// How far the joint centres fitted from the markers (topo::LocateJoints over the true tree, as
+// skeleton places a tree's) are from the true joints: for each true edge, by its child segment's
 // name, the rms over the frames both segments were posed of the distance between the fitted
 // centre (the mean of its places in the two segments) and the true joint, mm.
 std::map<std::string, double> JointCentreErrors(const VirtualMarkerSet& set,

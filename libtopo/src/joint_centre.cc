@@ -330,11 +330,15 @@ std::optional<JointCentre> LocateHingeJoint(const RigidTrack& a, const RigidTrac
   // Along k, level with the neighbours: x + m k, m the least squares of
   // sum_p (k_P . (x_P + m k_P) - k_P . p)² / |k_P|² over each point p in segment P's frame
   // whose bone runs across the axis (at least 60 degrees from it). A forearm that turns
-  // about its own length has its wrist along that axis, not level with the elbow. Where two
-  // neighbours disagree on the level by more than a quarter of the shorter bone (15 degrees
-  // off square; 01_01.c3d's right elbow: +68 and -70 mm, where virtual markers' agree within
-  // 25 mm), the bones do not run square to this axis, and the motion's place stands.
+  // about its own length has its wrist along that axis, not level with the elbow. It takes two
+  // neighbours that agree on the level within a quarter of the shorter bone (15 degrees off
+  // square): one alone cannot tell a bone askew of the axis (walk 002's right shoulder, 31
+  // frames swinging one way: its one neighbour, the elbow, 14 degrees off square, put it 79 mm
+  // along; on 20 placements, 8.6 / 45.8 mm against 7.8 / 39.5 with two asked), and two that
+  // disagree say the bones do not run square to this axis (01_01.c3d's right elbow: +68 and
+  // -70 mm, where virtual markers' agree within 25 mm). Otherwise the motion's place stands.
   double num = 0.0, den = 0.0, lowest = INFINITY, highest = -INFINITY, shortest = INFINITY;
+  int used = 0;
   const auto level = [&](int part, const std::vector<Eigen::Vector3d>& points) {
     const Eigen::Vector3d kp = k.segment<3>(part);
     if (!(kp.norm() > 1e-6)) return;  // the direction hardly moves this segment's centre
@@ -347,11 +351,12 @@ std::optional<JointCentre> LocateHingeJoint(const RigidTrack& a, const RigidTrac
       lowest = std::min(lowest, shift);
       highest = std::max(highest, shift);
       shortest = std::min(shortest, bone.norm());
+      ++used;
     }
   };
   level(0, neighbours.in_a);
   level(3, neighbours.in_b);
-  if (!(den > 1e-12) || highest - lowest > 0.25 * shortest) return std::nullopt;
+  if (used < 2 || highest - lowest > 0.25 * shortest) return std::nullopt;
   const JointCentre joint = CentreOf(*fit, fit->x + (num / den) * k);
   // The refinement keeps that place: the whitened sum alone drifts along a free axis, since the
   // poses' noise grows away from the markers and nothing in the motion holds the centre there.

@@ -39,6 +39,44 @@ std::vector<Eigen::Isometry3d> FilledPoses(const RigidTrack& track, const std::v
 
 }  // namespace
 
+std::vector<std::optional<JointCentre>> LocateJoints(const std::vector<RigidTrack>& tracks,
+                                                     const std::vector<DirectedEdge>& edges,
+                                                     const JointFitOptions& options) {
+  // Each on its own first, in parallel; then the hinges whose axis the motion leaves free, level
+  // with their neighbours as the first pass placed them. A neighbour that is itself such a hinge
+  // was placed along its own axis by the noise, and two hinges on parallel axes (a shoulder
+  // swinging one way in a short walk, and its elbow) would each take the other's error: each
+  // hinge is placed again from the other joints alone.
+  std::vector<std::optional<JointCentre>> alone(edges.size());
+#pragma omp parallel for schedule(dynamic)
+  for (size_t i = 0; i < edges.size(); ++i) {
+    alone[i] = LocateJoint(tracks[edges[i].parent], tracks[edges[i].child], options);
+  }
+  // Those of `tried` with the neighbours not `excluded`.
+  const auto place_hinges = [&](const std::vector<bool>& tried, const std::vector<bool>& excluded) {
+    std::vector<std::optional<JointCentre>> hinges(edges.size());
+#pragma omp parallel for schedule(dynamic)
+    for (size_t i = 0; i < edges.size(); ++i) {
+      if (!alone[i] || !tried[i]) continue;
+      NeighbourJoints neighbours;
+      for (size_t j = 0; j < edges.size(); ++j) {
+        if (!alone[j] || excluded[j]) continue;
+        if (edges[j].child == edges[i].parent) neighbours.in_a.push_back(alone[j]->in_b);
+        if (edges[j].parent == edges[i].child) neighbours.in_b.push_back(alone[j]->in_a);
+      }
+      hinges[i] = LocateHingeJoint(tracks[edges[i].parent], tracks[edges[i].child], neighbours, options);
+    }
+    return hinges;
+  };
+  std::vector<bool> free_hinge(edges.size(), false);
+  const std::vector<std::optional<JointCentre>> first = place_hinges(std::vector<bool>(edges.size(), true), free_hinge);
+  for (size_t i = 0; i < edges.size(); ++i) free_hinge[i] = first[i].has_value();
+  const std::vector<std::optional<JointCentre>> hinges = place_hinges(free_hinge, free_hinge);
+  std::vector<std::optional<JointCentre>> joints(edges.size());
+  for (size_t i = 0; i < edges.size(); ++i) joints[i] = free_hinge[i] && hinges[i] ? hinges[i] : alone[i];
+  return joints;
+}
+
 RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
                                 const std::vector<DirectedEdge>& edges, int root,
                                 const JointFitOptions& options, const std::vector<size_t>& trial_starts) {
@@ -56,26 +94,7 @@ RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
     s.poses.push_back(FilledPoses(tracks[track], trial_starts, filled));
     s.filled_frames.push_back(filled);
   };
-  // The joints first, each on its own, in parallel; then again, each with its neighbours as the
-  // first pass placed them (NeighbourJoints: where the motion leaves a joint free along a hinge's
-  // axis, level with the parent's joint above and the child's below).
-  std::vector<std::optional<JointCentre>> alone(edges.size()), joints(edges.size());
-#pragma omp parallel for schedule(dynamic)
-  for (size_t i = 0; i < edges.size(); ++i) {
-    alone[i] = LocateJoint(tracks[edges[i].parent], tracks[edges[i].child], options);
-  }
-#pragma omp parallel for schedule(dynamic)
-  for (size_t i = 0; i < edges.size(); ++i) {
-    NeighbourJoints neighbours;
-    for (size_t j = 0; j < edges.size(); ++j) {
-      if (!alone[j]) continue;
-      if (edges[j].child == edges[i].parent) neighbours.in_a.push_back(alone[j]->in_b);
-      if (edges[j].parent == edges[i].child) neighbours.in_b.push_back(alone[j]->in_a);
-    }
-    const auto hinge = alone[i] ? LocateHingeJoint(tracks[edges[i].parent], tracks[edges[i].child], neighbours, options)
-                                : std::nullopt;
-    joints[i] = hinge ? hinge : alone[i];
-  }
+  const std::vector<std::optional<JointCentre>> joints = LocateJoints(tracks, edges, options);
   add(root, -1);
   for (size_t i = 0; i < edges.size(); ++i) {  // breadth first: the parent is already in
     const DirectedEdge& e = edges[i];

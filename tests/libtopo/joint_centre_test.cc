@@ -292,14 +292,20 @@ TEST(LocateHingeJoint, LeavesAJointTheMotionPlacesAlone) {
     const auto chain = topo_test::RigidChain(2, 200, seed, 0.01);
     EXPECT_FALSE(topo::LocateHingeJoint(chain[0], chain[1], neighbours)) << seed;
   }
-  // The hinge itself, with neighbours whose bones do not run square to its axis: one along it,
-  // or two that disagree on its level.
+  // The hinge itself: a neighbour along its axis is not used; one alone, or two that disagree
+  // on its level (a bone askew of the axis), leave it.
   const MarkedHinge knee = MarkedKnee(1, 1.0);
-  ASSERT_TRUE(topo::LocateHingeJoint(knee.tracks[0], knee.tracks[1], knee.neighbours));
+  const auto level = topo::LocateHingeJoint(knee.tracks[0], knee.tracks[1], knee.neighbours);
+  ASSERT_TRUE(level);
   const Eigen::Isometry3d shank_at_start = knee.tracks[1].poses[0]->inverse();
-  topo::NeighbourJoints along;  // 250 mm along the axis from the knee
+  topo::NeighbourJoints along = knee.neighbours;  // and a point 250 mm along the axis from the knee
   along.in_b.push_back(shank_at_start * (knee.joint[0] + 250.0 * knee.axis[0]));
-  EXPECT_FALSE(topo::LocateHingeJoint(knee.tracks[0], knee.tracks[1], along));
+  const auto beside_along = topo::LocateHingeJoint(knee.tracks[0], knee.tracks[1], along);
+  ASSERT_TRUE(beside_along);
+  EXPECT_EQ(beside_along->in_a, level->in_a);
+  topo::NeighbourJoints one = knee.neighbours;
+  one.in_b.clear();
+  EXPECT_FALSE(topo::LocateHingeJoint(knee.tracks[0], knee.tracks[1], one));
   topo::NeighbourJoints askew = knee.neighbours;  // the ankle 120 mm along the axis: 17 degrees
   askew.in_b[0] += shank_at_start.linear() * (120.0 * knee.axis[0]);
   EXPECT_FALSE(topo::LocateHingeJoint(knee.tracks[0], knee.tracks[1], askew));

@@ -2,6 +2,7 @@
 // construction, and per-segment orientations over the recording.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,10 +28,16 @@ struct RecoveredSkeleton {
   std::vector<size_t> filled_frames;        // per segment, how many were held
 };
 
+// Each edge's joint (nullopt where it cannot be fitted): LocateJoint (least squares, then refined
+// by the pose noise where the tracks carry it), and a hinge whose axis the motion leaves free by
+// LocateHingeJoint, level with its neighbouring joints in the tree as LocateJoint placed them
+// (those that are not such hinges themselves).
+std::vector<std::optional<JointCentre>> LocateJoints(const std::vector<RigidTrack>& tracks,
+                                                     const std::vector<DirectedEdge>& edges,
+                                                     const JointFitOptions& options = {});
+
 // Requires edges that form a tree over the tracks, directed from `root`. Each joint is placed by
-// LocateJoint (least squares, then refined by the pose noise where the tracks carry it), a hinge
-// whose axis the motion leaves free by LocateHingeJoint, level with its neighbours as the first
-// placed them; where it cannot be fitted, the child's origin is the joint. The tracks may hold several trials one
+// LocateJoints; where it cannot be fitted, the child's origin is the joint. The tracks may hold several trials one
 // after another (`trial_starts`: the frames where each after the first begins): each joint is
 // fitted over all of them, and a gap is filled from its own trial only.
 RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
