@@ -101,8 +101,9 @@ std::optional<JointCentre> LocateJoint(const RigidTrack& a, const RigidTrack& b,
 
 // Where skeleton puts a hinge: the point of the axis level with the neighbours, refined by
 // RefineJointCentre without leaving that level (rms: the residual there). nullopt where the
-// motion leaves no direction free as NeighbourJoints says, or the neighbours do not apply (their
-// bones run along the axis, or they disagree): LocateJoint's place stands there.
+// motion leaves no direction free as NeighbourJoints says, or the neighbours do not apply (fewer
+// than two whose bones run across the axis, or they disagree on the level): LocateJoint's place
+// stands there.
 std::optional<JointCentre> LocateHingeJoint(const RigidTrack& a, const RigidTrack& b, const NeighbourJoints& neighbours,
                                             const JointFitOptions& fit = {}, const JointRefineOptions& refine = {});
 
