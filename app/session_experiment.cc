@@ -107,7 +107,7 @@ TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedE
     const std::set<std::string> pair{body_of(a), body_of(b)};
     if (pair.size() < 2) {
       score.evidence.push_back({false, solution.turning[e] / solution.noise_turning[e], 0.0, solution.undetermined[e],
-                                solution.rigid[e], true});
+                                solution.rigid[e], true, NAN, a + "-" + b});
       continue;
     }
     const bool right = folded.count(pair) && found.insert(pair).second;
@@ -119,7 +119,8 @@ TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedE
     const auto own = true_turning.find({a, b});
     score.evidence.push_back({right, solution.turning[e] / solution.noise_turning[e], share, solution.undetermined[e],
                               solution.rigid[e], false,
-                              right && own != true_turning.end() ? own->second / solution.noise_turning[e] : NAN});
+                              right && own != true_turning.end() ? own->second / solution.noise_turning[e] : NAN,
+                              a + "-" + b});
   }
   score.right = found.size();
   for (const auto& pair : folded) {

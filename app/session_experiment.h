@@ -42,6 +42,7 @@ struct TreeScore {
     bool undetermined, rigid;
     bool inside = false;  // inside a body of locked joints: neither right nor wrong, not counted
     double true_turning_over_noise = NAN;  // a right edge's own turning in the clip, over the noise's
+    std::string edge;  // parent-child
   };
   std::vector<Evidence> evidence;
   bool Exact() const { return right == total && took.empty(); }

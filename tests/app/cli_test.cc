@@ -523,7 +523,7 @@ TEST(Demo, TheReadmesMainJobRunsAndScoresItsTrees) {
   EXPECT_TRUE(std::filesystem::is_regular_file(dir.path() / "data" / "archive-out" / "summary.json"));
 }
 
-TEST(CliVirtualMarkers, ASessionsEdgeEvidenceNamesItsTrial) {
+TEST(CliVirtualMarkers, ASessionsEdgeEvidenceNamesItsTrialAndEdge) {
   testing_files::ScratchDir dir;
   ASSERT_EQ(Cli("-q synth session --seed 2 --frames 150 -o " + dir.File("s")).exit_code, 0);
   const std::string report = dir.File("vm.json");
@@ -535,10 +535,18 @@ TEST(CliVirtualMarkers, ASessionsEdgeEvidenceNamesItsTrial) {
   ASSERT_EQ(json["per_seed"].size(), 2u);
   for (const auto& seed : json["per_seed"]) {
     std::set<int> trials;
+    std::set<std::string> session_names;
     size_t session_edges = 0;
     for (const auto& e : seed["edge_evidence"]) {
-      ASSERT_EQ(e.size(), 9u) << e;
+      ASSERT_EQ(e.size(), 10u) << e;
       const int trial = e[8].get<int>();
+      const std::string edge = e[9].get<std::string>();
+      const size_t dash = edge.find('-');
+      ASSERT_NE(dash, std::string::npos) << e;
+      EXPECT_NE(edge.substr(0, dash), edge.substr(dash + 1)) << e;
+      if (trial < 0) {
+        EXPECT_TRUE(session_names.insert(edge).second) << "listed twice: " << e;
+      }
       EXPECT_EQ(e[0].get<bool>(), trial >= 0) << e;
       EXPECT_LT(trial, 2) << e;
       if (trial >= 0) trials.insert(trial);
