@@ -120,7 +120,7 @@ TreeScore ScoreSolution(const pipeline::SkeletonSolution& solution, const NamedE
     score.evidence.push_back({right, solution.turning[e] / solution.noise_turning[e], share, solution.undetermined[e],
                               solution.rigid[e], false,
                               right && own != true_turning.end() ? own->second / solution.noise_turning[e] : NAN,
-                              a + "-" + b});
+                              a + "-" + b, solution.alternatives[e].size()});
   }
   score.right = found.size();
   for (const auto& pair : folded) {

@@ -43,6 +43,7 @@ struct TreeScore {
     bool inside = false;  // inside a body of locked joints: neither right nor wrong, not counted
     double true_turning_over_noise = NAN;  // a right edge's own turning in the clip, over the noise's
     std::string edge;  // parent-child
+    size_t alternatives = 0;  // listed, the bootstrap's and those through a still neighbour
   };
   std::vector<Evidence> evidence;
   bool Exact() const { return right == total && took.empty(); }

@@ -98,7 +98,7 @@ void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
     if (solution.alternatives[e].empty()) continue;
     spdlog::warn("edge {} -> {} is not decided by the data: these could replace it: {}",
                  topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child],
-                 AlternativesText(topology, solution.alternatives[e]));
+                 AlternativesText(topology, e, solution.alternatives[e]));
   }
 }
 

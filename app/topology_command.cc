@@ -71,7 +71,7 @@ std::vector<bool> AddAlternatives(const topo::Topology& topology, const std::vec
     flagged[e] = true;
     spdlog::warn("edge {} -> {} is not decided by the data: these could replace it: {}",
                  topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child],
-                 AlternativesText(topology, alternatives[e]));
+                 AlternativesText(topology, e, alternatives[e]));
   }
   return flagged;
 }

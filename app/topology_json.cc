@@ -42,18 +42,31 @@ nlohmann::json AlternativesJson(const topo::Topology& topology, size_t e,
     list.push_back({{"parent", topology.segments[parent]}, {"child", topology.segments[child]},
                     {"weight", alt.weight}, {"share", alt.share}});
     if (alt.exact_joint) list.back()["exact_joint"] = true;
+    if (alt.still_with >= 0) list.back()["still_with"] = topology.segments[static_cast<size_t>(alt.still_with)];
   }
   return list;
 }
 
-std::string AlternativesText(const topo::Topology& topology, const std::vector<topo::EdgeAlternative>& alternatives) {
+std::string AlternativesText(const topo::Topology& topology, size_t e,
+                             const std::vector<topo::EdgeAlternative>& alternatives) {
   std::string names;
   for (const auto& alt : alternatives) {
-    names += (names.empty() ? "" : ", ") + topology.segments[alt.a] + "-" + topology.segments[alt.b] + " (" +
-             (alt.exact_joint ? "an exact joint as well"
-                              : "weighs as much in " + std::to_string(static_cast<int>(std::lround(100 * alt.share))) +
-                                    " % of resampled frames") +
-             ")";
+    std::vector<std::string> why;
+    if (alt.exact_joint) why.push_back("an exact joint as well");
+    if (alt.share > 0.0) {
+      why.push_back("weighs as much in " + std::to_string(static_cast<int>(std::lround(100 * alt.share))) +
+                    " % of resampled frames");
+    }
+    if (alt.still_with >= 0) {
+      // The tree edge's end that the replacement does not keep: one body with still_with.
+      const int far = alt.a == alt.still_with ? alt.b : alt.a;
+      const int own = topology.edges[e].parent == far ? topology.edges[e].child : topology.edges[e].parent;
+      why.push_back(topology.segments[static_cast<size_t>(alt.still_with)] + " moves as one with " +
+                    topology.segments[static_cast<size_t>(own)] + " within the noise");
+    }
+    std::string reasons;
+    for (const std::string& w : why) reasons += (reasons.empty() ? "" : "; ") + w;
+    names += (names.empty() ? "" : ", ") + topology.segments[alt.a] + "-" + topology.segments[alt.b] + " (" + reasons + ")";
   }
   return names;
 }

@@ -21,9 +21,11 @@ nlohmann::json TopologyToJson(const topo::Topology& topology);
 nlohmann::json AlternativesJson(const topo::Topology& topology, size_t e,
                                 const std::vector<topo::EdgeAlternative>& alternatives);
 
-// The alternatives for messages: "a-b (weighs as much in 35 % of resampled frames), c-d (an
-// exact joint as well)", each with its share of the replicas or why it is listed.
-std::string AlternativesText(const topo::Topology& topology, const std::vector<topo::EdgeAlternative>& alternatives);
+// The alternatives of tree edge `e` for messages: "a-b (weighs as much in 35 % of resampled
+// frames), c-d (an exact joint as well), a-e (a moves as one with b within the noise)", each
+// with its share of the replicas or why it is listed.
+std::string AlternativesText(const topo::Topology& topology, size_t e,
+                             const std::vector<topo::EdgeAlternative>& alternatives);
 
 // `{"edges": [{"parent": a, "child": b}, ...]}`, as written for truth files.
 nlohmann::json EdgesToJson(const std::vector<NamedEdge>& edges);

@@ -219,7 +219,7 @@ int RunVirtualSession(const VirtualArgs& args) {
       for (const auto& e : t.evidence) {
         evidence.push_back({trial >= 0, e.right, e.turning_over_noise, e.best_share, e.undetermined, e.rigid, e.inside,
                             std::isnan(e.true_turning_over_noise) ? nlohmann::json() : nlohmann::json(e.true_turning_over_noise),
-                            trial, e.edge});
+                            trial, e.edge, e.alternatives});
       }
     };
     add_evidence(score.session, -1);
@@ -248,7 +248,8 @@ int RunVirtualSession(const VirtualArgs& args) {
                         // [alone, right, turning / noise, best alternative's share, undetermined, rigid,
                         // inside a body of locked joints, a right edge's true turning / noise, the
                         // trial's index in "trials" or -1 for the session's tree, the edge as
-                        // parent-child] a tree edge; a trial's, its locked joints folded
+                        // parent-child, how many alternatives it lists] a tree edge; a trial's,
+                        // its locked joints folded
                         {"edge_evidence", evidence}});
   }
   std::vector<double> all_errors;

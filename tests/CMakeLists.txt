@@ -16,6 +16,7 @@ endfunction()
 mocaptopo_test(libtopo_tests
   libtopo/spm_test.cc
   libtopo/known_motion_test.cc
+  libtopo/edge_alternatives_test.cc
   libtopo/scaled_twist_test.cc
   libtopo/relative_motion_test.cc
   libtopo/motion_entropy_test.cc

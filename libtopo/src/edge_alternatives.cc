@@ -127,4 +127,32 @@ void AddExactJointAlternatives(const Eigen::MatrixXd& weights, const std::vector
   }
 }
 
+void AddStillNeighbourAlternatives(const Eigen::MatrixXd& weights, const std::vector<UndirectedEdge>& tree,
+                                   const std::vector<bool>& still, double max_gap,
+                                   std::vector<std::vector<EdgeAlternative>>& alternatives) {
+  alternatives.resize(tree.size());
+  for (size_t e = 0; e < tree.size(); ++e) {
+    for (size_t o = 0; o < tree.size(); ++o) {
+      if (o == e || !still[o]) continue;
+      // The still edge's end shared with e, and its other end: one body with the shared end. The
+      // partner lies on the shared end's side of e's cut, so (partner, e's far end) crosses it.
+      const auto [p, q] = tree[o];
+      const auto [b, c] = tree[e];
+      const int shared = (p == b || q == b) ? b : (p == c || q == c) ? c : -1;
+      if (shared < 0) continue;
+      const int partner = p == shared ? q : p, far = shared == b ? c : b;
+      const double weight = weights(partner, far);
+      if (!(weights(b, c) - weight <= max_gap)) continue;  // also where the pair has no weight
+      const auto listed = std::find_if(alternatives[e].begin(), alternatives[e].end(), [&](const EdgeAlternative& x) {
+        return std::minmax(x.a, x.b) == std::minmax(partner, far);
+      });
+      if (listed != alternatives[e].end()) {
+        listed->still_with = partner;
+      } else {
+        alternatives[e].push_back({partner, far, weight, 0.0, false, partner});
+      }
+    }
+  }
+}
+
 }  // namespace topo

@@ -219,6 +219,7 @@ std::string SkeletonSolveOptions::Validate() const {
   if (threads < 0) return "threads must be 0 or more";
   if (!(alternative_share > 0.0 && alternative_share <= 1.0)) return "alternative_share must be in (0, 1]";
   if (!(undetermined_sigmas >= 0.0)) return "undetermined_sigmas must be 0 or more";
+  if (!(still_neighbour_gap >= 0.0)) return "still_neighbour_gap must be 0 or more";
   if (bootstrap.replicas < 0 || bootstrap.block < 1) return "bootstrap needs replicas >= 0 and blocks of a frame or more";
   return {};
 }
@@ -483,7 +484,7 @@ Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, co
 
 // What the data cannot decide about each tree edge: how far its pair turns against how far noise
 // alone would turn it, whether it joins one rigid group, and with the joint weights, its
-// bootstrap alternatives.
+// bootstrap alternatives and those through a still neighbour.
 void FlagEdges(const std::vector<topo::UndirectedEdge>& tree, const std::vector<size_t>& starts,
                const topo::RelativeStillness& stillness, const SkeletonSolveOptions& options,
                SkeletonSolution& solution) {
@@ -502,6 +503,12 @@ void FlagEdges(const std::vector<topo::UndirectedEdge>& tree, const std::vector<
     solution.alternatives = topo::EdgeAlternatives(
         solution.topology.mi, tree, topo::BootstrapJointWeights(solution.tracks, options.joint_fit, starts, options.bootstrap),
         options.alternative_share);
+  }
+  if (solution.weights == EdgeWeights::kJoint && options.model != PoseModel::kSpm && options.still_neighbour_gap > 0.0) {
+    std::vector<bool> still(tree.size());
+    for (size_t e = 0; e < tree.size(); ++e) still[e] = solution.undetermined[e] || solution.rigid[e];
+    topo::AddStillNeighbourAlternatives(solution.topology.mi, tree, still, options.still_neighbour_gap,
+                                        solution.alternatives);
   }
 }
 

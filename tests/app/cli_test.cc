@@ -538,7 +538,11 @@ TEST(CliVirtualMarkers, ASessionsEdgeEvidenceNamesItsTrialAndEdge) {
     std::set<std::string> session_names;
     size_t session_edges = 0;
     for (const auto& e : seed["edge_evidence"]) {
-      ASSERT_EQ(e.size(), 10u) << e;
+      ASSERT_EQ(e.size(), 11u) << e;
+      // A best share means a listed alternative.
+      if (e[3].get<double>() > 0.0) {
+        EXPECT_GE(e[10].get<int>(), 1) << e;
+      }
       const int trial = e[8].get<int>();
       const std::string edge = e[9].get<std::string>();
       const size_t dash = edge.find('-');

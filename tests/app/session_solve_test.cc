@@ -393,6 +393,50 @@ TEST(TreeEvidence, StillFeetAreNeverJoinedWithoutAFlag) {
   EXPECT_EQ(silent, 0u) << unflagged;
 }
 
+// Beside a pair still within the noise, the data cannot say which of the two a third segment
+// joins: in a standing trial the thorax's edge to the still pelvis may as well be to a still
+// thigh. Such an edge lists the other member (`still_with`), a replacement of it through an
+// undetermined or rigid tree edge, weighing within the gap of the edge (7 of the 10 standing
+// trials of seeds 1-5 list one for the thorax).
+TEST(TreeEvidence, AnEdgeBesideAStillPairListsTheOtherMember) {
+  const double gap = pipeline::SkeletonSolveOptions{}.still_neighbour_gap;
+  int trials = 0, thorax_listed = 0, listed = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const SyntheticSession session = MakeSyntheticSession(seed);
+    for (const auto& trial : Trials(session)) {
+      if (trial.name != "reach" && trial.name != "wave") continue;
+      ++trials;
+      const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton({trial}, session.map, TreeOnly());
+      const topo::Topology& t = solution.topology;
+      const auto tree_edge = [&](int a, int b) {
+        for (size_t o = 0; o < t.edges.size(); ++o) {
+          if (std::minmax(t.edges[o].parent, t.edges[o].child) == std::minmax(a, b)) return static_cast<int>(o);
+        }
+        return -1;
+      };
+      bool thorax = false;
+      for (size_t e = 0; e < t.edges.size(); ++e) {
+        for (const topo::EdgeAlternative& alt : solution.alternatives[e]) {
+          if (alt.still_with < 0) continue;
+          ++listed;
+          ASSERT_TRUE(alt.a == alt.still_with || alt.b == alt.still_with);
+          const int far = alt.a == alt.still_with ? alt.b : alt.a;
+          ASSERT_TRUE(far == t.edges[e].parent || far == t.edges[e].child);
+          const int own = far == t.edges[e].parent ? t.edges[e].child : t.edges[e].parent;
+          const int still = tree_edge(own, alt.still_with);
+          ASSERT_GE(still, 0) << "no tree edge between the member and the edge's end";
+          EXPECT_TRUE(solution.undetermined[still] || solution.rigid[still]);
+          EXPECT_LE(t.mi(t.edges[e].parent, t.edges[e].child) - alt.weight, gap + 1e-12);
+          thorax = thorax || t.segments[far] == "Thorax";
+        }
+      }
+      thorax_listed += thorax;
+    }
+  }
+  EXPECT_EQ(trials, 10);
+  EXPECT_GE(thorax_listed, 6) << "of " << trials << " standing trials; " << listed << " listed in all";
+}
+
 // A standing trial's still pelvis and legs are one rigid body: reported as a group, its edges
 // rigid (and held still in the BVH) and no other edge among them; the session, whose other
 // trials move the legs, has none.

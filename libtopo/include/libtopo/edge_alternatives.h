@@ -54,6 +54,9 @@ struct EdgeAlternative {
   double weight = 0.0;  // its weight in the data
   double share = 0.0;   // of the replicas, those in which it weighs at least as much as the edge
   bool exact_joint = false;  // an exact joint of noise-free motion, as the edge is (whatever the share)
+  // The replacing edge's end that is one body, within the noise, with the edge's own end there
+  // (AddStillNeighbourAlternatives); -1 where not.
+  int still_with = -1;
 };
 
 // For each tree edge, its replacements (ReplacementEdges) that outweigh it in at least
@@ -70,5 +73,17 @@ std::vector<std::vector<EdgeAlternative>> EdgeAlternatives(const Eigen::MatrixXd
 void AddExactJointAlternatives(const Eigen::MatrixXd& weights, const std::vector<UndirectedEdge>& tree,
                                const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& exact,
                                std::vector<std::vector<EdgeAlternative>>& alternatives);
+
+// `alternatives` (one list a tree edge) with the replacements through a still neighbour. Where
+// a tree edge (a, b) joins two segments that do not move against each other beyond the noise
+// (`still`, one flag a tree edge: undetermined or rigid), a and b are one body within the noise,
+// and a joint of b with c is a joint of a with c as nearly: the weights of (b, c) and (a, c) then
+// differ by their two noise floors at the joint, a bias that no resampling of the frames varies.
+// So each tree edge (b, c) lists (a, c) when its weight is within `max_gap` of its own (and
+// likewise at c's end); those already listed are marked, the others added after them with share
+// 0.
+void AddStillNeighbourAlternatives(const Eigen::MatrixXd& weights, const std::vector<UndirectedEdge>& tree,
+                                   const std::vector<bool>& still, double max_gap,
+                                   std::vector<std::vector<EdgeAlternative>>& alternatives);
 
 }  // namespace topo

@@ -73,6 +73,16 @@ struct SkeletonSolveOptions {
   // flags 21 % and 47 %. The locked joints' own pairs turn 0.92-1.17 times their noise (10th to
   // 95th percentile at 1 mm, 1.27 at the 95th at 3 mm): about 1 % of them exceed 1.4.
   double undetermined_sigmas = 1.4;
+  // With the joint weights, each tree edge also lists the replacements through a still
+  // neighbour (topo::AddStillNeighbourAlternatives: a tree edge beside it undetermined or rigid)
+  // that weigh within this much of it. The block bootstrap cannot see these: where the chest and
+  // a shoulder move as one within the noise, whether the neck joins one or the other is a
+  // comparison of their noise floors at the neck, the same in every resampling. Chosen on the
+  // virtual-marker sessions (seeds 1-10, 4 markers, trials alone as issue #12 counts them): 0.2
+  // leaves 0.50 % of the edges wrong and unflagged at 1 mm, against 0.92 % without it, and flags
+  // 12.4 % of the right edges, against 10.9 %; 0.3 flags 13.6 %, 0.5 16.6 % (the issue's bar is
+  // 15 %), any gap 22.4 %. 0 lists none.
+  double still_neighbour_gap = 0.2;
   // Segments no pair of which moves against each other beyond the same multiple of the noise
   // (turning and shift, in every trial and over all of them: topo::RigidGroups) are one rigid body
   // in these trials: reported, the tree edges between them marked `rigid`, and (with fit_motion)
