@@ -15,6 +15,11 @@
 
 namespace {
 
+// The rotation by angle |v| about v (a rotation vector).
+Eigen::Matrix3d RotationOf(const Eigen::Vector3d& v) {
+  return v.norm() > 0 ? Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+}
+
 TEST(FitJointCentre, FindsThePointFixedInBothFrames) {
   const auto tracks = topo_test::RigidChain(2, 200, 1);
   const auto joint = topo::FitJointCentre(tracks[0], tracks[1]);
@@ -76,19 +81,16 @@ MarkedPair MarkedTrunkPair(std::uint64_t seed, double noise_mm, int frames = 200
   std::vector<topo::SegmentPoints3d> segments(2);
   MarkedPair pair;
   Eigen::Vector3d turn_a(0.3, -0.2, 0.1), turn_b = Eigen::Vector3d::Zero(), place(0, 0, 1000);
-  auto rotation = [](const Eigen::Vector3d& v) {
-    return v.norm() > 0 ? Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
-  };
   for (int t = 0; t < frames; ++t) {
     turn_a += 0.05 * Eigen::Vector3d(g(rng), g(rng), g(rng));
     turn_b = 0.9 * turn_b + 0.03 * Eigen::Vector3d(g(rng), g(rng), g(rng));
     place += 5.0 * Eigen::Vector3d(g(rng), g(rng), g(rng));
     Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
-    a.linear() = rotation(turn_a);
+    a.linear() = RotationOf(turn_a);
     a.translation() = place;
     Eigen::Isometry3d b = a;
     b.translation() = a * joint_in_a;
-    b.linear() = a.linear() * rotation(turn_b);
+    b.linear() = a.linear() * RotationOf(turn_b);
     pair.joint.push_back(b.translation());
     for (int s = 0; s < 2; ++s) {
       std::vector<std::optional<Eigen::Vector3d>> seen;
@@ -203,9 +205,6 @@ MarkedHinge MarkedKnee(std::uint64_t seed, double noise_mm, int frames = 300) {
     return markers;
   };
   const std::vector<Eigen::Vector3d> thigh = place_markers(), shank = place_markers();  // from the hip, the knee
-  auto rotation = [](const Eigen::Vector3d& v) {
-    return v.norm() > 0 ? Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
-  };
   MarkedHinge knee;
   std::vector<topo::SegmentPoints3d> segments(2);
   std::vector<Eigen::Isometry3d> hips, knees;
@@ -215,7 +214,7 @@ MarkedHinge MarkedKnee(std::uint64_t seed, double noise_mm, int frames = 300) {
     place += 5.0 * Eigen::Vector3d(g(rng), g(rng), g(rng));
     const double flexion = 0.7 + 0.6 * std::sin(0.07 * t + 0.3 * g(rng));
     Eigen::Isometry3d hip = Eigen::Isometry3d::Identity();
-    hip.linear() = rotation(turn);
+    hip.linear() = RotationOf(turn);
     hip.translation() = place;
     Eigen::Isometry3d shank_pose = hip;
     shank_pose.translation() = hip * (400.0 * down);
