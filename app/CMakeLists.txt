@@ -37,8 +37,34 @@ add_library(mocaptopo_app STATIC
   virtual_markers_command.cc
 )
 target_include_directories(mocaptopo_app PUBLIC .)
-# The version a batch's resume keys carry: a new version solves every session again.
-target_compile_definitions(mocaptopo_app PRIVATE MOCAPTOPO_VERSION="${PROJECT_VERSION}")
+# The version a batch's resume keys carry: a new version solves every session again. Built from
+# a git checkout it names the commit too, since results change between commits of one release;
+# CMake configures again when the checkout's HEAD moves, and only what includes the header is
+# rebuilt.
+set(MOCAPTOPO_BUILD_VERSION "${PROJECT_VERSION}")
+if(EXISTS "${PROJECT_SOURCE_DIR}/.git/HEAD")
+  find_package(Git QUIET)
+  if(GIT_FOUND)
+    execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --short=12 HEAD WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+                    OUTPUT_VARIABLE MOCAPTOPO_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(MOCAPTOPO_COMMIT)
+      set(MOCAPTOPO_BUILD_VERSION "${PROJECT_VERSION}+g${MOCAPTOPO_COMMIT}")
+    endif()
+  endif()
+  file(READ "${PROJECT_SOURCE_DIR}/.git/HEAD" MOCAPTOPO_GIT_HEAD)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/.git/HEAD")
+  if(MOCAPTOPO_GIT_HEAD MATCHES "^ref: ([^\n]+)")
+    string(STRIP "${CMAKE_MATCH_1}" MOCAPTOPO_GIT_REF)
+    foreach(ref_file "${PROJECT_SOURCE_DIR}/.git/${MOCAPTOPO_GIT_REF}" "${PROJECT_SOURCE_DIR}/.git/packed-refs")
+      if(EXISTS "${ref_file}")
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${ref_file}")
+      endif()
+    endforeach()
+  endif()
+endif()
+file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/generated/mocaptopo_version.h"
+     CONTENT "#pragma once\n#define MOCAPTOPO_VERSION \"${MOCAPTOPO_BUILD_VERSION}\"\n")
+target_include_directories(mocaptopo_app PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 # GCC 12 reports Boost's own edge iterator as maybe uninitialised inside write_graphviz.
 set_source_files_properties(graphviz_dot.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 find_package(PkgConfig REQUIRED)
@@ -61,6 +87,7 @@ add_dependencies(mocaptopo_app mocaptopo_png)
 # mocaptopo_add_commands, and its load binds nothing else.
 add_library(mocaptopo_commands MODULE commands_module.cc)
 target_link_libraries(mocaptopo_commands PRIVATE mocaptopo_app mocaptopo_warnings)
+target_include_directories(mocaptopo_commands PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_options(mocaptopo_commands PRIVATE -Wl,--exclude-libs,ALL)
 set_target_properties(mocaptopo_commands PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 

@@ -24,11 +24,8 @@
 #include "found_segments.h"
 #include "session_files.h"
 #include "skeleton_report.h"
+#include "mocaptopo_version.h"
 #include "topology_json.h"
-
-#ifndef MOCAPTOPO_VERSION
-#define MOCAPTOPO_VERSION "unknown"
-#endif
 
 namespace app {
 namespace fs = std::filesystem;

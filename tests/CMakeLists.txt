@@ -9,7 +9,8 @@ function(mocaptopo_test name)
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock mocaptopo_warnings)
   target_compile_definitions(${name} PRIVATE
     MOCAPTOPO_DEFAULT_SHARED="${MOCAPTOPO_DEFAULT_SHARED}"
-    MOCAPTOPO_CLI="$<TARGET_FILE:mocaptopo>")
+    MOCAPTOPO_CLI="$<TARGET_FILE:mocaptopo>"
+    MOCAPTOPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 

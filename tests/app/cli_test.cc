@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -46,6 +47,17 @@ TEST(Cli, HelpNamesEverySubcommand) {
   }
   EXPECT_NE(Cli("topology --help").out.find("--json"), std::string::npos);
   EXPECT_NE(Cli("synth --help").out.find("points2d"), std::string::npos);
+}
+
+// --version names the release and, built from a git checkout, its commit: what batch's resume
+// keys carry, so that a build that gives other results solves every session again.
+TEST(Cli, VersionNamesTheReleaseAndTheCommit) {
+  const CliRun run = Cli("--version");
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_TRUE(std::regex_match(run.out, std::regex(R"([0-9]+\.[0-9]+\.[0-9]+(\+g[0-9a-f]{12})?\n)"))) << run.out;
+  if (std::filesystem::exists(std::filesystem::path(MOCAPTOPO_SOURCE_DIR) / ".git")) {
+    EXPECT_NE(run.out.find("+g"), std::string::npos) << run.out;
+  }
 }
 
 TEST(Cli, SynthTopologyEvalEndToEnd) {
