@@ -364,6 +364,19 @@ TEST(SessionScore, ARootThatIsNotTheClipsScoresTheSameJoints) {
 namespace app {
 namespace {
 
+// Calls f(seed, session, trial name, solution) for each standing trial ("reach", "wave": legs
+// still, arms moving) of synth session seeds 1..seeds, solved alone with `options`.
+template <typename F>
+void ForEachStandingTrial(std::uint64_t seeds, const pipeline::SkeletonSolveOptions& options, F&& f) {
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const SyntheticSession session = MakeSyntheticSession(seed);
+    for (const auto& trial : Trials(session)) {
+      if (trial.name != "reach" && trial.name != "wave") continue;
+      f(seed, session, trial.name, pipeline::SolveSkeleton({trial}, session.map, options));
+    }
+  }
+}
+
 // What a recording cannot decide is said: in a standing trial the still legs' wrong edges carry
 // alternatives or are undetermined; the tree of a body that moves every joint carries no flag.
 TEST(TreeEvidence, StillFeetAreNeverJoinedWithoutAFlag) {
@@ -372,23 +385,19 @@ TEST(TreeEvidence, StillFeetAreNeverJoinedWithoutAFlag) {
   };
   size_t wrong = 0, silent = 0;
   std::string unflagged;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    const SyntheticSession session = MakeSyntheticSession(seed);
-    for (const auto& trial : Trials(session)) {
-      if (trial.name != "reach" && trial.name != "wave") continue;
-      const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton({trial}, session.map);
-      const topo::Topology& t = solution.topology;
-      for (size_t e = 0; e < t.edges.size(); ++e) {
-        const std::string a = t.segments[t.edges[e].parent], b = t.segments[t.edges[e].child];
-        if (!still(a) || !still(b) || Truth(session).count({a, b})) continue;
-        ++wrong;
-        if (solution.alternatives[e].empty() && !solution.undetermined[e]) {
-          ++silent;
-          unflagged += " " + a + "-" + b;
-        }
+  ForEachStandingTrial(10, {}, [&](std::uint64_t, const SyntheticSession& session, const std::string&,
+                                   const pipeline::SkeletonSolution& solution) {
+    const topo::Topology& t = solution.topology;
+    for (size_t e = 0; e < t.edges.size(); ++e) {
+      const std::string a = t.segments[t.edges[e].parent], b = t.segments[t.edges[e].child];
+      if (!still(a) || !still(b) || Truth(session).count({a, b})) continue;
+      ++wrong;
+      if (solution.alternatives[e].empty() && !solution.undetermined[e]) {
+        ++silent;
+        unflagged += " " + a + "-" + b;
       }
     }
-  }
+  });
   EXPECT_GT(wrong, 20u);  // the standing trials do join the still legs wrongly
   EXPECT_EQ(silent, 0u) << unflagged;
 }
@@ -401,38 +410,34 @@ TEST(TreeEvidence, StillFeetAreNeverJoinedWithoutAFlag) {
 TEST(TreeEvidence, AnEdgeBesideAStillPairListsTheOtherMember) {
   const double gap = pipeline::SkeletonSolveOptions{}.still_neighbour_gap;
   int trials = 0, thorax_listed = 0, listed = 0;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    const SyntheticSession session = MakeSyntheticSession(seed);
-    for (const auto& trial : Trials(session)) {
-      if (trial.name != "reach" && trial.name != "wave") continue;
-      ++trials;
-      const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton({trial}, session.map, TreeOnly());
-      const topo::Topology& t = solution.topology;
-      const auto tree_edge = [&](int a, int b) {
-        for (size_t o = 0; o < t.edges.size(); ++o) {
-          if (std::minmax(t.edges[o].parent, t.edges[o].child) == std::minmax(a, b)) return static_cast<int>(o);
-        }
-        return -1;
-      };
-      bool thorax = false;
-      for (size_t e = 0; e < t.edges.size(); ++e) {
-        for (const topo::EdgeAlternative& alt : solution.alternatives[e]) {
-          if (alt.still_with < 0) continue;
-          ++listed;
-          ASSERT_TRUE(alt.a == alt.still_with || alt.b == alt.still_with);
-          const int far = alt.a == alt.still_with ? alt.b : alt.a;
-          ASSERT_TRUE(far == t.edges[e].parent || far == t.edges[e].child);
-          const int own = far == t.edges[e].parent ? t.edges[e].child : t.edges[e].parent;
-          const int still = tree_edge(own, alt.still_with);
-          ASSERT_GE(still, 0) << "no tree edge between the member and the edge's end";
-          EXPECT_TRUE(solution.undetermined[still] || solution.rigid[still]);
-          EXPECT_LE(t.mi(t.edges[e].parent, t.edges[e].child) - alt.weight, gap + 1e-12);
-          thorax = thorax || t.segments[far] == "Thorax";
-        }
+  ForEachStandingTrial(5, TreeOnly(), [&](std::uint64_t, const SyntheticSession&, const std::string&,
+                                           const pipeline::SkeletonSolution& solution) {
+    ++trials;
+    const topo::Topology& t = solution.topology;
+    const auto tree_edge = [&](int a, int b) {
+      for (size_t o = 0; o < t.edges.size(); ++o) {
+        if (std::minmax(t.edges[o].parent, t.edges[o].child) == std::minmax(a, b)) return static_cast<int>(o);
       }
-      thorax_listed += thorax;
+      return -1;
+    };
+    bool thorax = false;
+    for (size_t e = 0; e < t.edges.size(); ++e) {
+      for (const topo::EdgeAlternative& alt : solution.alternatives[e]) {
+        if (alt.still_with < 0) continue;
+        ++listed;
+        ASSERT_TRUE(alt.a == alt.still_with || alt.b == alt.still_with);
+        const int far = alt.a == alt.still_with ? alt.b : alt.a;
+        ASSERT_TRUE(far == t.edges[e].parent || far == t.edges[e].child);
+        const int own = far == t.edges[e].parent ? t.edges[e].child : t.edges[e].parent;
+        const int still = tree_edge(own, alt.still_with);
+        ASSERT_GE(still, 0) << "no tree edge between the member and the edge's end";
+        EXPECT_TRUE(solution.undetermined[still] || solution.rigid[still]);
+        EXPECT_LE(t.mi(t.edges[e].parent, t.edges[e].child) - alt.weight, gap + 1e-12);
+        thorax = thorax || t.segments[far] == "Thorax";
+      }
     }
-  }
+    thorax_listed += thorax;
+  });
   EXPECT_EQ(trials, 10);
   EXPECT_GE(thorax_listed, 6) << "of " << trials << " standing trials; " << listed << " listed in all";
 }
@@ -443,40 +448,39 @@ TEST(TreeEvidence, AnEdgeBesideAStillPairListsTheOtherMember) {
 TEST(TreeEvidence, AStandingTrialReportsItsStillLegsAsOneRigidGroup) {
   const std::set<std::string> still = {"Pelvis", "Thigh_L", "Shank_L", "Foot_L", "Thigh_R", "Shank_R", "Foot_R"};
   int found = 0, trials = 0;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    const SyntheticSession session = MakeSyntheticSession(seed);
-    for (const auto& trial : Trials(session)) {
-      if (trial.name != "reach" && trial.name != "wave") continue;
-      ++trials;
-      const pipeline::SkeletonSolution solution = pipeline::SolveSkeleton({trial}, session.map, TreeOnly());
-      std::set<std::string> grouped;
-      for (const auto& group : solution.rigid_groups) {
-        for (const int s : group) grouped.insert(solution.tracks[s].name);
+  ForEachStandingTrial(5, TreeOnly(), [&](std::uint64_t seed, const SyntheticSession&, const std::string& trial,
+                                           const pipeline::SkeletonSolution& solution) {
+    ++trials;
+    std::set<std::string> grouped;
+    for (const auto& group : solution.rigid_groups) {
+      for (const int s : group) grouped.insert(solution.tracks[s].name);
+    }
+    // Every still segment in one group, and no moving one with them.
+    found += solution.rigid_groups.size() == 1 && grouped == still;
+    const topo::Topology& t = solution.topology;
+    for (size_t e = 0; e < t.edges.size(); ++e) {
+      const bool inside = grouped.count(t.segments[t.edges[e].parent]) && grouped.count(t.segments[t.edges[e].child]);
+      EXPECT_EQ(solution.rigid[e], inside) << trial << " seed " << seed << " edge " << e;
+      // The BVH holds a rigid edge's joint at one rotation; the others move (their noise at least).
+      const auto& sk = solution.skeleton;
+      size_t child = 0, parent = 0;
+      while (sk.track[child] != t.edges[e].child) ++child;
+      while (sk.track[parent] != t.edges[e].parent) ++parent;
+      double most = 0.0;
+      const Eigen::Matrix3d first = sk.poses[parent][0].linear().transpose() * sk.poses[child][0].linear();
+      for (size_t f = 1; f < sk.poses[child].size(); ++f) {
+        const Eigen::Matrix3d q = sk.poses[parent][f].linear().transpose() * sk.poses[child][f].linear();
+        most = std::max(most, Eigen::AngleAxisd(first.transpose() * q).angle());
       }
-      // Every still segment in one group, and no moving one with them.
-      found += solution.rigid_groups.size() == 1 && grouped == still;
-      const topo::Topology& t = solution.topology;
-      for (size_t e = 0; e < t.edges.size(); ++e) {
-        const bool inside = grouped.count(t.segments[t.edges[e].parent]) && grouped.count(t.segments[t.edges[e].child]);
-        EXPECT_EQ(solution.rigid[e], inside) << trial.name << " seed " << seed << " edge " << e;
-        // The BVH holds a rigid edge's joint at one rotation; the others move (their noise at least).
-        const auto& sk = solution.skeleton;
-        size_t child = 0, parent = 0;
-        while (sk.track[child] != t.edges[e].child) ++child;
-        while (sk.track[parent] != t.edges[e].parent) ++parent;
-        double most = 0.0;
-        const Eigen::Matrix3d first = sk.poses[parent][0].linear().transpose() * sk.poses[child][0].linear();
-        for (size_t f = 1; f < sk.poses[child].size(); ++f) {
-          const Eigen::Matrix3d q = sk.poses[parent][f].linear().transpose() * sk.poses[child][f].linear();
-          most = std::max(most, Eigen::AngleAxisd(first.transpose() * q).angle());
-        }
-        if (inside) {
-          EXPECT_LT(most, 1e-9) << trial.name << " seed " << seed << " edge " << e;
-        } else {
-          EXPECT_GT(most, 1e-3) << trial.name << " seed " << seed << " edge " << e;
-        }
+      if (inside) {
+        EXPECT_LT(most, 1e-9) << trial << " seed " << seed << " edge " << e;
+      } else {
+        EXPECT_GT(most, 1e-3) << trial << " seed " << seed << " edge " << e;
       }
     }
+  });
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const SyntheticSession session = MakeSyntheticSession(seed);
     const pipeline::SkeletonSolution pooled = pipeline::SolveSkeleton(Trials(session), session.map, TreeOnly());
     std::string groups;
     for (const auto& group : pooled.rigid_groups) {
