@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "libtopo/recovered_skeleton.h"
 #include "libtopo/topology.h"
 #include "rigid_chain.h"
 
@@ -308,6 +309,107 @@ TEST(LocateHingeJoint, LeavesAJointTheMotionPlacesAlone) {
   topo::NeighbourJoints askew = knee.neighbours;  // the ankle 120 mm along the axis: 17 degrees
   askew.in_b[0] += shank_at_start.linear() * (120.0 * knee.axis[0]);
   EXPECT_FALSE(topo::LocateHingeJoint(knee.tracks[0], knee.tracks[1], askew));
+}
+
+// A leg of five segments (pelvis, thigh, shank, foot, toes: 4 markers each at 1 mm, 300 frames),
+// its hip and toes ball joints, its knee a hinge about x and its ankle either a hinge about the
+// same axis or a ball joint. Returns the tracks, the tree's edges and the knee as in MarkedKnee.
+// The foot and toes are long (300 and 150 mm) so that the hinged ankle's two neighbours agree
+// within a quarter of the shorter bone and the ankle is levelled at all: with a 200 mm foot and
+// 80 mm toes, the knee's place alone (some 30 mm along its axis) is too far from the toes' level.
+struct MarkedLeg {
+  std::vector<topo::RigidTrack> tracks;
+  std::vector<topo::DirectedEdge> edges = {{0, 1}, {1, 2}, {2, 3}, {3, 4}};
+  std::vector<Eigen::Vector3d> knee, axis;
+};
+MarkedLeg MarkedLegOf(std::uint64_t seed, bool hinged_ankle, int frames = 300) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Eigen::Vector3d down(0, -1, 0), across(1, 0, 0);
+  const std::vector<double> bone = {100.0, 400.0, 400.0, 300.0, 150.0};  // each segment's, down from its joint
+  std::vector<std::vector<Eigen::Vector3d>> markers(bone.size());
+  for (size_t s = 0; s < bone.size(); ++s) {
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d side(g(rng), 0.0, g(rng));
+      markers[s].push_back((0.2 + 0.6 * unit(rng)) * bone[s] * down + (30.0 + 30.0 * unit(rng)) * side.normalized());
+    }
+  }
+  MarkedLeg leg;
+  std::vector<topo::SegmentPoints3d> segments(bone.size());
+  Eigen::Vector3d turn(0.2, 0.1, -0.1), hip(0.1, 0, 0.2), ankle(0, 0.1, 0), toes(0, 0, 0.1), place(0, 1000, 0);
+  for (int t = 0; t < frames; ++t) {
+    turn += 0.05 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    place += 5.0 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    hip += 0.05 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    ankle += 0.05 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    toes += 0.05 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    const double flexion = 0.7 + 0.6 * std::sin(0.07 * t + 0.3 * g(rng));
+    const double ankle_flexion = 0.3 * std::sin(0.05 * t + 1.0 + 0.3 * g(rng));
+    std::vector<Eigen::Isometry3d> pose(bone.size(), Eigen::Isometry3d::Identity());
+    pose[0].linear() = RotationOf(turn);
+    pose[0].translation() = place;
+    const std::vector<Eigen::Matrix3d> joint_turn = {
+        RotationOf(hip), Eigen::AngleAxisd(flexion, across).toRotationMatrix(),
+        hinged_ankle ? Eigen::AngleAxisd(ankle_flexion, across).toRotationMatrix() : RotationOf(ankle), RotationOf(toes)};
+    for (size_t s = 1; s < bone.size(); ++s) {
+      pose[s].translation() = pose[s - 1] * (bone[s - 1] * down);
+      pose[s].linear() = pose[s - 1].linear() * joint_turn[s - 1];
+    }
+    leg.knee.push_back(pose[2].translation());
+    leg.axis.push_back(pose[1].linear() * across);
+    for (size_t s = 0; s < bone.size(); ++s) {
+      std::vector<std::optional<Eigen::Vector3d>> seen;
+      for (const Eigen::Vector3d& m : markers[s]) seen.emplace_back(pose[s] * m + Eigen::Vector3d(g(rng), g(rng), g(rng)));
+      segments[s].frames.push_back(seen);
+    }
+  }
+  for (const auto& segment : segments) leg.tracks.push_back(topo::FitRigidTrack(segment));
+  return leg;
+}
+
+// A hinge is levelled with its neighbours, but not with a neighbour that is a free hinge itself:
+// two hinges on parallel axes (knee and ankle) would each take the other's error along the axis,
+// so both keep the places least squares gives them alone. With a ball ankle the knee is levelled
+// (seeds 1-5: 2.7 mm along its axis on average, 38.4 alone).
+TEST(LocateJoints, LevelsAHingeWithItsNeighboursButNotWithAnotherFreeHinge) {
+  int levelled = 0;
+  double level_sum = 0.0, alone_sum = 0.0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    SCOPED_TRACE(seed);
+    const MarkedLeg parallel = MarkedLegOf(seed, true);
+    const auto joints = topo::LocateJoints(parallel.tracks, parallel.edges);
+    ASSERT_EQ(joints.size(), 4u);
+    std::vector<topo::JointCentre> alone;
+    for (const auto& e : parallel.edges) {
+      const auto joint = topo::LocateJoint(parallel.tracks[e.parent], parallel.tracks[e.child]);
+      ASSERT_TRUE(joint && joints[alone.size()]);
+      alone.push_back(*joint);
+    }
+    // Each of the two hinges would be levelled with all its neighbours as placed alone...
+    for (const size_t h : {size_t{1}, size_t{2}}) {
+      topo::NeighbourJoints all;
+      all.in_a.push_back(alone[h - 1].in_b);
+      all.in_b.push_back(alone[h + 1].in_a);
+      EXPECT_TRUE(topo::LocateHingeJoint(parallel.tracks[h], parallel.tracks[h + 1], all)) << "edge " << h;
+      // ... but each leaves the other out, has one neighbour left, and stays where it was alone.
+      EXPECT_EQ(joints[h]->in_a, alone[h].in_a) << "edge " << h;
+      EXPECT_EQ(joints[h]->in_b, alone[h].in_b) << "edge " << h;
+    }
+    const MarkedLeg ball = MarkedLegOf(seed, false);
+    const auto with_ball = topo::LocateJoints(ball.tracks, ball.edges);
+    const auto knee_alone = topo::LocateJoint(ball.tracks[1], ball.tracks[2]);
+    ASSERT_TRUE(with_ball[1] && knee_alone);
+    MarkedHinge knee;
+    knee.tracks = {ball.tracks[1], ball.tracks[2]};
+    knee.joint = ball.knee;
+    knee.axis = ball.axis;
+    level_sum += AlongAxisError(knee, *with_ball[1]);
+    alone_sum += AlongAxisError(knee, *knee_alone);
+    levelled += AlongAxisError(knee, *with_ball[1]) < 5.0;
+  }
+  EXPECT_GE(levelled, 4) << "of 5";
+  EXPECT_LT(level_sum, 0.5 * alone_sum) << level_sum / 5 << " against " << alone_sum / 5 << " mm";
 }
 
 TEST(PoseCovariance, PredictsTheScatterOfFittedPoints) {
