@@ -100,6 +100,20 @@ void LogSolution(const pipeline::SkeletonSolution& solution, bool rigid_only) {
                  topology.segments[topology.edges[e].parent], topology.segments[topology.edges[e].child],
                  AlternativesText(topology, e, solution.alternatives[e]));
   }
+  // The hinges whose place along the axis came from their neighbours, not from the motion.
+  const topo::RecoveredSkeleton& skeleton = solution.skeleton;
+  std::string levelled;
+  for (size_t s = 0; s < skeleton.names.size(); ++s) {
+    if (skeleton.parent[s] >= 0 && skeleton.joint[s].levelled_axis_in_a) {
+      levelled += (levelled.empty() ? "" : ", ") + skeleton.names[static_cast<size_t>(skeleton.parent[s])] + " -> " +
+                  skeleton.names[s];
+    }
+  }
+  if (!levelled.empty()) {
+    spdlog::info("hinges whose place along their axis the motion does not fix, set level with their neighbouring "
+                 "joints (\"hinge_levelled\" in the report): {}",
+                 levelled);
+  }
 }
 
 int RunSkeleton(const SkeletonArgs& args) {

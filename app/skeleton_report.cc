@@ -99,6 +99,9 @@ nlohmann::json SkeletonReport(const pipeline::SkeletonSolution& solution) {
     edge["joint_centre_mean_mm"] = Vector(chain.mean_position[s]);
     edge["joint_centre_in_parent_mm"] = Vector(skeleton.joint[s].in_a);
     edge["joint_fit_rms_mm"] = skeleton.joint[s].rms;
+    // A hinge whose place along its axis the motion leaves free: set level with its neighbours.
+    edge["hinge_levelled"] = skeleton.joint[s].levelled_axis_in_a.has_value();
+    if (const auto& axis = skeleton.joint[s].levelled_axis_in_a) edge["hinge_axis_in_parent"] = Vector(*axis);
     edge["bone_deviation_rms_mm"] = chain.deviation_rms[s];
     edge["confidence"] = JsonNumber(solution.margins[e]);
     edge["alternatives"] = AlternativesJson(solution.topology, e, solution.alternatives[e]);

@@ -360,7 +360,9 @@ std::optional<JointCentre> LocateHingeJoint(const RigidTrack& a, const RigidTrac
   const JointCentre joint = CentreOf(*fit, fit->x + (num / den) * k);
   // The refinement keeps that place: the whitened sum alone drifts along a free axis, since the
   // poses' noise grows away from the markers and nothing in the motion holds the centre there.
-  return RefineHolding(a, b, joint, refine, k);
+  JointCentre levelled = RefineHolding(a, b, joint, refine, k);
+  if (k.head<3>().norm() > 1e-6) levelled.levelled_axis_in_a = k.head<3>().normalized();
+  return levelled;
 }
 
 Eigen::MatrixXd RelativeRotationRms(const std::vector<RigidTrack>& tracks, size_t min_frames) {

@@ -355,6 +355,33 @@ TEST(CliConvert, VirtualMarkersWriteC3dThatSkeletonReads) {
   EXPECT_TRUE(std::filesystem::is_regular_file(dir.File("run.bvh")));
 }
 
+// The Bandai knees and elbows are exact hinges (one rotation channel each): the motion leaves
+// their place along the axis free, and the report says which joints were set level with their
+// neighbours there, and the axis. On the dance's virtual markers those are the four, and only.
+TEST(CliSkeleton, TheReportNamesTheHingesLevelledWithTheirNeighbours) {
+  REQUIRE_SHARED_DATA(shared);
+  testing_files::ScratchDir dir;
+  const std::string clip = (shared / "samples/bvh/bandai/dataset-1_dance-short_normal_001.bvh").string();
+  ASSERT_EQ(Cli("-q virtual-markers " + clip + " --seeds 1 --write-markers " + dir.File("dance.c3d")).exit_code, 0);
+  const CliRun solved = Cli("skeleton " + dir.File("dance.c3d") + " --segments " + dir.File("dance.segments.json") +
+                            " -o " + dir.File("dance.bvh") + " --json " + dir.File("dance.json"));
+  ASSERT_EQ(solved.exit_code, 0) << solved.out;
+  EXPECT_NE(solved.out.find("set level with their neighbouring joints"), std::string::npos) << solved.out;
+  std::set<std::string> levelled;
+  const nlohmann::json report = ReadJson(dir.File("dance.json"));
+  for (const auto& edge : report["edges"]) {
+    if (!edge["hinge_levelled"].get<bool>()) {
+      EXPECT_FALSE(edge.contains("hinge_axis_in_parent")) << edge;
+      continue;
+    }
+    levelled.insert(edge["child"].get<std::string>());
+    double norm_sq = 0.0;
+    for (const auto& x : edge["hinge_axis_in_parent"]) norm_sq += x.get<double>() * x.get<double>();
+    EXPECT_NEAR(norm_sq, 1.0, 1e-9) << edge;
+  }
+  EXPECT_EQ(levelled, (std::set<std::string>{"LowerLeg_L", "LowerLeg_R", "LowerArm_L", "LowerArm_R"}));
+}
+
 // synth writes its markers as C3D on request, and skeleton solves them as it solves the TRC.
 TEST(CliConvert, SynthHumanoidAndSessionWriteC3d) {
   testing_files::ScratchDir dir;

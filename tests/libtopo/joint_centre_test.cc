@@ -272,6 +272,11 @@ TEST(LocateHingeJoint, PutsAHingeLevelWithItsNeighbours) {
     alone_sum += AlongAxisError(knee, *alone);
     level_sum += AlongAxisError(knee, *beside);
     level += AlongAxisError(knee, *beside) < 5.0;
+    // The centre says it was levelled, and along which axis: the knee's, within 3 degrees.
+    EXPECT_FALSE(alone->levelled_axis_in_a);
+    ASSERT_TRUE(beside->levelled_axis_in_a);
+    const Eigen::Vector3d axis = knee.tracks[0].poses[0]->linear() * *beside->levelled_axis_in_a;
+    EXPECT_GT(std::abs(axis.dot(knee.axis[0])), std::cos(3.0 * M_PI / 180.0)) << axis.transpose();
   }
   // Seeds 1-20: 20 exact, 19 within 5 mm, 2.3 mm on average against 33 alone; held out (21-80):
   // 60, 59, 2.1 against 29.6.
@@ -395,11 +400,14 @@ TEST(LocateJoints, LevelsAHingeWithItsNeighboursButNotWithAnotherFreeHinge) {
       // ... but each leaves the other out, has one neighbour left, and stays where it was alone.
       EXPECT_EQ(joints[h]->in_a, alone[h].in_a) << "edge " << h;
       EXPECT_EQ(joints[h]->in_b, alone[h].in_b) << "edge " << h;
+      EXPECT_FALSE(joints[h]->levelled_axis_in_a) << "edge " << h;
     }
     const MarkedLeg ball = MarkedLegOf(seed, false);
     const auto with_ball = topo::LocateJoints(ball.tracks, ball.edges);
     const auto knee_alone = topo::LocateJoint(ball.tracks[1], ball.tracks[2]);
     ASSERT_TRUE(with_ball[1] && knee_alone);
+    EXPECT_TRUE(with_ball[1]->levelled_axis_in_a);
+    EXPECT_FALSE(with_ball[0]->levelled_axis_in_a);  // the hip, a ball joint
     MarkedHinge knee;
     knee.tracks = {ball.tracks[1], ball.tracks[2]};
     knee.joint = ball.knee;

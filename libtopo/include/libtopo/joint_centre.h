@@ -24,6 +24,9 @@ struct JointCentre {
   // first common frame's (radians).
   double rotation_rms = 0.0;
   size_t frames = 0;
+  // Where LocateHingeJoint placed it: the hinge axis the motion leaves free (unit, in a's frame),
+  // along which the centre was set level with the neighbouring joints, not by the motion.
+  std::optional<Eigen::Vector3d> levelled_axis_in_a;
 };
 
 struct JointFitOptions {
