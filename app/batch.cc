@@ -22,9 +22,9 @@
 #include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
 #include "found_segments.h"
+#include "mocaptopo_version.h"
 #include "session_files.h"
 #include "skeleton_report.h"
-#include "mocaptopo_version.h"
 #include "topology_json.h"
 
 namespace app {
