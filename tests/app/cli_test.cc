@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -54,9 +54,21 @@ TEST(Cli, HelpNamesEverySubcommand) {
 TEST(Cli, VersionNamesTheReleaseAndTheCommit) {
   const CliRun run = Cli("--version");
   EXPECT_EQ(run.exit_code, 0);
-  EXPECT_TRUE(std::regex_match(run.out, std::regex(R"([0-9]+\.[0-9]+\.[0-9]+(\+g[0-9a-f]{12})?\n)"))) << run.out;
+  // MAJOR.MINOR.PATCH, then +g and 12 hex digits of the commit from a git checkout. (Checked by
+  // hand: std::regex trips GCC 12's maybe-uninitialized warning in the sanitizer build.)
+  ASSERT_FALSE(run.out.empty());
+  ASSERT_EQ(run.out.back(), '\n') << run.out;
+  const std::string version = run.out.substr(0, run.out.size() - 1);
+  const size_t plus = version.find('+');
+  const std::string release = version.substr(0, plus);
+  EXPECT_EQ(std::count(release.begin(), release.end(), '.'), 2) << version;
+  EXPECT_TRUE(std::all_of(release.begin(), release.end(), [](char c) { return c == '.' || std::isdigit(c); })) << version;
   if (std::filesystem::exists(std::filesystem::path(MOCAPTOPO_SOURCE_DIR) / ".git")) {
-    EXPECT_NE(run.out.find("+g"), std::string::npos) << run.out;
+    ASSERT_NE(plus, std::string::npos) << version;
+    const std::string commit = version.substr(plus + 1);
+    ASSERT_EQ(commit.size(), 13u) << version;
+    EXPECT_EQ(commit[0], 'g') << version;
+    EXPECT_TRUE(std::all_of(commit.begin() + 1, commit.end(), [](char c) { return std::isxdigit(c); })) << version;
   }
 }
 
