@@ -42,22 +42,34 @@ target_include_directories(mocaptopo_app PUBLIC .)
 # CMake configures again when the checkout's HEAD moves, and only what includes the header is
 # rebuilt.
 set(MOCAPTOPO_BUILD_VERSION "${PROJECT_VERSION}")
-if(EXISTS "${PROJECT_SOURCE_DIR}/.git/HEAD")
-  find_package(Git QUIET)
-  if(GIT_FOUND)
-    execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --short=12 HEAD WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
-                    OUTPUT_VARIABLE MOCAPTOPO_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-    if(MOCAPTOPO_COMMIT)
-      set(MOCAPTOPO_BUILD_VERSION "${PROJECT_VERSION}+g${MOCAPTOPO_COMMIT}")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  # Git names the files to watch: in a linked worktree .git is a file, HEAD lives in the
+  # worktree's own git dir and the branch refs in the common one.
+  execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --short=12 HEAD
+                  WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" RESULT_VARIABLE MOCAPTOPO_GIT_RESULT
+                  OUTPUT_VARIABLE MOCAPTOPO_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(MOCAPTOPO_GIT_RESULT EQUAL 0)
+    set(MOCAPTOPO_BUILD_VERSION "${PROJECT_VERSION}+g${MOCAPTOPO_COMMIT}")
+    execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --git-path HEAD --git-path packed-refs
+                    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" OUTPUT_VARIABLE MOCAPTOPO_GIT_FILES
+                    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    string(REPLACE "\n" ";" MOCAPTOPO_GIT_FILES "${MOCAPTOPO_GIT_FILES}")
+    list(POP_FRONT MOCAPTOPO_GIT_FILES MOCAPTOPO_GIT_HEAD_FILE MOCAPTOPO_GIT_PACKED_REFS)
+    cmake_path(ABSOLUTE_PATH MOCAPTOPO_GIT_HEAD_FILE BASE_DIRECTORY "${PROJECT_SOURCE_DIR}")
+    set(MOCAPTOPO_GIT_WATCHED "${MOCAPTOPO_GIT_HEAD_FILE}" "${MOCAPTOPO_GIT_PACKED_REFS}")
+    file(READ "${MOCAPTOPO_GIT_HEAD_FILE}" MOCAPTOPO_GIT_HEAD)
+    if(MOCAPTOPO_GIT_HEAD MATCHES "^ref: ([^\n]+)")
+      string(STRIP "${CMAKE_MATCH_1}" MOCAPTOPO_GIT_REF)
+      execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --git-path "${MOCAPTOPO_GIT_REF}"
+                      WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" OUTPUT_VARIABLE MOCAPTOPO_GIT_REF_FILE
+                      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+      list(APPEND MOCAPTOPO_GIT_WATCHED "${MOCAPTOPO_GIT_REF_FILE}")
     endif()
-  endif()
-  file(READ "${PROJECT_SOURCE_DIR}/.git/HEAD" MOCAPTOPO_GIT_HEAD)
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/.git/HEAD")
-  if(MOCAPTOPO_GIT_HEAD MATCHES "^ref: ([^\n]+)")
-    string(STRIP "${CMAKE_MATCH_1}" MOCAPTOPO_GIT_REF)
-    foreach(ref_file "${PROJECT_SOURCE_DIR}/.git/${MOCAPTOPO_GIT_REF}" "${PROJECT_SOURCE_DIR}/.git/packed-refs")
-      if(EXISTS "${ref_file}")
-        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${ref_file}")
+    foreach(watched IN LISTS MOCAPTOPO_GIT_WATCHED)
+      cmake_path(ABSOLUTE_PATH watched BASE_DIRECTORY "${PROJECT_SOURCE_DIR}")
+      if(EXISTS "${watched}")
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${watched}")
       endif()
     endforeach()
   endif()

@@ -49,8 +49,9 @@ TEST(Cli, HelpNamesEverySubcommand) {
   EXPECT_NE(Cli("synth --help").out.find("points2d"), std::string::npos);
 }
 
-// --version names the release and, built from a git checkout, its commit: what batch's resume
-// keys carry, so that a build that gives other results solves every session again.
+// --version names the release and, built from a git checkout (a linked worktree too), the commit
+// checked out: what batch's resume keys carry, so that a build that gives other results solves
+// every session again.
 TEST(Cli, VersionNamesTheReleaseAndTheCommit) {
   const CliRun run = Cli("--version");
   EXPECT_EQ(run.exit_code, 0);
@@ -63,12 +64,14 @@ TEST(Cli, VersionNamesTheReleaseAndTheCommit) {
   const std::string release = version.substr(0, plus);
   EXPECT_EQ(std::count(release.begin(), release.end(), '.'), 2) << version;
   EXPECT_TRUE(std::all_of(release.begin(), release.end(), [](char c) { return c == '.' || std::isdigit(c); })) << version;
-  if (std::filesystem::exists(std::filesystem::path(MOCAPTOPO_SOURCE_DIR) / ".git")) {
+  // The build asks git as this does; without git or a checkout the version is the release alone.
+  const CliRun head = Shell("git -C '" + std::string(MOCAPTOPO_SOURCE_DIR) + "' rev-parse --short=12 HEAD");
+  if (head.exit_code == 0) {
     ASSERT_NE(plus, std::string::npos) << version;
-    const std::string commit = version.substr(plus + 1);
-    ASSERT_EQ(commit.size(), 13u) << version;
-    EXPECT_EQ(commit[0], 'g') << version;
-    EXPECT_TRUE(std::all_of(commit.begin() + 1, commit.end(), [](char c) { return std::isxdigit(c); })) << version;
+    EXPECT_EQ(version.substr(plus + 1), "g" + head.out.substr(0, head.out.find('\n')))
+        << "built from another commit than the one checked out: rebuild";
+  } else {
+    EXPECT_EQ(plus, std::string::npos) << version;
   }
 }
 
