@@ -66,6 +66,15 @@ std::vector<Eigen::MatrixXd> HalfSamples(const std::vector<Track>& tracks, const
   return replicas;
 }
 
+// The alternative (a, b) of one tree edge: the one already listed, else a new one after them with
+// share 0, which the caller then marks with its reason.
+EdgeAlternative& ListedAlternative(std::vector<EdgeAlternative>& listed, int a, int b, double weight) {
+  const auto found = std::find_if(listed.begin(), listed.end(),
+                                  [&](const EdgeAlternative& x) { return std::minmax(x.a, x.b) == std::minmax(a, b); });
+  if (found != listed.end()) return *found;
+  return listed.emplace_back(EdgeAlternative{a, b, weight});
+}
+
 }  // namespace
 
 std::vector<Eigen::MatrixXd> HalfSampleMutualInformation(const std::vector<PoseTrack>& tracks,
@@ -115,14 +124,7 @@ void AddExactJointAlternatives(const Eigen::MatrixXd& weights, const std::vector
     if (!exact(tree[e].first, tree[e].second)) continue;
     for (const auto& [a, b] : replacements[e]) {
       if (!exact(a, b)) continue;
-      const auto listed = std::find_if(alternatives[e].begin(), alternatives[e].end(), [&](const EdgeAlternative& x) {
-        return std::minmax(x.a, x.b) == std::minmax(a, b);
-      });
-      if (listed != alternatives[e].end()) {
-        listed->exact_joint = true;
-      } else {
-        alternatives[e].push_back({a, b, weights(a, b), 0.0, true});
-      }
+      ListedAlternative(alternatives[e], a, b, weights(a, b)).exact_joint = true;
     }
   }
 }
@@ -143,14 +145,7 @@ void AddStillNeighbourAlternatives(const Eigen::MatrixXd& weights, const std::ve
       const int partner = p == shared ? q : p, far = shared == b ? c : b;
       const double weight = weights(partner, far);
       if (!(weights(b, c) - weight <= max_gap)) continue;  // also where the pair has no weight
-      const auto listed = std::find_if(alternatives[e].begin(), alternatives[e].end(), [&](const EdgeAlternative& x) {
-        return std::minmax(x.a, x.b) == std::minmax(partner, far);
-      });
-      if (listed != alternatives[e].end()) {
-        listed->still_with = partner;
-      } else {
-        alternatives[e].push_back({partner, far, weight, 0.0, false, partner});
-      }
+      ListedAlternative(alternatives[e], partner, far, weight).still_with = partner;
     }
   }
 }
