@@ -19,12 +19,7 @@ struct InfoArgs {
 
 double MissingFraction(const mocap::MarkerRecording& rec) {
   const size_t total = rec.NumFrames() * rec.NumPoints();
-  if (total == 0) return 0.0;
-  size_t missing = 0;
-  for (size_t t = 0; t < rec.NumFrames(); ++t) {
-    for (size_t p = 0; p < rec.NumPoints(); ++p) missing += !rec.Present(t, p);
-  }
-  return static_cast<double>(missing) / static_cast<double>(total);
+  return total == 0 ? 0.0 : static_cast<double>(rec.MissingSamples()) / static_cast<double>(total);
 }
 
 int RunInfo(const InfoArgs& args) {
@@ -97,7 +92,7 @@ int RunInfo(const InfoArgs& args) {
             << "\n  " << (bvh ? "joints      " : "points      ") << rec.NumPoints()
             << "\n  rate        " << rec.rate << " Hz"
             << "\n  units       " << (bvh ? "(not stated)" : rec.file_units)
-            << "\n  missing     " << 100.0 * MissingFraction(rec) << " % of samples\n  labels     ";
+            << "\n  missing     " << 100.0 * info["missing_fraction"].get<double>() << " % of samples\n  labels     ";
   for (const std::string& label : loaded.stated_labels) std::cout << ' ' << label;
   std::cout << "\n";
   if (!loaded.computed_labels.empty()) {

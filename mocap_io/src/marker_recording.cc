@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cmath>
 #include <limits>
 #include <set>
 
@@ -29,7 +30,36 @@ void FillMissing(std::vector<T>& samples, size_t count) {
   samples.assign(count, std::numeric_limits<T>::quiet_NaN());
 }
 
+// The samples whose first coordinate is NaN, the coordinates `Dims` a sample: a stride the
+// compiler knows, so that the loop vectorises.
+template <int Dims, typename T>
+size_t CountMissing(std::span<const T> samples) {
+  size_t missing = 0;
+  for (size_t i = 0; i + Dims <= samples.size(); i += Dims) missing += std::isnan(samples[i]) ? 1 : 0;
+  return missing;
+}
+
+template <typename T>
+size_t CountMissing(std::span<const T> samples, int dims) {
+  switch (dims) {
+    case 2:
+      return CountMissing<2>(samples);
+    case 3:
+      return CountMissing<3>(samples);
+    default: {
+      const auto stride = static_cast<size_t>(std::max(dims, 1));
+      size_t missing = 0;
+      for (size_t i = 0; i + stride <= samples.size(); i += stride) missing += std::isnan(samples[i]) ? 1 : 0;
+      return missing;
+    }
+  }
+}
+
 }  // namespace
+
+size_t MarkerRecording::MissingSamples() const {
+  return single_ ? CountMissing(floats(), dims) : CountMissing(doubles(), dims);
+}
 
 void MarkerRecording::ResizeMissing(size_t frames, Precision precision) {
   const size_t count = frames * labels.size() * static_cast<size_t>(dims);

@@ -50,5 +50,34 @@ TEST(MarkerRecording, KeepPointsKeepsTheirLabelsAndSamples) {
   }
 }
 
+// MissingSamples counts what Present() says is missing, in either precision and for 2-D tracks,
+// a sample missing where its first coordinate is (a present sample's other coordinates may be
+// anything).
+TEST(MarkerRecording, MissingSamplesCountsWhatPresentCallsMissing) {
+  for (const auto precision : {MarkerRecording::Precision::kDouble, MarkerRecording::Precision::kSingle}) {
+    for (const int dims : {2, 3, 4}) {
+      MarkerRecording rec;
+      rec.dims = dims;
+      rec.labels = {"A", "B", "C"};
+      rec.ResizeMissing(7, precision);
+      EXPECT_EQ(rec.MissingSamples(), 21u);
+      for (size_t t = 0; t < 7; ++t) {
+        for (size_t p = 0; p < 3; ++p) {
+          if ((t + p) % 3 == 0) continue;  // left missing
+          rec.Set(t, p, 0, 1.0);
+          if (p == 1) rec.Set(t, p, 1, std::nan(""));  // a later coordinate does not decide
+        }
+      }
+      size_t missing = 0;
+      for (size_t t = 0; t < 7; ++t) {
+        for (size_t p = 0; p < 3; ++p) missing += rec.Present(t, p) ? 0 : 1;
+      }
+      EXPECT_EQ(missing, 7u);
+      EXPECT_EQ(rec.MissingSamples(), missing) << dims << " dims";
+    }
+  }
+  EXPECT_EQ(MarkerRecording().MissingSamples(), 0u);
+}
+
 }  // namespace
 }  // namespace mocap
