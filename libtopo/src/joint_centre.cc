@@ -444,8 +444,22 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
   const auto n = static_cast<int>(tracks.size());
   size_t frames = 0;
   for (const auto& track : tracks) frames = std::max(frames, track.poses.size());
+  const size_t replica_count = replicas.size();
   // Each pair's sums over each replica's frames.
-  std::vector<std::vector<ResampleSums>> sums(replicas.size(), std::vector<ResampleSums>(static_cast<size_t>(n) * n));
+  std::vector<std::vector<ResampleSums>> sums(replica_count, std::vector<ResampleSums>(static_cast<size_t>(n) * n));
+  // How often each replica draws each frame (replica r's counts from r * frames).
+  std::vector<int> drawn_all(frames * replica_count, 0);
+  {
+    std::vector<int> count(frames + 1);
+    for (size_t r = 0; r < replica_count; ++r) {
+      std::fill(count.begin(), count.end(), 0);
+      for (const auto& [begin, end] : replicas[r]) {
+        ++count[std::min(begin, frames)];
+        --count[std::min(end, frames)];
+      }
+      for (size_t t = 0, running = 0; t < frames; ++t) drawn_all[r * frames + t] = static_cast<int>(running += count[t]);
+    }
+  }
   // The pairs take all the time (each is refitted, then resampled by every replica), so progress
   // counts them, told on the calling thread (OpenMP's thread 0).
   const int pairs = n * (n - 1) / 2;
@@ -456,52 +470,70 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
     if (!fit) return;
     const std::vector<double> angle_sq = SquaredTurning(fit->eq.q);
     const size_t common = fit->frames.size();
-    // position[t]: the common frames before frame t, so that a range [b, e) holds common frames
-    // position[b] .. position[e] - 1.
-    std::vector<size_t> position(frames + 1, 0);
-    for (size_t t = 0, k = 0; t < frames; ++t) {
-      if (k < common && fit->frames[k] == t) ++k;
-      position[t + 1] = k;
-    }
-    std::vector<int> drawn(common + 1);
-    std::vector<double> norms(common), drawn_norms;
     std::vector<Eigen::Vector3d> e(common);
     for (size_t k = 0; k < common; ++k) e[k] = -fit->residuals[k];
-    for (size_t r = 0; r < replicas.size(); ++r) {
-      std::fill(drawn.begin(), drawn.end(), 0);
-      for (const auto& [begin, end] : replicas[r]) {
-        ++drawn[position[std::min(begin, frames)]];
-        --drawn[position[std::min(end, frames)]];
+    // The replicas go over the frames a chunk at a time, every replica over one chunk before the
+    // next: a pair's per-frame terms are 12 MB over 100 000 frames, and read whole once a replica
+    // they made this 15-20 times slower there than over 10 000 frames, where the rest of
+    // skeleton is 10 times slower (BM_BootstrapJointWeightsHumanoid; issue #14). Each replica
+    // still sums its frames in order, so the sums are those of a replica at a time, bit for bit.
+    constexpr size_t kChunk = 2048;
+    const auto ForEachChunk = [&](const auto& body) {
+      for (size_t begin = 0; begin < common; begin += kChunk) {
+        const size_t end = std::min(common, begin + kChunk);
+        for (size_t r = 0; r < replica_count; ++r) body(r, begin, end, &drawn_all[r * frames]);
       }
-      for (size_t k = 1; k < common; ++k) drawn[k] += drawn[k - 1];  // how often each common frame is drawn
-      ResampleSums held;
-      for (size_t k = 0; k < common; ++k) {
-        if (drawn[k] > 0) held.Add(drawn[k], fit->weights[k], fit->eq.q[k], e[k], angle_sq[k]);
+    };
+    std::vector<ResampleSums> held(replica_count);
+    ForEachChunk([&](size_t r, size_t begin, size_t end, const int* drawn) {
+      for (size_t k = begin; k < end; ++k) {
+        const int times = drawn[fit->frames[k]];
+        if (times > 0) held[r].Add(times, fit->weights[k], fit->eq.q[k], e[k], angle_sq[k]);
       }
-      ResampleSums& pair = sums[r][static_cast<size_t>(i) * n + j];
-      if (held.count < static_cast<double>(std::max<size_t>(options.min_frames, 1)) || !(held.total > 0)) {
-        pair = held;
-        continue;
-      }
-      // One reweighting step: the Huber weights at the centre the whole fit's weights give,
-      // scaled by the replica's own median, as FitJointCentre would reweigh them. Without it the
-      // weights' own spread is missed: on held-out trials (seeds 111-130, 1 mm) 37 wrong edges of
-      // 7120 went unflagged against 23 with a full refit of each replica (26 with the step).
-      const Eigen::Matrix<double, 6, 1> d = SolveJointNormal(held.total, held.s, held.e, held.qt_e);
-      drawn_norms.clear();
-      for (size_t k = 0; k < common; ++k) {
-        if (drawn[k] == 0) continue;
-        norms[k] = (d.head<3>() - fit->eq.q[k] * d.tail<3>() - e[k]).norm();
-        drawn_norms.insert(drawn_norms.end(), static_cast<size_t>(drawn[k]), norms[k]);
-      }
-      const double scale = std::max(options.huber_scale * SelectUpperMedian(drawn_norms), fit->scale_floor);
-      pair = ResampleSums{};
-      for (size_t k = 0; k < common; ++k) {
-        if (drawn[k] > 0) {
-          pair.Add(drawn[k], norms[k] <= scale ? 1.0 : scale / norms[k], fit->eq.q[k], e[k], angle_sq[k]);
-        }
-      }
+    });
+    // One reweighting step: the Huber weights at the centre the whole fit's weights give, scaled
+    // by the replica's own median, as FitJointCentre would reweigh them. Without it the weights'
+    // own spread is missed: on held-out trials (seeds 111-130, 1 mm) 37 wrong edges of 7120 went
+    // unflagged against 23 with a full refit of each replica (26 with the step).
+    std::vector<char> reweighed(replica_count, 0);
+    std::vector<Eigen::Matrix<double, 6, 1>> d(replica_count);
+    for (size_t r = 0; r < replica_count; ++r) {
+      reweighed[r] = held[r].count >= static_cast<double>(std::max<size_t>(options.min_frames, 1)) && held[r].total > 0;
+      if (reweighed[r]) d[r] = SolveJointNormal(held[r].total, held[r].s, held[r].e, held[r].qt_e);
     }
+    // Each replica's residual norms at its centre (replica r's from r * common), and the same a
+    // frame as often as it is drawn; kept from pair to pair, since over a long recording they
+    // are most of the memory a pair takes.
+    thread_local std::vector<double> norms;
+    thread_local std::vector<std::vector<double>> drawn_norms;
+    norms.resize(replica_count * common);
+    drawn_norms.resize(replica_count);
+    ForEachChunk([&](size_t r, size_t begin, size_t end, const int* drawn) {
+      if (!reweighed[r]) return;
+      if (begin == 0) drawn_norms[r].clear();
+      double* norm = &norms[r * common];
+      for (size_t k = begin; k < end; ++k) {
+        const int times = drawn[fit->frames[k]];
+        if (times == 0) continue;
+        norm[k] = (d[r].head<3>() - fit->eq.q[k] * d[r].tail<3>() - e[k]).norm();
+        drawn_norms[r].insert(drawn_norms[r].end(), static_cast<size_t>(times), norm[k]);
+      }
+    });
+    std::vector<double> scale(replica_count);
+    for (size_t r = 0; r < replica_count; ++r) {
+      if (!reweighed[r]) continue;
+      scale[r] = std::max(options.huber_scale * SelectUpperMedian(drawn_norms[r]), fit->scale_floor);
+      held[r] = ResampleSums{};
+    }
+    ForEachChunk([&](size_t r, size_t begin, size_t end, const int* drawn) {
+      if (!reweighed[r]) return;
+      const double* norm = &norms[r * common];
+      for (size_t k = begin; k < end; ++k) {
+        const int times = drawn[fit->frames[k]];
+        if (times > 0) held[r].Add(times, norm[k] <= scale[r] ? 1.0 : scale[r] / norm[k], fit->eq.q[k], e[k], angle_sq[k]);
+      }
+    });
+    for (size_t r = 0; r < replica_count; ++r) sums[r][static_cast<size_t>(i) * n + j] = held[r];
   };
   ForEachPairInParallel(n, [&](int i, int j) {
     Resample(i, j);
@@ -513,7 +545,7 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
   });
   if (progress && told < pairs) progress(pairs, pairs);
   std::vector<Eigen::MatrixXd> weights;
-  for (size_t r = 0; r < replicas.size(); ++r) {
+  for (size_t r = 0; r < replica_count; ++r) {
     Eigen::MatrixXd& w = weights.emplace_back(Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN()));
     w.diagonal().setZero();
     for (int i = 0; i < n; ++i) {

@@ -4,6 +4,7 @@
 // squares, then refined by the pose noise).
 #include <benchmark/benchmark.h>
 
+#include "libtopo/edge_alternatives.h"
 #include "libtopo/joint_centre.h"
 #include "libtopo/known_motion.h"
 #include "libtopo/recovered_skeleton.h"
@@ -87,6 +88,15 @@ BENCHMARK(BM_RigidMutualInformationHumanoid)
     ->Args({100000, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// The joint weights' block bootstrap (each edge's alternatives: 20 replicas of every pair) over
+// the 15 segments of `synth humanoid`'s clip, 10 000 and 100 000 frames: linear in frames is 10x.
+void BM_BootstrapJointWeightsHumanoid(benchmark::State& state) {
+  const mocap::Skeleton clip = app::SyntheticHumanoid(1, {static_cast<size_t>(state.range(0)), 120.0, {}});
+  const topo::PreparedBodies bodies = topo::PrepareKnownMotion(pipeline::KnownBodies(clip));
+  for (auto _ : state) benchmark::DoNotOptimize(topo::BootstrapJointWeights(bodies.tracks));
+}
+BENCHMARK(BM_BootstrapJointWeightsHumanoid)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RecoverMarkerTopology(benchmark::State& state) {
   const Cmu0101* data = LoadCmu0101();
