@@ -3,8 +3,8 @@
 #include <sys/mman.h>
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <set>
 
@@ -30,29 +30,13 @@ void FillMissing(std::vector<T>& samples, size_t count) {
   samples.assign(count, std::numeric_limits<T>::quiet_NaN());
 }
 
-// The samples whose first coordinate is NaN, the coordinates `Dims` a sample: a stride the
-// compiler knows, so that the loop vectorises.
-template <int Dims, typename T>
-size_t CountMissing(std::span<const T> samples) {
-  size_t missing = 0;
-  for (size_t i = 0; i + Dims <= samples.size(); i += Dims) missing += std::isnan(samples[i]) ? 1 : 0;
-  return missing;
-}
-
+// The samples whose first coordinate is NaN, `dims` coordinates a sample.
 template <typename T>
-size_t CountMissing(std::span<const T> samples, int dims) {
-  switch (dims) {
-    case 2:
-      return CountMissing<2>(samples);
-    case 3:
-      return CountMissing<3>(samples);
-    default: {
-      const auto stride = static_cast<size_t>(std::max(dims, 1));
-      size_t missing = 0;
-      for (size_t i = 0; i + stride <= samples.size(); i += stride) missing += std::isnan(samples[i]) ? 1 : 0;
-      return missing;
-    }
-  }
+size_t CountMissing(std::span<const T> coordinates, int dims) {
+  const auto stride = static_cast<size_t>(std::max(dims, 1));
+  size_t missing = 0;
+  for (size_t i = 0; i + stride <= coordinates.size(); i += stride) missing += std::isnan(coordinates[i]) ? 1 : 0;
+  return missing;
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ struct MarkerRecording {
   }
   bool Present(size_t frame, size_t point) const { return !std::isnan(At(frame, point, 0)); }
   // How many of the NumFrames() x NumPoints() samples are missing: one pass over the samples
-  // (Present() a sample at a time took a fifth of `info`'s time on a 43 MB C3D).
+  // (Present() a sample at a time took a tenth of `info`'s time on a 43 MB C3D).
   size_t MissingSamples() const;
 
   // Resizes to `frames` frames with every sample missing. A large recording's samples are put on
