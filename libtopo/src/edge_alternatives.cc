@@ -9,8 +9,11 @@ namespace topo {
 
 std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>& tracks, const JointFitOptions& fit,
                                                    const std::vector<size_t>& trial_starts,
-                                                   const BootstrapOptions& options) {
-  if (tracks.empty()) return {};
+                                                   const BootstrapOptions& options, PairwiseJoints* whole) {
+  if (tracks.empty()) {
+    if (whole) *whole = JointWeights(tracks, fit);
+    return {};
+  }
   const size_t frames = tracks.front().poses.size();
   // Where a block may start: anywhere it fits inside its trial (a trial shorter than a block is
   // one block).
@@ -34,7 +37,7 @@ std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>
       drawn += ranges.back().second - begin;
     }
   }
-  return ResampledJointWeights(tracks, replicas, fit, options.progress);
+  return ResampledJointWeights(tracks, replicas, fit, options.progress, whole);
 }
 
 namespace {

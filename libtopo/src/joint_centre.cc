@@ -379,20 +379,32 @@ Eigen::MatrixXd RelativeRotationRms(const std::vector<RigidTrack>& tracks, size_
   return rotation;
 }
 
+namespace {
+
+// JointWeights' matrices before any pair is weighed.
+PairwiseJoints UnweighedPairs(int n) {
+  PairwiseJoints result;
+  result.weight = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
+  result.weight.diagonal().setZero();
+  result.rotation_rms = Eigen::MatrixXd::Zero(n, n);
+  return result;
+}
+
+// Pair (i, j)'s entries of JointWeights, from its fitted joint.
+void WeighPair(int i, int j, const JointCentre& joint, const JointFitOptions& options, PairwiseJoints& result) {
+  result.weight(i, j) = result.weight(j, i) = JointWeightOf(joint.rotation_rms, joint.rms, options);
+  result.rotation_rms(i, j) = result.rotation_rms(j, i) = joint.rotation_rms;
+}
+
+}  // namespace
+
 PairwiseJoints JointWeights(const std::vector<RigidTrack>& tracks, const JointFitOptions& options) {
   const auto n = static_cast<int>(tracks.size());
-  PairwiseJoints result;
-  Eigen::MatrixXd& w = result.weight;
-  w = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
-  w.diagonal().setZero();
-  result.rotation_rms = Eigen::MatrixXd::Zero(n, n);
+  PairwiseJoints result = UnweighedPairs(n);
   ForEachPairInParallel(n, [&](int i, int j) {
-    const auto joint = FitJointCentre(tracks[i], tracks[j], options);
-    if (!joint) return;
-    w(i, j) = w(j, i) = JointWeightOf(joint->rotation_rms, joint->rms, options);
-    result.rotation_rms(i, j) = result.rotation_rms(j, i) = joint->rotation_rms;
+    if (const auto joint = FitJointCentre(tracks[i], tracks[j], options)) WeighPair(i, j, *joint, options, result);
   });
-  RankUnweighedPairsLowest(w);
+  RankUnweighedPairsLowest(result.weight);
   return result;
 }
 
@@ -440,8 +452,10 @@ double JointWeightOfSums(const ResampleSums& sums, const JointFitOptions& option
 std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>& tracks,
                                                    const std::vector<std::vector<FrameRange>>& replicas,
                                                    const JointFitOptions& options,
-                                                   const std::function<void(int, int)>& progress) {
+                                                   const std::function<void(int, int)>& progress,
+                                                   PairwiseJoints* whole) {
   const auto n = static_cast<int>(tracks.size());
+  if (whole) *whole = UnweighedPairs(n);
   size_t frames = 0;
   for (const auto& track : tracks) frames = std::max(frames, track.poses.size());
   const size_t replica_count = replicas.size();
@@ -468,6 +482,7 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
   const auto Resample = [&](int i, int j) {
     const std::optional<RobustJointFit> fit = FitRobustly(tracks[i], tracks[j], options);
     if (!fit) return;
+    if (whole) WeighPair(i, j, CentreOf(*fit, fit->x), options, *whole);
     const std::vector<double> angle_sq = SquaredTurning(fit->eq.q);
     const size_t common = fit->frames.size();
     std::vector<Eigen::Vector3d> e(common);
@@ -544,6 +559,7 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
     }
   });
   if (progress && told < pairs) progress(pairs, pairs);
+  if (whole) RankUnweighedPairsLowest(whole->weight);
   std::vector<Eigen::MatrixXd> weights;
   for (size_t r = 0; r < replica_count; ++r) {
     Eigen::MatrixXd& w = weights.emplace_back(Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN()));

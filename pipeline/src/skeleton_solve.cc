@@ -454,10 +454,23 @@ void ThrowUnlessSomeTrialIsUsed(const std::vector<Trial>& trials, const Skeleton
   throw SolveError(Kind::kTooLittleMotion, "no trial of the session can be used" + RejectionReasons(solution));
 }
 
-// The weights the tree is taken from: the joint weights, or the MI of 3-D or of SPM poses.
-Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, const SkeletonSolveOptions& options,
-                                 SkeletonSolution& solution) {
+// Whether each edge's alternatives come from the joint weights' block bootstrap.
+bool BootstrapsJointWeights(const SkeletonSolveOptions& options, const SkeletonSolution& solution) {
+  return solution.weights == EdgeWeights::kJoint && options.model != PoseModel::kSpm && options.bootstrap.replicas > 0;
+}
+
+// The weights the tree is taken from: the joint weights, or the MI of 3-D or of SPM poses. With
+// the joint weights' bootstrap, its replicas too, from the same robust fit of each pair (most of
+// the time of either).
+Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, const std::vector<size_t>& starts,
+                                 const SkeletonSolveOptions& options, SkeletonSolution& solution,
+                                 std::vector<Eigen::MatrixXd>& replicas) {
   if (options.model != PoseModel::kSpm) {
+    if (BootstrapsJointWeights(options, solution)) {
+      topo::PairwiseJoints whole;
+      replicas = topo::BootstrapJointWeights(solution.tracks, options.joint_fit, starts, options.bootstrap, &whole);
+      return whole.weight;
+    }
     if (solution.weights != EdgeWeights::kMi) return topo::JointWeights(solution.tracks, options.joint_fit).weight;
     solution.rigid_mi = options.rigid_mi;
     return topo::RigidMutualInformationMatrix(solution.tracks, options.rigid_mi);
@@ -484,8 +497,8 @@ Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, co
 
 // What the data cannot decide about each tree edge: how far its pair turns against how far noise
 // alone would turn it, whether it joins one rigid group, and with the joint weights, its
-// bootstrap alternatives and those through a still neighbour.
-void FlagEdges(const std::vector<topo::UndirectedEdge>& tree, const std::vector<size_t>& starts,
+// alternatives by the bootstrap `replicas` (EdgeWeightMatrix's) and through a still neighbour.
+void FlagEdges(const std::vector<topo::UndirectedEdge>& tree, const std::vector<Eigen::MatrixXd>& replicas,
                const topo::RelativeStillness& stillness, const SkeletonSolveOptions& options,
                SkeletonSolution& solution) {
   std::vector<int> group_of(solution.tracks.size(), -1);
@@ -499,10 +512,8 @@ void FlagEdges(const std::vector<topo::UndirectedEdge>& tree, const std::vector<
     solution.rigid.push_back(group_of[i] >= 0 && group_of[i] == group_of[j]);
   }
   solution.alternatives.assign(tree.size(), {});
-  if (solution.weights == EdgeWeights::kJoint && options.model != PoseModel::kSpm && options.bootstrap.replicas > 0) {
-    solution.alternatives = topo::EdgeAlternatives(
-        solution.topology.mi, tree, topo::BootstrapJointWeights(solution.tracks, options.joint_fit, starts, options.bootstrap),
-        options.alternative_share);
+  if (BootstrapsJointWeights(options, solution)) {
+    solution.alternatives = topo::EdgeAlternatives(solution.topology.mi, tree, replicas, options.alternative_share);
   }
   if (solution.weights == EdgeWeights::kJoint && options.model != PoseModel::kSpm && options.still_neighbour_gap > 0.0) {
     std::vector<bool> still(tree.size());
@@ -570,8 +581,9 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
   step("weighing " + std::to_string(pairs) + " pairs of segments (" + ToString(solution.weights) + " weights)");
   const topo::RelativeStillness stillness = topo::MeasureStillness(solution.tracks, min_frames);
   if (options.rigid_groups) solution.rigid_groups = RigidGroupsOfTrials(solution, stillness, min_frames, options.undetermined_sigmas);
+  std::vector<Eigen::MatrixXd> replicas;
   solution.topology =
-      topo::TreeFromWeights(names, EdgeWeightMatrix(segments, options, solution), root,
+      topo::TreeFromWeights(names, EdgeWeightMatrix(segments, starts, options, solution, replicas), root,
                             options.join_rigid_groups ? solution.rigid_groups : std::vector<std::vector<int>>{});
   std::vector<topo::UndirectedEdge> tree;
   std::vector<topo::DirectedEdge> directed;
@@ -580,7 +592,7 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
     directed.push_back({e.parent, e.child});
   }
   solution.margins = topo::EdgeMargins(solution.topology.mi, tree);
-  FlagEdges(tree, starts, stillness, options, solution);
+  FlagEdges(tree, replicas, stillness, options, solution);
   step("locating the tree's " + std::to_string(tree.size()) + " joints");
   solution.skeleton =
       topo::BuildSkeleton(solution.tracks, directed, solution.topology.root, options.joint_fit, starts);

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "libtopo/edge_alternatives.h"
 #include "libtopo/recovered_skeleton.h"
 #include "libtopo/topology.h"
 #include "rigid_chain.h"
@@ -502,6 +503,31 @@ TEST(ResampledJointWeights, AreTheJointWeightsOfTheFramesDrawn) {
     }
   }
   EXPECT_GT((weights[2] - whole).cwiseAbs().maxCoeff(), 1e-3);  // the half is not the whole
+}
+
+// The whole recording's weights that come with the replicas are JointWeights' to the bit, a pair
+// without common frames ranked lowest as there, and asking for them changes no replica.
+TEST(ResampledJointWeights, GiveTheJointWeightsOfTheirFits) {
+  auto tracks = topo_test::RigidChain(5, 120, 7, 0.002);
+  for (size_t t = 0; t < 120; ++t) (t < 60 ? tracks[0] : tracks[4]).poses[t].reset();  // 0 and 4 share none
+  const std::vector<std::vector<topo::FrameRange>> replicas = {{{0, 120}}, {{30, 90}, {0, 60}}};
+  topo::PairwiseJoints whole;
+  const auto with = topo::ResampledJointWeights(tracks, replicas, {}, {}, &whole);
+  const auto without = topo::ResampledJointWeights(tracks, replicas);
+  const topo::PairwiseJoints joints = topo::JointWeights(tracks);
+  ASSERT_EQ(whole.weight.rows(), 5);
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      EXPECT_EQ(whole.weight(i, j), joints.weight(i, j)) << i << " " << j;
+      EXPECT_EQ(whole.rotation_rms(i, j), joints.rotation_rms(i, j)) << i << " " << j;
+      for (size_t r = 0; r < replicas.size(); ++r) EXPECT_EQ(with[r](i, j), without[r](i, j)) << r << ": " << i << " " << j;
+    }
+  }
+  EXPECT_EQ(whole.weight(0, 4), whole.weight.minCoeff());
+  EXPECT_GT(whole.weight(1, 2), whole.weight(0, 4));
+  topo::PairwiseJoints bootstrapped;
+  topo::BootstrapJointWeights(tracks, {}, {}, {}, &bootstrapped);
+  EXPECT_EQ(bootstrapped.weight, joints.weight);
 }
 
 // The turning figure without the fit: the same numbers JointWeights gets from its fits, and 0

@@ -29,11 +29,13 @@ struct BootstrapOptions {
 
 // The joint weights (ResampledJointWeights) of `replicas` resamplings of the frames: each draws
 // blocks of consecutive frames at random, with replacement, until it has as many frames as the
-// tracks. Deterministic for a seed.
+// tracks. Deterministic for a seed. Where `whole` is given it also receives the recording's own
+// JointWeights, from the same fits (ResampledJointWeights).
 std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>& tracks,
                                                    const JointFitOptions& fit = {},
                                                    const std::vector<size_t>& trial_starts = {},
-                                                   const BootstrapOptions& options = {});
+                                                   const BootstrapOptions& options = {},
+                                                   PairwiseJoints* whole = nullptr);
 
 // The paper's 2-D MI of `replicas` half-samples of the frames: the recording cut into blocks,
 // half of them drawn without replacement and kept in time order. Not the bootstrap above: the

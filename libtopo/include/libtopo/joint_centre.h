@@ -134,10 +134,13 @@ using FrameRange = std::pair<size_t, size_t>;
 // loss, its own median), and solves again: two passes over sums of per-frame terms computed once,
 // where a refit would take the equations anew and iterate the loss to convergence (issue #14).
 // The turning is measured from the whole recording's first common frame. `progress` is told, on
-// the calling thread, how many of the pairs are done.
+// the calling thread, how many of the pairs are done. Where `whole` is given it receives
+// JointWeights(tracks, options), the same to the bit, from the same fits: the robust fit of each
+// pair is most of either's time.
 std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>& tracks,
                                                    const std::vector<std::vector<FrameRange>>& replicas,
                                                    const JointFitOptions& options = {},
-                                                   const std::function<void(int done, int total)>& progress = {});
+                                                   const std::function<void(int done, int total)>& progress = {},
+                                                   PairwiseJoints* whole = nullptr);
 
 }  // namespace topo
