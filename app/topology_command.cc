@@ -129,24 +129,32 @@ int RunBvhTopology(const TopologyArgs& args) {
     spdlog::error("--root {}: no such segment", args.root);
     return kExitBadInput;
   }
-  spdlog::info("{} over {} segment pairs", args.weights == "mi" ? "3-D MI" : "joint fits",
-               names.size() * (names.size() - 1) / 2);
-  const Eigen::MatrixXd weights = args.weights == "mi" ? topo::RigidMutualInformationMatrix(
-                                                             bodies.tracks, ToRigidMiOptions(args.rigid_mi))
-                                                       : topo::JointWeights(bodies.tracks).weight;
+  const bool mi = args.weights == "mi";
+  spdlog::info("{} over {} segment pairs", mi ? "3-D MI" : "joint fits", names.size() * (names.size() - 1) / 2);
+  if (args.replicas > 0) {
+    spdlog::info("{} {} of the frames for each edge's alternatives", args.replicas,
+                 mi ? "half-samples" : "bootstrap replicas");
+  }
+  Eigen::MatrixXd weights;
+  std::vector<Eigen::MatrixXd> replicas;
+  if (mi) {
+    weights = topo::RigidMutualInformationMatrix(bodies.tracks, ToRigidMiOptions(args.rigid_mi));
+    if (args.replicas > 0) {
+      replicas = topo::HalfSampleRigidMutualInformation(bodies.tracks, ToRigidMiOptions(args.rigid_mi), Resamples(args));
+    }
+  } else if (args.replicas > 0) {
+    // The weights from the bootstrap's own robust fits: fitting each pair is most of the time.
+    topo::PairwiseJoints whole;
+    replicas = topo::BootstrapJointWeights(bodies.tracks, {}, {}, Resamples(args, "bootstrap replica"), &whole);
+    weights = std::move(whole.weight);
+  } else {
+    weights = topo::JointWeights(bodies.tracks).weight;
+  }
   const topo::Topology topology = topo::TreeFromWeights(names, weights, root);
   nlohmann::json json = TopologyToJson(topology);
   json["weights"] = args.weights;
-  if (args.weights == "mi") AddMiMethod(args.rigid_mi, json);
+  if (mi) AddMiMethod(args.rigid_mi, json);
   json["notes"] = bodies.notes;
-  std::vector<Eigen::MatrixXd> replicas;
-  if (args.replicas > 0) {
-    spdlog::info("{} {} of the frames for each edge's alternatives", args.replicas,
-                 args.weights == "mi" ? "half-samples" : "bootstrap replicas");
-    replicas = args.weights == "mi"
-                   ? topo::HalfSampleRigidMutualInformation(bodies.tracks, ToRigidMiOptions(args.rigid_mi), Resamples(args))
-                   : topo::BootstrapJointWeights(bodies.tracks, {}, {}, Resamples(args, "bootstrap replica"));
-  }
   const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> exact = topo::ExactJoints(bodies.tracks);
   const std::vector<bool> flagged = AddAlternatives(topology, replicas, json, &exact);
   // Seen from the front (BVH's x and y): bone ends as markers, segment origins as joints.
