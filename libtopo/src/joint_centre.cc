@@ -381,34 +381,21 @@ Eigen::MatrixXd RelativeRotationRms(const std::vector<RigidTrack>& tracks, size_
 
 namespace {
 
-// JointWeights' matrices before any pair is weighed.
-PairwiseJoints UnweighedPairs(int n) {
-  PairwiseJoints result;
-  result.weight = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
-  result.weight.diagonal().setZero();
-  result.rotation_rms = Eigen::MatrixXd::Zero(n, n);
-  return result;
+// A matrix of joint weights before any pair is weighed.
+Eigen::MatrixXd UnweighedMatrix(int n) {
+  Eigen::MatrixXd weight = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
+  weight.diagonal().setZero();
+  return weight;
 }
+
+// JointWeights' matrices before any pair is weighed.
+PairwiseJoints UnweighedPairs(int n) { return {UnweighedMatrix(n), Eigen::MatrixXd::Zero(n, n)}; }
 
 // Pair (i, j)'s entries of JointWeights, from its fitted joint.
 void WeighPair(int i, int j, const JointCentre& joint, const JointFitOptions& options, PairwiseJoints& result) {
   result.weight(i, j) = result.weight(j, i) = JointWeightOf(joint.rotation_rms, joint.rms, options);
   result.rotation_rms(i, j) = result.rotation_rms(j, i) = joint.rotation_rms;
 }
-
-}  // namespace
-
-PairwiseJoints JointWeights(const std::vector<RigidTrack>& tracks, const JointFitOptions& options) {
-  const auto n = static_cast<int>(tracks.size());
-  PairwiseJoints result = UnweighedPairs(n);
-  ForEachPairInParallel(n, [&](int i, int j) {
-    if (const auto joint = FitJointCentre(tracks[i], tracks[j], options)) WeighPair(i, j, *joint, options, result);
-  });
-  RankUnweighedPairsLowest(result.weight);
-  return result;
-}
-
-namespace {
 
 // What a replica needs of one pair's frames, summed over them. The equations are centred on the
 // whole recording's fit: with e_t = -(c_a0 - Q_t c_b0 - u_t), the residual at (c_a0 + d_a,
@@ -448,6 +435,16 @@ double JointWeightOfSums(const ResampleSums& sums, const JointFitOptions& option
 }
 
 }  // namespace
+
+PairwiseJoints JointWeights(const std::vector<RigidTrack>& tracks, const JointFitOptions& options) {
+  const auto n = static_cast<int>(tracks.size());
+  PairwiseJoints result = UnweighedPairs(n);
+  ForEachPairInParallel(n, [&](int i, int j) {
+    if (const auto joint = FitJointCentre(tracks[i], tracks[j], options)) WeighPair(i, j, *joint, options, result);
+  });
+  RankUnweighedPairsLowest(result.weight);
+  return result;
+}
 
 std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>& tracks,
                                                    const std::vector<std::vector<FrameRange>>& replicas,
@@ -562,8 +559,7 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
   if (whole) RankUnweighedPairsLowest(whole->weight);
   std::vector<Eigen::MatrixXd> weights;
   for (size_t r = 0; r < replica_count; ++r) {
-    Eigen::MatrixXd& w = weights.emplace_back(Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN()));
-    w.diagonal().setZero();
+    Eigen::MatrixXd& w = weights.emplace_back(UnweighedMatrix(n));
     for (int i = 0; i < n; ++i) {
       for (int j = i + 1; j < n; ++j) w(i, j) = w(j, i) = JointWeightOfSums(sums[r][static_cast<size_t>(i) * n + j], options);
     }
