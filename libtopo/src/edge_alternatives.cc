@@ -11,7 +11,7 @@ std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>
                                                    const std::vector<size_t>& trial_starts,
                                                    const BootstrapOptions& options, PairwiseJoints* whole) {
   if (tracks.empty()) {
-    if (whole) *whole = JointWeights(tracks, fit);
+    if (whole) *whole = {};  // JointWeights' of no segments
     return {};
   }
   const size_t frames = tracks.front().poses.size();

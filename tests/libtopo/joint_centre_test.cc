@@ -528,6 +528,10 @@ TEST(ResampledJointWeights, GiveTheJointWeightsOfTheirFits) {
   topo::PairwiseJoints bootstrapped;
   topo::BootstrapJointWeights(tracks, {}, {}, {}, &bootstrapped);
   EXPECT_EQ(bootstrapped.weight, joints.weight);
+  // No segments: no replica, and the weights of none, whatever the result held before.
+  EXPECT_TRUE(topo::BootstrapJointWeights({}, {}, {}, {}, &bootstrapped).empty());
+  EXPECT_EQ(bootstrapped.weight.size(), 0);
+  EXPECT_EQ(bootstrapped.rotation_rms.size(), 0);
 }
 
 // The turning figure without the fit: the same numbers JointWeights gets from its fits, and 0

@@ -29,8 +29,8 @@ struct BootstrapOptions {
 
 // The joint weights (ResampledJointWeights) of `replicas` resamplings of the frames: each draws
 // blocks of consecutive frames at random, with replacement, until it has as many frames as the
-// tracks. Deterministic for a seed. Where `whole` is given it also receives the recording's own
-// JointWeights, from the same fits (ResampledJointWeights).
+// tracks (no segments, no replicas). Deterministic for a seed. Where `whole` is given it also
+// receives the recording's own JointWeights, from the same fits (ResampledJointWeights).
 std::vector<Eigen::MatrixXd> BootstrapJointWeights(const std::vector<RigidTrack>& tracks,
                                                    const JointFitOptions& fit = {},
                                                    const std::vector<size_t>& trial_starts = {},
