@@ -1,7 +1,7 @@
 // The main job's stages on the largest shared marker recording, CMU 01_01.c3d (2751 frames, 41
 // markers, 15 segments with the cmu41 preset): 3-D pose fits, the joint weights of every pair,
-// the 3-D MI of every pair, the whole topology recovery, and placing the tree's 14 joints (least
-// squares, then refined by the pose noise).
+// the 3-D MI of every pair, the whole topology recovery, placing the tree's 14 joints (least
+// squares, then refined by the pose noise), and fitting the skeleton's motion to the markers.
 #include <benchmark/benchmark.h>
 
 #include "libtopo/edge_alternatives.h"
@@ -9,6 +9,7 @@
 #include "libtopo/known_motion.h"
 #include "libtopo/recovered_skeleton.h"
 #include "libtopo/rigid_mutual_information.h"
+#include "libtopo/skeleton_motion.h"
 #include "pipeline/marker_topology.h"
 #include "mocap_io/recording_file.h"
 #include "mocap_io/segment_map.h"
@@ -116,5 +117,23 @@ void BM_BuildSkeleton(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BuildSkeleton)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FitSkeletonMotion(benchmark::State& state) {
+  const Cmu0101* data = LoadCmu0101();
+  if (!data) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
+  const pipeline::MarkerTopology recovered = pipeline::RecoverMarkerTopology(data->recording, data->segments);
+  std::vector<topo::DirectedEdge> edges;
+  for (const auto& e : recovered.topology.edges) edges.push_back({e.parent, e.child});
+  const topo::RecoveredSkeleton built = topo::BuildSkeleton(recovered.tracks, edges, recovered.topology.root);
+  const std::vector<topo::SegmentPoints3d> markers = pipeline::SegmentMarkers(data->recording, data->segments);
+  for (auto _ : state) {
+    state.PauseTiming();
+    topo::RecoveredSkeleton skeleton = built;
+    state.ResumeTiming();
+    topo::FitSkeletonMotion(skeleton, recovered.tracks, markers, {});
+    benchmark::DoNotOptimize(skeleton.poses);
+  }
+}
+BENCHMARK(BM_FitSkeletonMotion)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
