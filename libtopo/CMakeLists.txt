@@ -19,6 +19,7 @@ add_library(libtopo
   src/spm_fit.cc
   src/synthetic_body.cc
   src/topology.cc
+  src/tree_normal_equations.cc
 )
 set_target_properties(libtopo PROPERTIES OUTPUT_NAME topo)
 # The kernel loops vectorise only when their selects need not keep floating-point traps and their

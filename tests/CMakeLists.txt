@@ -27,6 +27,7 @@ mocaptopo_test(libtopo_tests
   libtopo/rigid_fit_test.cc
   libtopo/rigid_groups_test.cc
   libtopo/skeleton_motion_test.cc
+  libtopo/tree_normal_equations_test.cc
   libtopo/joint_centre_test.cc
   libtopo/kernel_density_test.cc
   libtopo/kernel_rows_test.cc

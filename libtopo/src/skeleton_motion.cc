@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include "libtopo/nearest_rotation.h"
+#include "libtopo/tree_normal_equations.h"
 
 namespace topo {
 namespace {
@@ -160,14 +161,17 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
           }
           normal.block<3, 3>(0, 0) += total * Eigen::Matrix3d::Identity();
           rhs.head<3>() -= sum_r;
-          for (const size_t a : moved) {
+          // SolveTreeNormalEquations reads only the blocks of an ancestor's (or the root
+          // position's) row and a descendant's column, so only they are summed (moved is root
+          // first).
+          for (size_t ia = 0; ia < moved.size(); ++ia) {
+            const size_t a = moved[ia];
             const Eigen::Vector3d ea = joint[a] - joint[i];
             const int ca = 3 + 3 * static_cast<int>(a);
-            const Eigen::Matrix3d root_block = Cross(total * ea - sum_d);
-            normal.block<3, 3>(0, ca) += root_block;
-            normal.block<3, 3>(ca, 0) -= root_block;
+            normal.block<3, 3>(0, ca) += Cross(total * ea - sum_d);
             rhs.segment<3>(ca) += ea.cross(sum_r) - sum_d_cross_r;
-            for (const size_t b : moved) {
+            for (size_t ib = ia; ib < moved.size(); ++ib) {
+              const size_t b = moved[ib];
               const Eigen::Vector3d eb = joint[b] - joint[i];
               const double dot = total * ea.dot(eb) - ea.dot(sum_d) - eb.dot(sum_d) + sum_dd.trace();
               const Eigen::Matrix3d outer =
@@ -188,7 +192,7 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
         if (evaluate_only) break;
         // A little damping: rotations no marker depends on stay where they are.
         for (int u = 0; u < unknowns; ++u) normal(u, u) += std::max(1e-6 * normal(u, u), 1e-3);
-        step = normal.ldlt().solve(rhs);
+        step = SolveTreeNormalEquations(normal, rhs, skeleton.parent);
         scale = 1.0;
         take_step();
       }
