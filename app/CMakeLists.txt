@@ -96,7 +96,7 @@ add_dependencies(mocaptopo_app mocaptopo_png)
 
 # Every other command is in a module the program loads when one of them runs, beside it in
 # build/bin. Its static libraries' symbols stay inside it (--exclude-libs): it exports only
-# mocaptopo_add_commands, and its load binds nothing else.
+# mocaptopo_add_commands_of, and its load binds nothing else.
 add_library(mocaptopo_commands MODULE commands_module.cc)
 target_link_libraries(mocaptopo_commands PRIVATE mocaptopo_app mocaptopo_warnings)
 target_include_directories(mocaptopo_commands PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
@@ -106,4 +106,5 @@ set_target_properties(mocaptopo_commands PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${C
 add_executable(mocaptopo main.cc)
 target_link_libraries(mocaptopo PRIVATE mocaptopo_info mocaptopo_modules mocaptopo_warnings)
 target_compile_definitions(mocaptopo PRIVATE MOCAPTOPO_COMMANDS_MODULE="$<TARGET_FILE:mocaptopo_commands>")
+target_include_directories(mocaptopo PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 add_dependencies(mocaptopo mocaptopo_commands)

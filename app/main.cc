@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "module_symbol.h"
+#include "mocaptopo_version.h"
 
 namespace {
 
@@ -58,14 +59,19 @@ int main(int argc, char** argv) {
   // time (issue #14); anything else, --help included, has every command.
   if (Subcommand(argc, argv) != "info") {
     // The module app/CMakeLists.txt builds: every other command.
-    std::string why;
-    const auto add_commands = reinterpret_cast<void (*)(CLI::App*, int*)>(
-        app::ModuleSymbol(MOCAPTOPO_COMMANDS_MODULE, "mocaptopo_add_commands", why));
+    std::string why, module;
+    const auto add_commands = reinterpret_cast<const char* (*)(const char*, CLI::App*, int*)>(
+        app::ModuleSymbol(MOCAPTOPO_COMMANDS_MODULE, "mocaptopo_add_commands_of", why, &module));
     if (add_commands == nullptr) {
       spdlog::error("mocaptopo: cannot load its commands module: {}", why);
       return app::kExitBadInput;
     }
-    add_commands(&cli, &exit_code);
+    if (const char* other = add_commands(MOCAPTOPO_VERSION, &cli, &exit_code)) {
+      spdlog::error("mocaptopo {}: its commands module {} is of version {}: run the program of that build, or "
+                    "copy this program's own module beside it",
+                    MOCAPTOPO_VERSION, module, other);
+      return app::kExitBadInput;
+    }
   }
   try {
     cli.parse(argc, argv);

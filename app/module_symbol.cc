@@ -7,7 +7,7 @@
 
 namespace app {
 
-void* ModuleSymbol(const std::string& build_path, const char* symbol, std::string& why) {
+void* ModuleSymbol(const std::string& build_path, const char* symbol, std::string& why, std::string* found_in) {
   std::vector<std::string> places;
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -15,7 +15,10 @@ void* ModuleSymbol(const std::string& build_path, const char* symbol, std::strin
   places.push_back(build_path);
   for (const std::string& place : places) {
     if (void* module = dlopen(place.c_str(), RTLD_NOW | RTLD_LOCAL)) {
-      if (void* found = dlsym(module, symbol)) return found;
+      if (void* found = dlsym(module, symbol)) {
+        if (found_in) *found_in = place;
+        return found;
+      }
     }
     why += (why.empty() ? "" : "; ") + std::string(dlerror());
   }

@@ -75,6 +75,39 @@ TEST(Cli, VersionNamesTheReleaseAndTheCommit) {
   }
 }
 
+// A program copied out of its build still finds the build's commands module. Of another version
+// (here the copy's version string rewritten, as a program saved from an older commit would
+// have), it refuses to run the module's commands in its name, and says which module and which
+// versions; a copy of the same version runs them.
+TEST(Cli, ACopiedProgramRunsNoCommandsModuleOfAnotherVersion) {
+  const CliRun run = Cli("--version");
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const std::string version = run.out.substr(0, run.out.find('\n'));
+  std::ifstream in(MOCAPTOPO_CLI, std::ios::binary);
+  std::string program((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = program.find(version + '\0');
+  ASSERT_NE(at, std::string::npos) << "the program does not hold its version string " << version;
+  testing_files::ScratchDir dir;
+  const auto write = [&](const std::string& path, const std::string& bytes) {
+    std::ofstream(path, std::ios::binary) << bytes;
+    std::filesystem::permissions(path, std::filesystem::perms::owner_all);
+  };
+  write(dir.File("same"), program);
+  const CliRun same = Shell(dir.File("same") + " synth --help");
+  EXPECT_EQ(same.exit_code, 0) << same.out;
+  std::string other_version = version;
+  other_version.back() = other_version.back() == '0' ? '1' : '0';  // same length, other commit or release
+  program.replace(at, version.size(), other_version);
+  write(dir.File("other"), program);
+  const CliRun other = Shell(dir.File("other") + " synth --help");
+  EXPECT_NE(other.exit_code, 0) << other.out;
+  EXPECT_NE(other.out.find("mocaptopo " + other_version + ": its commands module"), std::string::npos) << other.out;
+  EXPECT_NE(other.out.find("libmocaptopo_commands.so is of version " + version), std::string::npos) << other.out;
+  EXPECT_EQ(other.out.find("Generate synthetic"), std::string::npos) << other.out;
+  // info needs no module: it runs.
+  EXPECT_EQ(Shell(dir.File("other") + " info --help").exit_code, 0);
+}
+
 TEST(Cli, SynthTopologyEvalEndToEnd) {
   testing_files::ScratchDir dir;
   const std::string points = dir.File("torso5.csv"), truth = dir.File("truth.json"),

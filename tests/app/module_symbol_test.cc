@@ -1,5 +1,7 @@
 #include "module_symbol.h"
 
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
 namespace app {
@@ -7,9 +9,11 @@ namespace {
 
 // The commands module the program loads (app/CMakeLists.txt), found and asked for its one entry.
 TEST(ModuleSymbol, FindsTheCommandsModuleAndItsEntry) {
-  std::string why;
-  EXPECT_NE(ModuleSymbol(MOCAPTOPO_COMMANDS_MODULE, "mocaptopo_add_commands", why), nullptr) << why;
+  std::string why, found_in;
+  EXPECT_NE(ModuleSymbol(MOCAPTOPO_COMMANDS_MODULE, "mocaptopo_add_commands_of", why, &found_in), nullptr) << why;
   EXPECT_TRUE(why.empty()) << why;
+  // Beside the test program, which build/bin holds too: the module the build made.
+  EXPECT_EQ(std::filesystem::canonical(found_in), std::filesystem::canonical(MOCAPTOPO_COMMANDS_MODULE));
 }
 
 // A module in neither place, or without the entry: NULL, and the reasons name what is missing.
