@@ -513,28 +513,30 @@ std::vector<Eigen::MatrixXd> ResampledJointWeights(const std::vector<RigidTrack>
       reweighed[r] = held[r].count >= static_cast<double>(std::max<size_t>(options.min_frames, 1)) && held[r].total > 0;
       if (reweighed[r]) d[r] = SolveJointNormal(held[r].total, held[r].s, held[r].e, held[r].qt_e);
     }
-    // Each replica's residual norms at its centre (replica r's from r * common), and the same a
-    // frame as often as it is drawn; kept from pair to pair, since over a long recording they
-    // are most of the memory a pair takes.
+    // Each replica's residual norms at its centre (replica r's from r * common); kept from pair
+    // to pair, since over a long recording they are most of the memory a pair takes.
     thread_local std::vector<double> norms;
-    thread_local std::vector<std::vector<double>> drawn_norms;
     norms.resize(replica_count * common);
-    drawn_norms.resize(replica_count);
     ForEachChunk([&](size_t r, size_t begin, size_t end, const int* drawn) {
       if (!reweighed[r]) return;
-      if (begin == 0) drawn_norms[r].clear();
       double* norm = &norms[r * common];
       for (size_t k = begin; k < end; ++k) {
-        const int times = drawn[fit->frames[k]];
-        if (times == 0) continue;
-        norm[k] = (d[r].head<3>() - fit->eq.q[k] * d[r].tail<3>() - e[k]).norm();
-        drawn_norms[r].insert(drawn_norms[r].end(), static_cast<size_t>(times), norm[k]);
+        if (drawn[fit->frames[k]] > 0) norm[k] = (d[r].head<3>() - fit->eq.q[k] * d[r].tail<3>() - e[k]).norm();
       }
     });
+    // Their medians, a frame counted as often as it is drawn, one replica at a time: all of them
+    // at once took another 16 MB a thread over 100 000 frames.
+    thread_local std::vector<double> drawn_norms;
     std::vector<double> scale(replica_count);
     for (size_t r = 0; r < replica_count; ++r) {
       if (!reweighed[r]) continue;
-      scale[r] = std::max(options.huber_scale * SelectUpperMedian(drawn_norms[r]), fit->scale_floor);
+      const int* drawn = &drawn_all[r * frames];
+      const double* norm = &norms[r * common];
+      drawn_norms.clear();
+      for (size_t k = 0; k < common; ++k) {
+        drawn_norms.insert(drawn_norms.end(), static_cast<size_t>(drawn[fit->frames[k]]), norm[k]);
+      }
+      scale[r] = std::max(options.huber_scale * SelectUpperMedian(drawn_norms), fit->scale_floor);
       held[r] = ResampleSums{};
     }
     ForEachChunk([&](size_t r, size_t begin, size_t end, const int* drawn) {
