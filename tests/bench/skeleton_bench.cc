@@ -106,12 +106,18 @@ void BM_RecoverMarkerTopology(benchmark::State& state) {
 }
 BENCHMARK(BM_RecoverMarkerTopology)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The recovered tree's edges, parent to child.
+std::vector<topo::DirectedEdge> TreeEdges(const pipeline::MarkerTopology& recovered) {
+  std::vector<topo::DirectedEdge> edges;
+  for (const auto& e : recovered.topology.edges) edges.push_back({e.parent, e.child});
+  return edges;
+}
+
 void BM_BuildSkeleton(benchmark::State& state) {
   const Cmu0101* data = LoadCmu0101();
   if (!data) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
   const pipeline::MarkerTopology recovered = pipeline::RecoverMarkerTopology(data->recording, data->segments);
-  std::vector<topo::DirectedEdge> edges;
-  for (const auto& e : recovered.topology.edges) edges.push_back({e.parent, e.child});
+  const std::vector<topo::DirectedEdge> edges = TreeEdges(recovered);
   for (auto _ : state) {
     benchmark::DoNotOptimize(topo::BuildSkeleton(recovered.tracks, edges, recovered.topology.root));
   }
@@ -122,9 +128,7 @@ void BM_FitSkeletonMotion(benchmark::State& state) {
   const Cmu0101* data = LoadCmu0101();
   if (!data) return state.SkipWithError("shared samples not found (set MOCAP_SHARED)");
   const pipeline::MarkerTopology recovered = pipeline::RecoverMarkerTopology(data->recording, data->segments);
-  std::vector<topo::DirectedEdge> edges;
-  for (const auto& e : recovered.topology.edges) edges.push_back({e.parent, e.child});
-  const topo::RecoveredSkeleton built = topo::BuildSkeleton(recovered.tracks, edges, recovered.topology.root);
+  const topo::RecoveredSkeleton built = topo::BuildSkeleton(recovered.tracks, TreeEdges(recovered), recovered.topology.root);
   const std::vector<topo::SegmentPoints3d> markers = pipeline::SegmentMarkers(data->recording, data->segments);
   for (auto _ : state) {
     state.PauseTiming();
