@@ -68,6 +68,11 @@ target_link_libraries(app_tests PRIVATE mocaptopo_app mocaptopo_modules PkgConfi
 target_compile_definitions(app_tests PRIVATE MOCAPTOPO_COMMANDS_MODULE="$<TARGET_FILE:mocaptopo_commands>")
 add_dependencies(app_tests mocaptopo_commands)
 
+# Its own binary: it replaces the global operator new to count the heap allocations of the solve's
+# stages, which no other test should pay for.
+mocaptopo_test(allocation_tests app/inner_loop_allocations_test.cc)
+target_link_libraries(allocation_tests PRIVATE mocaptopo_app)
+
 mocaptopo_test(cli_tests app/batch_test.cc app/cli_test.cc app/gltf_clients_test.cc app/segments_cli_test.cc
   app/slurm_test.cc)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)

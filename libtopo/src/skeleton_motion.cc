@@ -50,6 +50,7 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
     Eigen::Vector3d best_root = Eigen::Vector3d::Zero();
     std::vector<Eigen::Vector3d> joint(n);
     std::vector<size_t> moved;  // the rotations a segment's markers depend on: unlocked ancestors
+    TreeNormalEquations solver(skeleton.parent);
 #pragma omp for schedule(static)
     for (size_t t = 0; t < frames; ++t) {
       for (size_t i = 0; i < n; ++i) {
@@ -161,7 +162,7 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
           }
           normal.block<3, 3>(0, 0) += total * Eigen::Matrix3d::Identity();
           rhs.head<3>() -= sum_r;
-          // SolveTreeNormalEquations reads only the blocks of an ancestor's (or the root
+          // TreeNormalEquations reads only the blocks of an ancestor's (or the root
           // position's) row and a descendant's column, so only they are summed (moved is root
           // first).
           for (size_t ia = 0; ia < moved.size(); ++ia) {
@@ -192,7 +193,8 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
         if (evaluate_only) break;
         // A little damping: rotations no marker depends on stay where they are.
         for (int u = 0; u < unknowns; ++u) normal(u, u) += std::max(1e-6 * normal(u, u), 1e-3);
-        step = SolveTreeNormalEquations(normal, rhs, skeleton.parent);
+        step = rhs;
+        solver.Solve(normal, step);
         scale = 1.0;
         take_step();
       }

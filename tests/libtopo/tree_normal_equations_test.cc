@@ -1,5 +1,5 @@
 // The tree-ordered block Cholesky of FitSkeletonMotion's normal equations
-// (SolveTreeNormalEquations), against a dense factorisation of the same matrix.
+// (TreeNormalEquations), against a dense factorisation of the same matrix.
 #include "libtopo/tree_normal_equations.h"
 
 #include <limits>
@@ -42,7 +42,7 @@ Eigen::MatrixXd TreeNormal(const std::vector<int>& parent, std::mt19937& rng) {
 
 // The same solution as a dense LDLT's, on random trees of 1-20 segments, chains and stars among
 // them, reading only the pattern's lower side (NaN elsewhere changes nothing).
-TEST(SolveTreeNormalEquations, SolvesAsADenseFactorisationDoes) {
+TEST(TreeNormalEquations, SolvesAsADenseFactorisationDoes) {
   int solved = 0;
   for (unsigned seed = 1; seed <= 60; ++seed) {
     std::mt19937 rng(seed);
@@ -68,7 +68,8 @@ TEST(SolveTreeNormalEquations, SolvesAsADenseFactorisationDoes) {
       }
     }
     pattern.topLeftCorner<3, 3>().triangularView<Eigen::StrictlyUpper>().setConstant(nan);
-    const Eigen::VectorXd tree = topo::SolveTreeNormalEquations(pattern, rhs, parent);
+    Eigen::VectorXd tree = rhs;
+    topo::TreeNormalEquations(parent).Solve(pattern, tree);
     ASSERT_TRUE(tree.allFinite()) << "seed " << seed;
     // Backward stable, as Cholesky is: the residual is rounding's of the matrix times the
     // solution. The damping alone holds the rotations of segments without markers below, so the
@@ -83,13 +84,31 @@ TEST(SolveTreeNormalEquations, SolvesAsADenseFactorisationDoes) {
   EXPECT_EQ(solved, 60);
 }
 
+// One solver serves many systems over its tree: each solve is a fresh solver's, to the bit.
+TEST(TreeNormalEquations, OneSolverSolvesEachSystemAsAFreshOne) {
+  std::mt19937 rng(11);
+  const std::vector<int> parent = {-1, 0, 1, 2, 0, 4, 0};
+  topo::TreeNormalEquations reused(parent);
+  for (int system = 0; system < 5; ++system) {
+    const Eigen::MatrixXd normal = TreeNormal(parent, rng);
+    const Eigen::VectorXd rhs = Eigen::VectorXd::Random(normal.rows());
+    Eigen::MatrixXd a = normal, b = normal;
+    Eigen::VectorXd x = rhs, y = rhs;
+    reused.Solve(a, x);
+    topo::TreeNormalEquations(parent).Solve(b, y);
+    EXPECT_EQ(x, y) << "system " << system;
+    EXPECT_LT((normal * x - rhs).norm(), 1e-14 * (normal.norm() * x.norm() + rhs.norm())) << "system " << system;
+  }
+}
+
 // The factor it leaves is L with normal = L Lᵀ, on the blocks of the pattern.
-TEST(SolveTreeNormalEquations, LeavesTheCholeskyFactor) {
+TEST(TreeNormalEquations, LeavesTheCholeskyFactor) {
   std::mt19937 rng(7);
   const std::vector<int> parent = {-1, 0, 1, 1, 0, 4};
   const Eigen::MatrixXd normal = TreeNormal(parent, rng);
   Eigen::MatrixXd factor = normal;
-  topo::SolveTreeNormalEquations(factor, Eigen::VectorXd::Ones(normal.rows()), parent);
+  Eigen::VectorXd x = Eigen::VectorXd::Ones(normal.rows());
+  topo::TreeNormalEquations(parent).Solve(factor, x);
   // The pattern's lower blocks, in the order of elimination: a segment's blocks with what is
   // eliminated after it (its ancestors, then the root position, which comes last).
   const std::vector<int> order = {5, 4, 3, 2, 1, 0, -1};
