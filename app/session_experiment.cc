@@ -280,8 +280,9 @@ SessionScore ScoreSession(const std::vector<VirtualMarkerSet>& sets, const std::
       const auto j = static_cast<size_t>(parent - s.names.begin());
       if (s.parent[j] == static_cast<int>(i)) placed_at[i] = j;
     }
+    std::vector<Eigen::Vector3d> chain;
     for (size_t t = 0; t < trial.frames; ++t) {
-      const std::vector<Eigen::Vector3d> chain = topo::JointPositions(s, trial.begin + t);
+      topo::JointPositions(s, trial.begin + t, chain);
       for (size_t i = 0; i < s.names.size(); ++i) {
         const auto truth = sets[k].true_joints.find(s.names[i]);
         if (truth == sets[k].true_joints.end()) continue;

@@ -113,13 +113,18 @@ RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
   return s;
 }
 
-std::vector<Eigen::Vector3d> JointPositions(const RecoveredSkeleton& skeleton, size_t t) {
-  std::vector<Eigen::Vector3d> positions(skeleton.names.size());
+void JointPositions(const RecoveredSkeleton& skeleton, size_t t, std::vector<Eigen::Vector3d>& positions) {
+  positions.resize(skeleton.names.size());
   for (size_t s = 0; s < skeleton.names.size(); ++s) {
     const int parent = skeleton.parent[s];
     positions[s] = parent < 0 ? skeleton.poses[s][t] * skeleton.origin[s]
                               : positions[parent] + skeleton.poses[parent][t].linear() * skeleton.offset[s];
   }
+}
+
+std::vector<Eigen::Vector3d> JointPositions(const RecoveredSkeleton& skeleton, size_t t) {
+  std::vector<Eigen::Vector3d> positions;
+  JointPositions(skeleton, t, positions);
   return positions;
 }
 
@@ -128,8 +133,9 @@ JointChainSummary SummariseJointChain(const RecoveredSkeleton& skeleton, const s
   const size_t frames = n > 0 ? skeleton.poses[0].size() : 0;
   JointChainSummary summary{std::vector<Eigen::Vector3d>(n, Eigen::Vector3d::Zero()), std::vector<double>(n, 0.0)};
   std::vector<size_t> counted(n, 0);
+  std::vector<Eigen::Vector3d> chain;
   for (size_t t = 0; t < frames; ++t) {
-    const std::vector<Eigen::Vector3d> chain = JointPositions(skeleton, t);
+    JointPositions(skeleton, t, chain);
     for (size_t s = 0; s < n; ++s) {
       summary.mean_position[s] += chain[s];
       // Where the parent's own fit (the root's, for the root) puts the joint this frame.

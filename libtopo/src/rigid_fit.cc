@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -128,8 +130,9 @@ std::optional<Eigen::Isometry3d> FitFramePose(const RigidTrack& track,
 void ModelMarkers(const SegmentPoints3d& segment, size_t t, const std::vector<bool>& in_model,
                   std::vector<std::optional<Eigen::Vector3d>>& observed) {
   observed.assign(in_model.size(), std::nullopt);
-  for (size_t k = 0; k < in_model.size() && k < segment.frames[t].size(); ++k) {
-    if (in_model[k]) observed[k] = segment.frames[t][k];
+  const auto seen = segment.Frame(t);
+  for (size_t k = 0; k < in_model.size() && k < seen.size(); ++k) {
+    if (in_model[k]) observed[k] = seen[k];
   }
 }
 
@@ -168,7 +171,7 @@ struct OffsetPiece {
 // the worst glitch stands above its bound (0: none).
 double GlitchOf(const RigidTrack& track, const SegmentPoints3d& segment, size_t k, const std::vector<double>& residuals,
                 const std::vector<size_t>& frame_begin, const std::vector<std::uint32_t>& marker_of, std::vector<char>& mask) {
-  const size_t frames = segment.frames.size();
+  const size_t frames = segment.NumFrames();
   // The offset steps by noise alone, whose 3-D norm passes 8 times its median about once in
   // 10^20 steps: a tighter bound than a moving marker's own.
   JumpOptions jumps;
@@ -183,7 +186,7 @@ double GlitchOf(const RigidTrack& track, const SegmentPoints3d& segment, size_t 
     for (size_t i = frame_begin[t]; i < frame_begin[t + 1]; ++i) {
       if (marker_of[i] != k || std::isinf(residuals[i])) continue;
       sample[t] = i;
-      offset[t] = *segment.frames[t][k] - *track.poses[t] * track.model_points[k];
+      offset[t] = *segment.Frame(t)[k] - *track.poses[t] * track.model_points[k];
     }
   }
   const auto seen = [&](size_t t) { return sample[t] < residuals.size(); };
@@ -220,7 +223,7 @@ double GlitchOf(const RigidTrack& track, const SegmentPoints3d& segment, size_t 
 void LeaveOutGlitches(RigidTrack& track, const SegmentPoints3d& segment, const std::vector<bool>& in_model,
                       const RigidFitOptions& options, std::vector<double>& residuals,
                       const std::vector<size_t>& frame_begin, const std::vector<std::uint32_t>& marker_of) {
-  const size_t frames = segment.frames.size();
+  const size_t frames = segment.NumFrames();
   std::vector<char> mask;
   std::vector<std::optional<Eigen::Vector3d>> observed;
   // The frames a candidate touches posed again without its samples: their new poses (none where
@@ -312,21 +315,30 @@ void LeaveOutGlitches(RigidTrack& track, const SegmentPoints3d& segment, const s
 
 }  // namespace
 
+void SegmentPoints3d::AddFrame(std::span<const Point> points) {
+  if (points.size() != markers_) {
+    throw std::invalid_argument("segment " + name + ": a frame of " + std::to_string(points.size()) +
+                                " markers, where it has " + std::to_string(markers_));
+  }
+  points_.insert(points_.end(), points.begin(), points.end());
+  ++frames_;
+}
+
 RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& options) {
   RigidTrack track;
   track.name = segment.name;
-  track.poses.resize(segment.frames.size());
+  track.poses.resize(segment.NumFrames());
   size_t reference = 0, most = 0;
-  for (size_t t = 0; t < segment.frames.size(); ++t) {
+  for (size_t t = 0; t < segment.NumFrames(); ++t) {
     size_t present = 0;
-    for (const auto& p : segment.frames[t]) present += p.has_value();
+    for (const auto& p : segment.Frame(t)) present += p.has_value();
     if (present > most) {
       most = present;
       reference = t;
     }
   }
   if (most < 2) return track;
-  const auto& ref = segment.frames[reference];
+  const auto ref = segment.Frame(reference);
   std::vector<bool> in_model(ref.size());
   track.model_points.assign(ref.size(), Eigen::Vector3d::Zero());
   for (size_t k = 0; k < ref.size(); ++k) {
@@ -340,7 +352,7 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   // The re-estimating rounds pose an even spread of at most model_frames frames; only the last
   // poses them all.
   std::vector<size_t> spread;
-  const size_t frames = segment.frames.size();
+  const size_t frames = segment.NumFrames();
   const size_t stride = options.model_frames > 0 ? (frames + options.model_frames - 1) / options.model_frames : 1;
   for (size_t t = 0; t < frames; t += stride) spread.push_back(t);
   std::vector<std::optional<Eigen::Vector3d>> observed;
@@ -364,7 +376,7 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
       if (!track.poses[t]) continue;
       const Eigen::Isometry3d to_segment = track.poses[t]->inverse();
       for (size_t k = 0; k < ref.size(); ++k) {
-        const auto& seen = in_model[k] && k < segment.frames[t].size() ? segment.frames[t][k] : std::nullopt;
+        const auto& seen = in_model[k] ? segment.Frame(t)[k] : std::nullopt;
         if (!seen) continue;
         const Eigen::Vector3d local = to_segment * *seen;
         // A marker far from its model place (swapped, or a ghost) is left out of the mean.
@@ -394,7 +406,7 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
     frame_begin[t] = residuals.size();
     if (!track.poses[t]) continue;
     for (size_t k = 0; k < ref.size(); ++k) {
-      const auto& seen = in_model[k] && k < segment.frames[t].size() ? segment.frames[t][k] : std::nullopt;
+      const auto& seen = in_model[k] ? segment.Frame(t)[k] : std::nullopt;
       if (!seen) continue;
       residuals.push_back((*track.poses[t] * track.model_points[k] - *seen).norm());
       marker_of.push_back(static_cast<std::uint32_t>(k));
@@ -435,8 +447,8 @@ RigidTrack FitRigidTrack(const SegmentPoints3d& segment, const RigidFitOptions& 
   if (track.model == RigidModel::kRigid) {
     const double sigma_sq = MarkerNoiseVariance(
         track.rms, static_cast<size_t>(std::count(in_model.begin(), in_model.end(), true)), track.model);
-    track.pose_covariance.resize(segment.frames.size());
-    for (size_t t = 0; t < segment.frames.size(); ++t) {
+    track.pose_covariance.resize(segment.NumFrames());
+    for (size_t t = 0; t < segment.NumFrames(); ++t) {
       if (!track.poses[t]) continue;
       // The model points of the markers this frame's pose was fitted to.
       ModelMarkers(segment, t, in_model, observed);

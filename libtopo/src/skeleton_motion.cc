@@ -127,7 +127,7 @@ void FitSkeletonMotion(RecoveredSkeleton& skeleton, const std::vector<RigidTrack
         double cost = 0.0;
         for (size_t i = 0; i < n; ++i) {
           const RigidTrack& track = tracks[skeleton.track[i]];
-          const auto& seen = markers[skeleton.track[i]].frames[t];
+          const auto seen = markers[skeleton.track[i]].Frame(t);
           // Over the segment's markers, with d = x - j_i (x the marker carried by the skeleton,
           // j_i its joint) and r = x - y: W = sum w, D = sum w d, DD = sum w d dᵀ, Rs = sum w r,
           // DxR = sum w d x r.

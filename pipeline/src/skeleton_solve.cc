@@ -80,8 +80,8 @@ std::pair<int, int> ViewAxes(const std::vector<SessionSegment>& segments, View v
   if (view == View::kYz) return {1, 2};
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
   for (const auto& s : segments) {
-    for (const auto& frame : s.points.frames) {
-      for (const auto& p : frame) {
+    for (size_t t = 0; t < s.points.NumFrames(); ++t) {
+      for (const auto& p : s.points.Frame(t)) {
         if (!p) continue;
         lo = lo.cwiseMin(*p);
         hi = hi.cwiseMax(*p);
@@ -152,8 +152,9 @@ void MeasureTrial(const SkeletonSolution& solution, const std::vector<SessionSeg
   std::vector<double> fit_sq(n, 0.0), skeleton_sq(n, 0.0), skeleton_max(n, 0.0);
   std::vector<size_t> count(n, 0);
   const topo::RecoveredSkeleton& skeleton = solution.skeleton;
+  std::vector<Eigen::Vector3d> chain;
   for (size_t t = begin; t < end; ++t) {
-    const std::vector<Eigen::Vector3d> chain = topo::JointPositions(skeleton, t);
+    topo::JointPositions(skeleton, t, chain);
     for (size_t i = 0; i < skeleton.names.size(); ++i) {
       const size_t s = static_cast<size_t>(skeleton.track[i]);
       const topo::RigidTrack& track = solution.tracks[s];
@@ -161,7 +162,7 @@ void MeasureTrial(const SkeletonSolution& solution, const std::vector<SessionSeg
       // The skeleton's frame of the segment: its rotation, its joint where the chain puts it.
       Eigen::Isometry3d placed = skeleton.poses[i][t];
       placed.translation() = chain[i] - placed.linear() * skeleton.origin[i];
-      const auto& seen = segments[s].points.frames[t];
+      const auto seen = segments[s].points.Frame(t);
       for (size_t k = 0; k < seen.size() && k < track.model_points.size(); ++k) {
         if (!seen[k] || track.LeftOut(t, k)) continue;
         const double fit = (*track.poses[t] * track.model_points[k] - *seen[k]).norm();
@@ -302,7 +303,7 @@ std::vector<SessionSegment> SessionSegments(const std::vector<Trial>& trials, co
                                             SkeletonSolution& solution) {
   std::vector<SessionSegment> segments;
   for (const auto& entry : map.segments) {
-    SessionSegment segment{entry.name, {}, {entry.name, {}}};
+    SessionSegment segment{entry.name, {}, {}};
     for (const std::string& label : entry.labels) {
       const bool some_trial_has = std::any_of(resolved.begin(), resolved.end(), [&](const auto& r) {
         return std::any_of(r.segments.begin(), r.segments.end(), [&](const auto& s) {
@@ -372,7 +373,14 @@ void DropUnposedSegments(size_t min_frames, std::vector<SessionSegment>& segment
 void GatherFrames(const std::vector<Trial>& trials, const std::vector<mocap::ResolvedSegments>& resolved,
                   std::vector<SessionSegment>& segments, SkeletonSolution& solution) {
   size_t total = 0;
-  for (auto& s : segments) s.points.frames.clear();
+  for (const TrialResult& result : solution.trials) {
+    if (result.rejected.empty()) total += result.frames;
+  }
+  for (auto& s : segments) {
+    s.points = topo::SegmentPoints3d(s.name, s.labels.size());
+    s.points.Reserve(total);
+  }
+  total = 0;
   for (size_t i = 0; i < trials.size(); ++i) {
     TrialResult& result = solution.trials[i];
     if (!result.rejected.empty()) continue;
@@ -389,14 +397,13 @@ void GatherFrames(const std::vector<Trial>& trials, const std::vector<mocap::Res
         }
       }
       for (size_t t = 0; t < rec.NumFrames(); ++t) {
-        std::vector<std::optional<Eigen::Vector3d>> frame(segment.labels.size());
+        const auto frame = segment.points.AddFrame();
         for (size_t k = 0; k < slot_point.size(); ++k) {
           if (slot_point[k] && rec.Present(t, *slot_point[k])) {
             const size_t p = *slot_point[k];
             frame[k] = Eigen::Vector3d(rec.At(t, p, 0), rec.At(t, p, 1), rec.At(t, p, 2));
           }
         }
-        segment.points.frames.push_back(std::move(frame));
       }
     }
   }
@@ -480,7 +487,8 @@ Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, co
 #pragma omp parallel for schedule(dynamic)
   for (size_t s = 0; s < segments.size(); ++s) {
     topo::SegmentPoints2d plane{segments[s].name, {}};
-    for (const auto& frame : segments[s].points.frames) {
+    for (size_t t = 0; t < segments[s].points.NumFrames(); ++t) {
+      const auto frame = segments[s].points.Frame(t);
       auto& projected = plane.frames.emplace_back();
       for (const auto& p : frame) {
         projected.push_back(p ? std::optional<Eigen::Vector2d>(Eigen::Vector2d((*p)[u], (*p)[v])) : std::nullopt);
@@ -552,7 +560,7 @@ SkeletonSolution SolveSkeleton(const std::vector<Trial>& trials, const mocap::Se
   };
   GatherFrames(trials, resolved, segments, solution);
   step("fitting " + std::to_string(segments.size()) + " segments' rigid poses over " +
-       std::to_string(segments.front().points.frames.size()) + " frames");
+       std::to_string(segments.front().points.NumFrames()) + " frames");
   solution.tracks = FitTracks(segments);
   if (RejectTrialsWithoutMotion(solution, min_frames, options.min_rotation)) {
     ThrowUnlessSomeTrialIsUsed(trials, solution);

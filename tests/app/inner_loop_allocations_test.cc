@@ -1,11 +1,13 @@
 // Issue #14 asks the pose fits and joint fits to be allocation-free in their inner loops, which
-// run a frame at a time: a stage's heap allocations, counted by a replaced global operator new
-// (this binary's own), may grow with its outputs' doublings, never with every frame.
+// run a frame at a time: the heap allocations of each stage of the skeleton solve, and of the
+// whole solve, counted by a replaced global operator new (this binary's own), may grow with their
+// vectors' doublings, never with every frame.
 #include <atomic>
 #include <cstdlib>
 #include <map>
 #include <new>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +18,7 @@
 #include "mocap_io/segment_map.h"
 #include "pipeline/marker_topology.h"
 #include "pipeline/segment_points.h"
+#include "pipeline/skeleton_solve.h"
 #include "synthetic_humanoid.h"
 #include "virtual_markers.h"
 
@@ -61,18 +64,27 @@ std::map<std::string, long> StageAllocations(size_t frames) {
   topo::RecoveredSkeleton skeleton;
   count["joint fits"] = Count([&] { skeleton = topo::BuildSkeleton(recovered.tracks, edges, recovered.topology.root); });
   count["motion fit"] = Count([&] { topo::FitSkeletonMotion(skeleton, recovered.tracks, markers, {}); });
+  count["whole solve"] = Count([&] { pipeline::SolveSkeleton({{"trial", set.recording, "trial"}}, set.map); });
   return count;
 }
 
-// From 1 000 frames to 2 000 a stage allocates fewer than 1 000 / 4 more: a frame's inner loop that
-// allocated once would add 1 000 (the motion fit's solver, before it kept its scratch, added 20 000).
-// Growing output vectors add about one allocation each a doubling (105 pairs: about 105).
-TEST(InnerLoopAllocations, TheFitsAllocateNothingAFrame) {
-  const std::map<std::string, long> small = StageAllocations(1000), large = StageAllocations(2000);
-  for (const auto& [stage, count] : small) {
-    EXPECT_LT(large.at(stage) - count, 250) << stage << ": " << count << " allocations over 1 000 frames, "
-                                            << large.at(stage) << " over 2 000";
+// Over each doubling of the frames, 1 000 to 2 000 and 2 000 to 4 000, a stage allocates fewer
+// than 500 more: an inner loop that allocated once a frame would add 1 000 and 2 000 (the motion
+// fit's solver, before it kept its scratch, added 20 a frame, and the solve's markers a vector a
+// segment and frame, 15). Growing vectors add about one allocation each a doubling: a pair's
+// (105 pairs) or a segment's, 28-318 here.
+TEST(InnerLoopAllocations, NoStageAllocatesAFrame) {
+  const std::vector<size_t> frames = {1000, 2000, 4000};
+  std::vector<std::map<std::string, long>> counts;
+  for (const size_t f : frames) counts.push_back(StageAllocations(f));
+  for (const auto& [stage, count] : counts[0]) {
+    for (size_t d = 1; d < frames.size(); ++d) {
+      EXPECT_LT(counts[d].at(stage) - counts[d - 1].at(stage), 500)
+          << stage << ": " << counts[d - 1].at(stage) << " allocations over " << frames[d - 1] << " frames, "
+          << counts[d].at(stage) << " over " << frames[d];
+    }
   }
+  EXPECT_EQ(counts[0].size(), 6u);
 }
 
 }  // namespace

@@ -80,7 +80,7 @@ MarkedPair MarkedTrunkPair(std::uint64_t seed, double noise_mm, int frames = 200
   const std::vector<Eigen::Vector3d> markers_a = {{40, 0, 0}, {-40, 10, 0}, {0, -30, 40}, {0, 20, -40}};
   const std::vector<Eigen::Vector3d> markers_b = {{30, 150, 0}, {-30, 160, 10}, {0, 140, 35}, {5, 170, -30}};
   const Eigen::Vector3d joint_in_a(0, 150, 0);  // b's frame: at the joint, aligned with a's at rest
-  std::vector<topo::SegmentPoints3d> segments(2);
+  std::vector<topo::SegmentPoints3d> segments = {{"a", markers_a.size()}, {"b", markers_b.size()}};
   MarkedPair pair;
   Eigen::Vector3d turn_a(0.3, -0.2, 0.1), turn_b = Eigen::Vector3d::Zero(), place(0, 0, 1000);
   for (int t = 0; t < frames; ++t) {
@@ -100,7 +100,7 @@ MarkedPair MarkedTrunkPair(std::uint64_t seed, double noise_mm, int frames = 200
         const Eigen::Vector3d at = s == 0 ? a * m : b * (m - joint_in_a);
         seen.emplace_back(at + noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng)));
       }
-      segments[s].frames.push_back(seen);
+      segments[s].AddFrame(seen);
     }
   }
   for (const auto& segment : segments) pair.tracks.push_back(topo::FitRigidTrack(segment));
@@ -208,7 +208,7 @@ MarkedHinge MarkedKnee(std::uint64_t seed, double noise_mm, int frames = 300) {
   };
   const std::vector<Eigen::Vector3d> thigh = place_markers(), shank = place_markers();  // from the hip, the knee
   MarkedHinge knee;
-  std::vector<topo::SegmentPoints3d> segments(2);
+  std::vector<topo::SegmentPoints3d> segments = {{"thigh", thigh.size()}, {"shank", shank.size()}};
   std::vector<Eigen::Isometry3d> hips, knees;
   Eigen::Vector3d turn(0.2, 0.1, -0.1), place(0, 900, 0);
   for (int t = 0; t < frames; ++t) {
@@ -230,7 +230,7 @@ MarkedHinge MarkedKnee(std::uint64_t seed, double noise_mm, int frames = 300) {
       for (const Eigen::Vector3d& m : s == 0 ? thigh : shank) {
         seen.emplace_back((s == 0 ? hip : shank_pose) * m + noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng)));
       }
-      segments[s].frames.push_back(seen);
+      segments[s].AddFrame(seen);
     }
   }
   for (const auto& segment : segments) knee.tracks.push_back(topo::FitRigidTrack(segment));
@@ -342,7 +342,8 @@ MarkedLeg MarkedLegOf(std::uint64_t seed, bool hinged_ankle, int frames = 300) {
     }
   }
   MarkedLeg leg;
-  std::vector<topo::SegmentPoints3d> segments(bone.size());
+  std::vector<topo::SegmentPoints3d> segments;
+  for (const auto& on : markers) segments.emplace_back("", on.size());
   Eigen::Vector3d turn(0.2, 0.1, -0.1), hip(0.1, 0, 0.2), ankle(0, 0.1, 0), toes(0, 0, 0.1), place(0, 1000, 0);
   for (int t = 0; t < frames; ++t) {
     turn += 0.05 * Eigen::Vector3d(g(rng), g(rng), g(rng));
@@ -367,7 +368,7 @@ MarkedLeg MarkedLegOf(std::uint64_t seed, bool hinged_ankle, int frames = 300) {
     for (size_t s = 0; s < bone.size(); ++s) {
       std::vector<std::optional<Eigen::Vector3d>> seen;
       for (const Eigen::Vector3d& m : markers[s]) seen.emplace_back(pose[s] * m + Eigen::Vector3d(g(rng), g(rng), g(rng)));
-      segments[s].frames.push_back(seen);
+      segments[s].AddFrame(seen);
     }
   }
   for (const auto& segment : segments) leg.tracks.push_back(topo::FitRigidTrack(segment));

@@ -2,8 +2,11 @@
 // model re-estimated from all frames rather than taken from one noisy frame.
 #include "libtopo/rigid_fit.h"
 
+#include <array>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -121,7 +124,7 @@ TEST(FitRigidPose, StopsAtTheCauchyLossMinimum) {
 
 // kModel's markers with 1 mm noise on a segment in random poses, one a frame.
 struct NoisySegment {
-  topo::SegmentPoints3d segment{"Thigh", {}};
+  topo::SegmentPoints3d segment{"Thigh", kModel.size()};
   std::vector<Eigen::Isometry3d> truth;
 
   NoisySegment(std::uint64_t seed, int frames) {
@@ -131,7 +134,7 @@ struct NoisySegment {
       truth.push_back(RandomPose(rng));
       std::vector<std::optional<Eigen::Vector3d>> frame;
       for (const auto& m : kModel) frame.emplace_back(truth.back() * m + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
-      segment.frames.push_back(frame);
+      segment.AddFrame(frame);
     }
   }
 
@@ -197,9 +200,9 @@ TEST(FitRigidTrack, ASpikeNeitherMovesItsPoseNorTheNoise) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     NoisySegment noisy(seed, 300);
     const size_t spiked = 100 + seed;
-    (*noisy.segment.frames[spiked][seed % 4]).x() += 1e6;
+    (*noisy.segment.Frame(spiked)[seed % 4]).x() += 1e6;
     NoisySegment three = noisy;
-    three.segment.frames[spiked][(seed + 1) % 4].reset();
+    three.segment.Frame(spiked)[(seed + 1) % 4].reset();
     const double clean_rms = topo::FitRigidTrack(NoisySegment(seed, 300).segment).rms;
     const topo::RigidTrack with_three = topo::FitRigidTrack(three.segment);
     three_unposed += !with_three.poses[spiked] && with_three.outlying_frames == 1 &&
@@ -230,7 +233,7 @@ TEST(FitRigidTrack, ALabelSwapNearerThanTheSegmentLeavesTheNoiseAlone) {
     NoisySegment noisy(seed, 600);
     const double clean_rms = topo::FitRigidTrack(noisy.segment).rms;
     const Eigen::Vector3d away = Eigen::Vector3d(20.0, -25.0, 15.0) * (35.0 / std::sqrt(20.0 * 20 + 25 * 25 + 15 * 15));
-    for (size_t t = 200; t < 260; ++t) *noisy.segment.frames[t][seed % 4] += noisy.truth[t].linear() * away;
+    for (size_t t = 200; t < 260; ++t) *noisy.segment.Frame(t)[seed % 4] += noisy.truth[t].linear() * away;
     const topo::RigidTrack track = topo::FitRigidTrack(noisy.segment);
     good += std::abs(track.rms - clean_rms) < 0.05 * clean_rms && track.outlying_samples >= 60 &&
             track.outlying_samples <= 70;
@@ -261,8 +264,8 @@ TEST(FitRigidTrack, ASwappedMarkerOneOfThreeInAGapIsNotPosed) {
       const size_t swapped = seed % 4;
       const Eigen::Vector3d away =
           Eigen::Vector3d(20.0, -25.0, 15.0) * (distance / std::sqrt(20.0 * 20 + 25 * 25 + 15 * 15));
-      for (size_t t = 200; t < 260; ++t) *noisy.segment.frames[t][swapped] += noisy.truth[t].linear() * away;
-      for (size_t p = 1; p < 4; ++p) noisy.segment.frames[200 + 15 * p][(swapped + p) % 4].reset();
+      for (size_t t = 200; t < 260; ++t) *noisy.segment.Frame(t)[swapped] += noisy.truth[t].linear() * away;
+      for (size_t p = 1; p < 4; ++p) noisy.segment.Frame(200 + 15 * p)[(swapped + p) % 4].reset();
       const topo::RigidTrack track = topo::FitRigidTrack(noisy.segment);
       double misplaced = 0.0;
       for (size_t t = 200; t < 260; ++t) {
@@ -277,13 +280,41 @@ TEST(FitRigidTrack, ASwappedMarkerOneOfThreeInAGapIsNotPosed) {
   }
 }
 
+// Frames of one segment's markers, one array for all: each frame keeps its own markers, and a
+// frame of another count is refused with the segment's name.
+TEST(SegmentPoints3d, KeepsEachFrameAndRefusesAFrameOfOtherMarkers) {
+  topo::SegmentPoints3d segment{"Shank", 3};
+  const std::array<topo::SegmentPoints3d::Point, 3> first{Eigen::Vector3d(1, 2, 3), std::nullopt, Eigen::Vector3d(4, 5, 6)};
+  segment.AddFrame(first);
+  const auto second = segment.AddFrame();
+  EXPECT_FALSE(second[0] || second[1] || second[2]);
+  second[1] = Eigen::Vector3d(7, 8, 9);
+  ASSERT_EQ(segment.NumFrames(), 2u);
+  EXPECT_EQ(*segment.Frame(0)[0], Eigen::Vector3d(1, 2, 3));
+  EXPECT_FALSE(segment.Frame(0)[1].has_value());
+  EXPECT_EQ(*segment.Frame(0)[2], Eigen::Vector3d(4, 5, 6));
+  EXPECT_EQ(*segment.Frame(1)[1], Eigen::Vector3d(7, 8, 9));
+  const std::array<topo::SegmentPoints3d::Point, 2> short_frame{};
+  try {
+    segment.AddFrame(short_frame);
+    ADD_FAILURE() << "a frame of 2 markers was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("Shank"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(segment.NumFrames(), 2u);
+  segment.ClearFrames();
+  EXPECT_EQ(segment.NumFrames(), 0u);
+  EXPECT_EQ(segment.NumMarkers(), 3u);
+}
+
 TEST(FitRigidTrack, TwoMarkersGetTheAxisModel) {
-  topo::SegmentPoints3d segment{"Hand", {}};
+  topo::SegmentPoints3d segment{"Hand", 2};
   std::mt19937_64 rng(3);
   std::vector<Eigen::Isometry3d> truth;
   for (int t = 0; t < 30; ++t) {
     truth.push_back(RandomPose(rng));
-    segment.frames.push_back({truth.back() * kModel[0], truth.back() * kModel[1]});
+    const std::array<topo::SegmentPoints3d::Point, 2> frame{truth.back() * kModel[0], truth.back() * kModel[1]};
+    segment.AddFrame(frame);
   }
   const topo::RigidTrack track = topo::FitRigidTrack(segment);
   EXPECT_EQ(track.model, topo::RigidModel::kAxis);

@@ -28,7 +28,7 @@ std::vector<topo::RigidTrack> LockedSwingingAndSliding(std::uint64_t seed, doubl
   std::normal_distribution<double> g(0.0, 1.0);
   const std::vector<Eigen::Vector3d> layout = {{40, 0, 0}, {-30, 20, 0}, {0, -30, 40}, {10, 20, -40}};
   const std::vector<Eigen::Vector3d> place = {{0, 0, 0}, {0, 150, 0}, {0, 350, 0}, {150, 0, 0}};
-  std::vector<topo::SegmentPoints3d> segments(4);
+  std::vector<topo::SegmentPoints3d> segments(4, topo::SegmentPoints3d("", layout.size()));
   for (int t = 0; t < 300; ++t) {
     const double s = 0.03 * t;
     const Eigen::Isometry3d body = Eigen::Translation3d(500 * std::sin(0.3 * s), 200 * s, 1000) *
@@ -39,9 +39,9 @@ std::vector<topo::RigidTrack> LockedSwingingAndSliding(std::uint64_t seed, doubl
               Eigen::Translation3d(-joint);
     pose[3] = body * Eigen::Translation3d(80 * std::sin(2 * s), 0, 0);
     for (size_t k = 0; k < 4; ++k) {
-      auto& frame = segments[k].frames.emplace_back();
-      for (const auto& m : layout) {
-        frame.emplace_back(pose[k] * (place[k] + spread * m) + noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+      const auto frame = segments[k].AddFrame();
+      for (size_t m = 0; m < layout.size(); ++m) {
+        frame[m] = pose[k] * (place[k] + spread * layout[m]) + noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng));
       }
     }
   }

@@ -84,11 +84,11 @@ TEST(RigidPoseNoise, MatchesTheScatterOfFittedPoses) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> g(0.0, 1.0);
   const std::vector<Eigen::Vector3d> model = {{60, 0, 0}, {0, 40, 0}, {-30, -20, 50}, {10, -40, -30}};
-  topo::SegmentPoints3d segment{"S", {}};
+  topo::SegmentPoints3d segment{"S", model.size()};
   for (int t = 0; t < 2000; ++t) {
     std::vector<std::optional<Eigen::Vector3d>> frame;
     for (const auto& m : model) frame.emplace_back(m + 2.0 * Eigen::Vector3d(g(rng), g(rng), g(rng)));
-    segment.frames.push_back(frame);
+    segment.AddFrame(frame);
   }
   const topo::RigidTrack track = topo::FitRigidTrack(segment);
   // The segment never moves: every fitted pose's scatter about the mean pose is noise. (The

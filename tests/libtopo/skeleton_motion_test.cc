@@ -24,11 +24,10 @@ ChainMarkers NoisyChain(std::uint64_t seed) {
   std::normal_distribution<double> g(0.0, 1.0);
   ChainMarkers chain;
   for (const auto& track : truth) {
-    topo::SegmentPoints3d& segment = chain.markers.emplace_back();
-    segment.name = track.name;
+    topo::SegmentPoints3d& segment = chain.markers.emplace_back(track.name, track.model_points.size());
     for (const auto& pose : track.poses) {
-      auto& frame = segment.frames.emplace_back();
-      for (const auto& p : track.model_points) frame.emplace_back(*pose * p + Eigen::Vector3d(g(rng), g(rng), g(rng)));
+      const auto frame = segment.AddFrame();
+      for (size_t k = 0; k < frame.size(); ++k) frame[k] = *pose * track.model_points[k] + Eigen::Vector3d(g(rng), g(rng), g(rng));
     }
     chain.tracks.push_back(topo::FitRigidTrack(segment));
   }
@@ -40,11 +39,11 @@ double MarkerRms(const topo::RecoveredSkeleton& skeleton, const ChainMarkers& ch
   size_t n = 0;
   for (size_t s = 0; s < skeleton.names.size(); ++s) {
     const topo::RigidTrack& track = chain.tracks[skeleton.track[s]];
-    const auto& frames = chain.markers[skeleton.track[s]].frames;
-    for (size_t t = 0; t < frames.size(); ++t) {
-      for (size_t k = 0; k < frames[t].size(); ++k) {
+    const topo::SegmentPoints3d& markers = chain.markers[skeleton.track[s]];
+    for (size_t t = 0; t < markers.NumFrames(); ++t) {
+      for (size_t k = 0; k < markers.NumMarkers(); ++k) {
         // The pose maps the segment's frame (its markers' model) to the world.
-        sum += (skeleton.poses[s][t] * track.model_points[k] - *frames[t][k]).squaredNorm();
+        sum += (skeleton.poses[s][t] * track.model_points[k] - *markers.Frame(t)[k]).squaredNorm();
         ++n;
       }
     }
@@ -80,15 +79,15 @@ TEST(FitSkeletonMotion, ARootUnseenForAStretchFollowsTheMarkersBelowIt) {
     ChainMarkers chain = NoisyChain(seed);
     // Walking: the whole chain carried on by 8 length units a frame (1 m/s at 120 Hz in mm).
     for (auto& segment : chain.markers) {
-      for (size_t t = 0; t < segment.frames.size(); ++t) {
-        for (auto& marker : segment.frames[t]) *marker += Eigen::Vector3d(8.0 * static_cast<double>(t), 0.0, 0.0);
+      for (size_t t = 0; t < segment.NumFrames(); ++t) {
+        for (auto& marker : segment.Frame(t)) *marker += Eigen::Vector3d(8.0 * static_cast<double>(t), 0.0, 0.0);
       }
     }
     // The root unseen, and the segment below it seen by one marker alone (not posed).
-    for (size_t t = kUnseenFrom; t < chain.markers[0].frames.size(); ++t) {
-      for (auto& marker : chain.markers[0].frames[t]) marker.reset();
-      for (size_t k = 0; k < chain.markers[1].frames[t].size(); ++k) {
-        if (k != 1) chain.markers[1].frames[t][k].reset();
+    for (size_t t = kUnseenFrom; t < chain.markers[0].NumFrames(); ++t) {
+      for (auto& marker : chain.markers[0].Frame(t)) marker.reset();
+      for (size_t k = 0; k < chain.markers[1].NumMarkers(); ++k) {
+        if (k != 1) chain.markers[1].Frame(t)[k].reset();
       }
     }
     for (size_t s = 0; s < chain.tracks.size(); ++s) chain.tracks[s] = topo::FitRigidTrack(chain.markers[s]);
@@ -100,11 +99,12 @@ TEST(FitSkeletonMotion, ARootUnseenForAStretchFollowsTheMarkersBelowIt) {
     size_t n = 0;
     for (size_t s = 1; s < skeleton.names.size(); ++s) {
       const topo::RigidTrack& track = chain.tracks[skeleton.track[s]];
-      const auto& frames = chain.markers[skeleton.track[s]].frames;
-      for (size_t t = kUnseenFrom; t < frames.size(); ++t) {
-        for (size_t k = 0; k < frames[t].size(); ++k) {
-          if (!frames[t][k]) continue;
-          sum += (skeleton.poses[s][t] * track.model_points[k] - *frames[t][k]).squaredNorm();
+      const topo::SegmentPoints3d& markers = chain.markers[skeleton.track[s]];
+      for (size_t t = kUnseenFrom; t < markers.NumFrames(); ++t) {
+        for (size_t k = 0; k < markers.NumMarkers(); ++k) {
+          const auto& seen = markers.Frame(t)[k];
+          if (!seen) continue;
+          sum += (skeleton.poses[s][t] * track.model_points[k] - *seen).squaredNorm();
           ++n;
         }
       }
@@ -123,8 +123,8 @@ double FrameCost(const topo::RecoveredSkeleton& skeleton, const ChainMarkers& ch
     const topo::RigidTrack& track = chain.tracks[skeleton.track[s]];
     Eigen::Isometry3d placed = skeleton.poses[s][t];
     placed.translation() = joints[s] - placed.linear() * skeleton.origin[s];
-    for (size_t k = 0; k < chain.markers[skeleton.track[s]].frames[t].size(); ++k) {
-      const double r = (placed * track.model_points[k] - *chain.markers[skeleton.track[s]].frames[t][k]).norm();
+    for (size_t k = 0; k < chain.markers[skeleton.track[s]].NumMarkers(); ++k) {
+      const double r = (placed * track.model_points[k] - *chain.markers[skeleton.track[s]].Frame(t)[k]).norm();
       cost += r <= kHuber ? 0.5 * r * r : kHuber * (r - 0.5 * kHuber);
     }
   }

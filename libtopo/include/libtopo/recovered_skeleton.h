@@ -50,6 +50,8 @@ RecoveredSkeleton BuildSkeleton(const std::vector<RigidTrack>& tracks,
 // constant offset. Rigid bones cannot follow noisy centres exactly; SummariseJointChain says how far
 // this chain sits from the centre each segment's own markers put it at.
 std::vector<Eigen::Vector3d> JointPositions(const RecoveredSkeleton& skeleton, size_t t);
+// The same into `positions` (resized to the segments), for a loop over frames that reuses it.
+void JointPositions(const RecoveredSkeleton& skeleton, size_t t, std::vector<Eigen::Vector3d>& positions);
 
 // Per segment, over all frames (the chain computed once a frame): the mean chained joint
 // position, and the rms distance between it and the centre as the parent's own rigid fit (the

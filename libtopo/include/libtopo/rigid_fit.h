@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,10 +14,37 @@
 
 namespace topo {
 
-// One segment's markers over a recording: frames[t][k] is marker k in frame t.
-struct SegmentPoints3d {
+// One segment's markers over a recording: Frame(t)[k] is marker k in frame t, none where it is
+// not seen. Every frame has the segment's NumMarkers() markers, all frames in one array: a frame
+// a vector of its own was a heap block a segment and frame, 1.5 million of them over 100 000
+// frames of 15 segments, the solve's only allocations that grew with every frame (issue #14).
+class SegmentPoints3d {
+ public:
+  using Point = std::optional<Eigen::Vector3d>;
+  SegmentPoints3d() = default;
+  SegmentPoints3d(std::string name, size_t markers) : name(std::move(name)), markers_(markers) {}
+
   std::string name;
-  std::vector<std::vector<std::optional<Eigen::Vector3d>>> frames;
+  size_t NumMarkers() const { return markers_; }
+  size_t NumFrames() const { return frames_; }
+  std::span<const Point> Frame(size_t t) const { return {points_.data() + t * markers_, markers_}; }
+  std::span<Point> Frame(size_t t) { return {points_.data() + t * markers_, markers_}; }
+  // Appends a frame in which no marker is seen, and returns it.
+  std::span<Point> AddFrame() {
+    points_.resize(points_.size() + markers_);
+    return Frame(frames_++);
+  }
+  // Appends a frame of `points`; throws std::invalid_argument unless they are NumMarkers().
+  void AddFrame(std::span<const Point> points);
+  void Reserve(size_t frames) { points_.reserve(frames * markers_); }
+  void ClearFrames() {
+    points_.clear();
+    frames_ = 0;
+  }
+
+ private:
+  size_t markers_ = 0, frames_ = 0;
+  std::vector<Point> points_;  // frame t's markers at [t * markers_, (t + 1) * markers_)
 };
 
 enum class RigidModel {
