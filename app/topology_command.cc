@@ -276,7 +276,7 @@ void AddTopologyCommand(CLI::App& cli, int* exit_code) {
   auto args = std::make_shared<TopologyArgs>();
   CLI::App* cmd = cli.add_subcommand("topology", "Recover the topology of tracked segments (points2d, BVH) by the paper's method");
   cmd->footer("Recover the articulated topology of tracked rigid segments. Fits an SPM pose to each "
-      "segment's points in each frame (Ceres, Cauchy loss), estimates the mutual information of "
+      "segment's points in each frame (Cauchy loss, reweighted least squares), estimates the mutual information of "
       "every pair of segment motions (kernel density estimate of scaled twists, Eqs. 10-14), "
       "and prints the maximum spanning tree hung from its root."
       "\n\nExample:\n  mocaptopo topology body.csv --json tree.json --figures figs/");

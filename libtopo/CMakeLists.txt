@@ -29,4 +29,4 @@ set_source_files_properties(src/kernel_rows.cc src/motion_arrays.cc PROPERTIES C
 target_include_directories(libtopo PUBLIC include)
 target_link_libraries(libtopo
   PUBLIC Eigen3::Eigen
-  PRIVATE Ceres::ceres Boost::headers OpenMP::OpenMP_CXX mocaptopo_warnings)
+  PRIVATE Boost::headers OpenMP::OpenMP_CXX mocaptopo_warnings)

@@ -36,7 +36,8 @@ mocaptopo_test(libtopo_tests
   libtopo/rigid_mutual_information_test.cc
   libtopo/synthetic_topology_test.cc
 )
-target_link_libraries(libtopo_tests PRIVATE libtopo)
+# Ceres: spm_fit_test's oracle for the SPM fit's own reweighted steps.
+target_link_libraries(libtopo_tests PRIVATE libtopo Ceres::ceres)
 # kernel_rows_test, motion_arrays_test, order_statistics_test and kernel_density_test reach the private loops and draws the MI is built on.
 target_include_directories(libtopo_tests PRIVATE ${PROJECT_SOURCE_DIR}/libtopo/src)
 

@@ -1,54 +1,44 @@
 #include "libtopo/spm_fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
-
-#include <ceres/ceres.h>
 
 namespace topo {
 namespace {
 
-// Residual of one point: M model - observed, with M's parameters (a, b, e, f) of Eq. 1.
-struct PointResidual {
-  PointResidual(Eigen::Vector2d model, Eigen::Vector2d observed)
-      : model_(std::move(model)), observed_(std::move(observed)) {}
+using Complex = std::complex<double>;
 
-  template <typename T>
-  bool operator()(const T* const m, T* residual) const {
-    residual[0] = m[0] * model_.x() - m[1] * model_.y() + m[2] - observed_.x();
-    residual[1] = m[1] * model_.x() + m[0] * model_.y() + m[3] - observed_.y();
-    return true;
-  }
+Complex AsComplex(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 
-  Eigen::Vector2d model_, observed_;
-};
-
-}  // namespace
-
-std::optional<Spm> FitSimilarityClosedForm(
-    const std::vector<Eigen::Vector2d>& model,
-    const std::vector<std::optional<Eigen::Vector2d>>& observed) {
-  using Complex = std::complex<double>;
+// The similarity z m + t (z = a + ib, t = e + if: Eq. 1's M) that minimises
+// sum_k w_k |z m_k + t - o_k|² over the observed points, w_k = weight(k) >= 0 (called twice a
+// point, alike): a complex linear regression, z from the points centred on their weighted means.
+template <typename Weight>
+std::optional<Spm> WeightedSimilarity(const std::vector<Eigen::Vector2d>& model,
+                                      const std::vector<std::optional<Eigen::Vector2d>>& observed, Weight weight) {
   Complex model_mean = 0.0, observed_mean = 0.0;
+  double total = 0.0;
   int n = 0;
   for (size_t k = 0; k < model.size(); ++k) {
     if (!observed[k]) continue;
-    model_mean += Complex(model[k].x(), model[k].y());
-    observed_mean += Complex(observed[k]->x(), observed[k]->y());
+    const double w = weight(k);
+    model_mean += w * AsComplex(model[k]);
+    observed_mean += w * AsComplex(*observed[k]);
+    total += w;
     ++n;
   }
-  if (n < 2) return std::nullopt;
-  model_mean /= static_cast<double>(n);
-  observed_mean /= static_cast<double>(n);
-  // observed = z model + t; z = sum conj(m) o / sum |m|^2 over the centred points.
+  if (n < 2 || total <= 0.0) return std::nullopt;
+  model_mean /= total;
+  observed_mean /= total;
   Complex cross = 0.0;
   double spread = 0.0;
   for (size_t k = 0; k < model.size(); ++k) {
     if (!observed[k]) continue;
-    const Complex m = Complex(model[k].x(), model[k].y()) - model_mean;
-    const Complex o = Complex(observed[k]->x(), observed[k]->y()) - observed_mean;
-    cross += std::conj(m) * o;
-    spread += std::norm(m);
+    const double w = weight(k);
+    const Complex m = AsComplex(model[k]) - model_mean;
+    cross += w * std::conj(m) * (AsComplex(*observed[k]) - observed_mean);
+    spread += w * std::norm(m);
   }
   if (spread <= 0.0) return std::nullopt;
   const Complex z = cross / spread;
@@ -56,36 +46,51 @@ std::optional<Spm> FitSimilarityClosedForm(
   return Spm(z.real(), z.imag(), t.real(), t.imag());
 }
 
+}  // namespace
+
+std::optional<Spm> FitSimilarityClosedForm(const std::vector<Eigen::Vector2d>& model,
+                                           const std::vector<std::optional<Eigen::Vector2d>>& observed) {
+  return WeightedSimilarity(model, observed, [](size_t) { return 1.0; });
+}
+
 std::optional<SpmFitResult> FitSpm(const std::vector<Eigen::Vector2d>& model,
                                    const std::vector<std::optional<Eigen::Vector2d>>& observed,
                                    const SpmFitOptions& options) {
-  const std::optional<Spm> guess = FitSimilarityClosedForm(model, observed);
-  if (!guess) return std::nullopt;
-  double m[4] = {guess->a(), guess->b(), guess->e(), guess->f()};
-
-  ceres::Problem problem;
-  int num_points = 0;
+  std::optional<Spm> pose = FitSimilarityClosedForm(model, observed);
+  if (!pose) return std::nullopt;
+  // The residuals are linear in M's parameters, so iteratively reweighted least squares takes
+  // each step in closed form: the weighted similarity with Cauchy weights w_k = rho'(s_k) =
+  // 1 / (1 + s_k / c²) at the last pose (s_k = |r_k|², rho(s) = c² log(1 + s / c²)). rho is
+  // concave in s, so each step's weighted squares lie above the loss and the step never raises
+  // it, and where the steps stop, sum_k w_k A_kᵀ r_k = 0 is the loss's own stationary point.
+  // Ceres's trust-region solve of the same loss set up a problem a frame: about 200 heap
+  // allocations a segment and frame, where issue #14 asks the pose fits to allocate none.
+  const double c2 = options.loss_scale * options.loss_scale;
+  double reach = 0.0;  // the model's largest distance from its origin
   for (size_t k = 0; k < model.size(); ++k) {
-    if (!observed[k]) continue;
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PointResidual, 2, 4>(
-                                 new PointResidual(model[k], *observed[k])),
-                             new ceres::CauchyLoss(options.loss_scale), m);
-    ++num_points;
+    if (observed[k]) reach = std::max(reach, model[k].norm());
   }
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = options.max_iterations;
-  solver.num_threads = 1;
-  solver.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
-
-  SpmFitResult result{Spm(m[0], m[1], m[2], m[3]), 0.0, num_points};
+  for (int step = 0; step < options.max_iterations; ++step) {
+    const Spm last = *pose;
+    const std::optional<Spm> next = WeightedSimilarity(model, observed, [&](size_t k) {
+      return 1.0 / (1.0 + (last * model[k] - *observed[k]).squaredNorm() / c2);
+    });
+    if (!next) break;
+    pose = next;
+    // Converged where no model point moves by a billionth of the loss scale (a fraction of the
+    // point noise): each point moves by at most |dz| reach + |dt|.
+    const double moved = std::hypot(next->a() - last.a(), next->b() - last.b()) * reach +
+                         std::hypot(next->e() - last.e(), next->f() - last.f());
+    if (moved <= 1e-9 * options.loss_scale) break;
+  }
+  SpmFitResult result{*pose, 0.0, 0};
   double sum_sq = 0.0;
   for (size_t k = 0; k < model.size(); ++k) {
-    if (observed[k]) sum_sq += (result.pose * model[k] - *observed[k]).squaredNorm();
+    if (!observed[k]) continue;
+    sum_sq += (result.pose * model[k] - *observed[k]).squaredNorm();
+    ++result.num_points;
   }
-  result.rms = std::sqrt(sum_sq / num_points);
+  result.rms = std::sqrt(sum_sq / result.num_points);
   return result;
 }
 
@@ -130,8 +135,9 @@ PoseTrack FitPoseTrack(const SegmentPoints2d& segment, const SpmFitOptions& opti
   const double inlier_bound = 5.0 * options.loss_scale;
   double sum_sq = 0.0, dof = 0.0, all_sq = 0.0;
   size_t all_points = 0;
+  std::vector<std::optional<Eigen::Vector2d>> observed;  // reused from frame to frame
   for (size_t t = 0; t < segment.frames.size(); ++t) {
-    std::vector<std::optional<Eigen::Vector2d>> observed(num_points);
+    observed.assign(num_points, std::nullopt);
     for (size_t k = 0; k < num_points && k < segment.frames[t].size(); ++k) {
       if (in_model[k]) observed[k] = segment.frames[t][k];
     }

@@ -494,7 +494,7 @@ Eigen::MatrixXd EdgeWeightMatrix(const std::vector<SessionSegment>& segments, co
         projected.push_back(p ? std::optional<Eigen::Vector2d>(Eigen::Vector2d((*p)[u], (*p)[v])) : std::nullopt);
       }
     }
-    solution.spm_tracks[s] = topo::FitPoseTrack(plane, {2.0 * 5.0, 50});
+    solution.spm_tracks[s] = topo::FitPoseTrack(plane, {.loss_scale = 2.0 * 5.0});
   }
   solution.rigid_mi = options.rigid_mi;
   topo::MutualInformationOptions mi;

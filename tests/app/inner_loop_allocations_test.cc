@@ -15,6 +15,7 @@
 #include "libtopo/joint_centre.h"
 #include "libtopo/recovered_skeleton.h"
 #include "libtopo/skeleton_motion.h"
+#include "libtopo/spm_fit.h"
 #include "mocap_io/segment_map.h"
 #include "pipeline/marker_topology.h"
 #include "pipeline/segment_points.h"
@@ -56,6 +57,10 @@ std::map<std::string, long> StageAllocations(size_t frames) {
   count["pose fits"] = Count([&] {
     for (const auto& s : markers) tracks.push_back(topo::FitRigidTrack(s));
   });
+  const auto plane = pipeline::SegmentPointsInPlane(set.recording, segments, {0, 1});
+  count["2-D pose fits"] = Count([&] {
+    for (const auto& s : plane) topo::FitPoseTrack(s);
+  });
   count["joint weights"] = Count([&] { topo::JointWeights(tracks); });
   count["bootstrap"] = Count([&] { topo::BootstrapJointWeights(tracks); });
   const pipeline::MarkerTopology recovered = pipeline::RecoverMarkerTopology(set.recording, segments);
@@ -70,8 +75,8 @@ std::map<std::string, long> StageAllocations(size_t frames) {
 
 // Over each doubling of the frames, 1 000 to 2 000 and 2 000 to 4 000, a stage allocates fewer
 // than 500 more: an inner loop that allocated once a frame would add 1 000 and 2 000 (the motion
-// fit's solver, before it kept its scratch, added 20 a frame, and the solve's markers a vector a
-// segment and frame, 15). Growing vectors add about one allocation each a doubling: a pair's
+// fit's solver, before it kept its scratch, added 20 a frame, the solve's markers a vector a
+// segment and frame, 15, and the paper's 2-D pose fits with Ceres 209 a segment and frame). Growing vectors add about one allocation each a doubling: a pair's
 // (105 pairs) or a segment's, 28-318 here.
 TEST(InnerLoopAllocations, NoStageAllocatesAFrame) {
   const std::vector<size_t> frames = {1000, 2000, 4000};
@@ -84,7 +89,7 @@ TEST(InnerLoopAllocations, NoStageAllocatesAFrame) {
           << counts[d].at(stage) << " over " << frames[d];
     }
   }
-  EXPECT_EQ(counts[0].size(), 6u);
+  EXPECT_EQ(counts[0].size(), 7u);
 }
 
 }  // namespace

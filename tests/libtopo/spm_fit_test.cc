@@ -1,7 +1,9 @@
 #include "libtopo/spm_fit.h"
 
+#include <cmath>
 #include <random>
 
+#include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
 namespace topo {
@@ -56,6 +58,74 @@ TEST(SpmFit, OneGrossOutlierAmongSixStaysWithinTheNoise) {
     if (PointError(fit->pose, truth) < 2.5) ++within;
   }
   EXPECT_GE(within, 49) << "of 50 seeds";
+}
+
+// The loss FitSpm minimises: sum_k c² log(1 + |M m_k - o_k|² / c²).
+double CauchyCost(const Spm& pose, const std::vector<std::optional<Eigen::Vector2d>>& observed, double c) {
+  double cost = 0.0;
+  for (size_t k = 0; k < Model().size(); ++k) {
+    if (observed[k]) cost += c * c * std::log1p((pose * Model()[k] - *observed[k]).squaredNorm() / (c * c));
+  }
+  return cost;
+}
+
+// The same loss solved by Ceres (a trust region over automatic derivatives, from the same
+// closed-form start), as FitSpm did before its own reweighted steps.
+struct CeresResidual {
+  Eigen::Vector2d m, o;
+  template <typename T>
+  bool operator()(const T* const p, T* r) const {
+    r[0] = p[0] * m.x() - p[1] * m.y() + p[2] - o.x();
+    r[1] = p[1] * m.x() + p[0] * m.y() + p[3] - o.y();
+    return true;
+  }
+};
+Spm CeresFit(const std::vector<std::optional<Eigen::Vector2d>>& observed, double loss_scale) {
+  const Spm start = *FitSimilarityClosedForm(Model(), observed);
+  double p[4] = {start.a(), start.b(), start.e(), start.f()};
+  ceres::Problem problem;
+  for (size_t k = 0; k < Model().size(); ++k) {
+    if (!observed[k]) continue;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CeresResidual, 2, 4>(new CeresResidual{Model()[k], *observed[k]}),
+                             new ceres::CauchyLoss(loss_scale), p);
+  }
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = 50;  // as FitSpm asked of it
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  return Spm(p[0], p[1], p[2], p[3]);
+}
+
+// Over 400 noisy frames, a quarter with one gross outlier and a half with two, the reweighted
+// steps reach the loss's minimum: the same pose as 100 000 steps would reach (each model point
+// within a millionth of the loss scale), at no higher a loss than where Ceres's trust region (50
+// iterations, as FitSpm had it) stops, near it: Ceres stops on the loss's relative change, 1e-6,
+// and its points were 0.0002-0.074 px off (a loss scale is 2 px), its loss higher, in each frame.
+TEST(SpmFit, ReachesTheMinimumCeresStopsNear) {
+  const SpmFitOptions options;
+  SpmFitOptions unlimited = options;
+  unlimited.max_iterations = 100000;
+  int converged = 0, no_higher = 0, near = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    std::mt19937_64 rng(seed + 5000);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const Spm truth = Spm::FromRotationScaleTranslation(3.0 * u(rng), 1.0 + 0.3 * u(rng), {300 * u(rng), 200 * u(rng)});
+    auto observed = Observe(truth, Model(), rng, 1.0);
+    for (std::uint64_t o = 0; o < seed % 4 && o < 2; ++o) *observed[(seed + 3 * o) % 6] += Eigen::Vector2d(60 * u(rng), 60 * u(rng));
+    const auto fit = FitSpm(Model(), observed, options);
+    const auto limit = FitSpm(Model(), observed, unlimited);
+    ASSERT_TRUE(fit && limit);
+    const Spm ceres = CeresFit(observed, options.loss_scale);
+    converged += PointError(fit->pose, limit->pose) < 1e-6 * options.loss_scale;
+    no_higher += CauchyCost(fit->pose, observed, options.loss_scale) <=
+                 CauchyCost(ceres, observed, options.loss_scale) * (1.0 + 1e-12);
+    near += PointError(fit->pose, ceres) < 5e-2 * options.loss_scale;
+  }
+  EXPECT_EQ(converged, 400);
+  EXPECT_EQ(no_higher, 400);
+  EXPECT_EQ(near, 400);
 }
 
 TEST(SpmFit, LeastSquaresAloneIsWreckedByTheOutlier) {

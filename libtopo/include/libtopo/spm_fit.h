@@ -17,7 +17,7 @@ struct SpmFitOptions {
   // Scale of the Cauchy loss, in the points' length units: residuals well beyond it (a swapped
   // or mislabelled point) lose their pull on the pose. About twice the point noise.
   double loss_scale = 2.0;
-  int max_iterations = 50;
+  int max_iterations = 500;
 };
 
 struct SpmFitResult {
@@ -26,9 +26,10 @@ struct SpmFitResult {
   int num_points = 0;
 };
 
-// The SPM M minimising sum_k rho(|M model_k - observed_k|^2) over the points observed, with
-// Ceres, started from the closed-form least-squares similarity. Needs at least 2 points;
-// nullopt with fewer.
+// The SPM M minimising sum_k rho(|M model_k - observed_k|^2) over the points observed (rho the
+// Cauchy loss of scale loss_scale), by iteratively reweighted least squares (at most
+// max_iterations steps, each in closed form) from the closed-form least-squares similarity.
+// Needs at least 2 points; nullopt with fewer.
 std::optional<SpmFitResult> FitSpm(const std::vector<Eigen::Vector2d>& model,
                                    const std::vector<std::optional<Eigen::Vector2d>>& observed,
                                    const SpmFitOptions& options = {});
