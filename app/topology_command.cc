@@ -204,10 +204,12 @@ int RunTopology(const TopologyArgs& args) {
   for (const std::string& name : resolved.dropped) {
     spdlog::warn("segment {} left out: a pose needs at least 2 of its points", name);
   }
-  std::vector<topo::PoseTrack> tracks;
-  for (const topo::SegmentPoints2d& segment : pipeline::SegmentPointsInPlane(points.recording, resolved, {0, 1})) {
-    tracks.push_back(topo::FitPoseTrack(segment, args.fit));
-    const auto& t = tracks.back();
+  const std::vector<topo::SegmentPoints2d> plane = pipeline::SegmentPointsInPlane(points.recording, resolved, {0, 1});
+  // Each segment's poses, the segments in parallel (issue #14: pose fits parallel).
+  std::vector<topo::PoseTrack> tracks(plane.size());
+#pragma omp parallel for schedule(dynamic)
+  for (size_t s = 0; s < plane.size(); ++s) tracks[s] = topo::FitPoseTrack(plane[s], args.fit);
+  for (const topo::PoseTrack& t : tracks) {
     size_t fitted = 0;
     for (const auto& p : t.poses) fitted += p.has_value();
     spdlog::debug("segment {}: {} of {} frames posed, angle sigma {:.4f} rad, shift sigma {:.3f}",
