@@ -302,8 +302,6 @@ TEST(SegmentPoints3d, KeepsEachFrameAndRefusesAFrameOfOtherMarkers) {
     EXPECT_NE(std::string(e.what()).find("Shank"), std::string::npos) << e.what();
   }
   EXPECT_EQ(segment.NumFrames(), 2u);
-  segment.ClearFrames();
-  EXPECT_EQ(segment.NumFrames(), 0u);
   EXPECT_EQ(segment.NumMarkers(), 3u);
 }
 

@@ -17,7 +17,7 @@ namespace topo {
 // One segment's markers over a recording: Frame(t)[k] is marker k in frame t, none where it is
 // not seen. Every frame has the segment's NumMarkers() markers, all frames in one array: a frame
 // a vector of its own was a heap block a segment and frame, 1.5 million of them over 100 000
-// frames of 15 segments, the solve's only allocations that grew with every frame (issue #14).
+// frames of 15 segments, most of the solve's allocations that grew with the frames (issue #14).
 class SegmentPoints3d {
  public:
   using Point = std::optional<Eigen::Vector3d>;
@@ -37,10 +37,6 @@ class SegmentPoints3d {
   // Appends a frame of `points`; throws std::invalid_argument unless they are NumMarkers().
   void AddFrame(std::span<const Point> points);
   void Reserve(size_t frames) { points_.reserve(frames * markers_); }
-  void ClearFrames() {
-    points_.clear();
-    frames_ = 0;
-  }
 
  private:
   size_t markers_ = 0, frames_ = 0;
