@@ -32,8 +32,13 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
+// This operator new takes its memory from malloc, so free gives it back; GCC 12 at -O2 sees the
+// free inlined after a call of operator new and warns of a mismatch that is none.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace app {
 namespace {
@@ -83,6 +88,7 @@ TEST(InnerLoopAllocations, NoStageAllocatesAFrame) {
   std::vector<std::map<std::string, long>> counts;
   for (const size_t f : frames) counts.push_back(StageAllocations(f));
   for (const auto& [stage, count] : counts[0]) {
+    EXPECT_GT(count, 0) << stage << ": its outputs are allocated, so a count of none is a counter not counting";
     for (size_t d = 1; d < frames.size(); ++d) {
       EXPECT_LT(counts[d].at(stage) - counts[d - 1].at(stage), 500)
           << stage << ": " << counts[d - 1].at(stage) << " allocations over " << frames[d - 1] << " frames, "
