@@ -81,8 +81,9 @@ std::map<std::string, long> StageAllocations(size_t frames) {
 // Over each doubling of the frames, 1 000 to 2 000 and 2 000 to 4 000, a stage allocates fewer
 // than 500 more: an inner loop that allocated once a frame would add 1 000 and 2 000 (the motion
 // fit's solver, before it kept its scratch, added 20 a frame, the solve's markers a vector a
-// segment and frame, 15, and the paper's 2-D pose fits with Ceres 209 a segment and frame). Growing vectors add about one allocation each a doubling: a pair's
-// (105 pairs) or a segment's, 28-318 here.
+// segment and frame, 15, and the paper's 2-D pose fits with Ceres 209 a segment and frame).
+// Growing vectors add about one allocation each a doubling: a pair's (105 pairs) or a segment's,
+// 28-318 here.
 TEST(InnerLoopAllocations, NoStageAllocatesAFrame) {
   const std::vector<size_t> frames = {1000, 2000, 4000};
   std::vector<std::map<std::string, long>> counts;
